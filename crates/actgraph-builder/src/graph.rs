@@ -1,0 +1,168 @@
+//! The action graph `G*`: nodes are positions in one layer (world state),
+//! edges are movements inside a layer or actions (possibly into another layer).
+
+use crate::movement::{MoveEdgeKind, MoveNodeKind, MovementGraph, MovementStats};
+use actgraph_geometry::Point;
+use serde::Serialize;
+
+/// Index of a node in [`ActionGraph::nodes`].
+pub type NodeId = u32;
+
+/// What a node is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NodeKind {
+    /// A simplified GVD vertex.
+    Gvd,
+    /// A node close around an obstacle.
+    Corner,
+    /// The robot's start.
+    Start,
+    /// The goal position of a layer.
+    Goal,
+    /// An execution position of an action.
+    ActionPosition,
+}
+
+impl From<MoveNodeKind> for NodeKind {
+    fn from(k: MoveNodeKind) -> Self {
+        match k {
+            MoveNodeKind::Gvd => NodeKind::Gvd,
+            MoveNodeKind::Corner => NodeKind::Corner,
+        }
+    }
+}
+
+/// What an edge is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EdgeKind {
+    /// A piece of the simplified GVD.
+    Gvd,
+    /// A Delaunay shortcut.
+    Shortcut,
+    /// A link from a start, goal or action position into the graph.
+    Link,
+    /// An action (non-movement).
+    Action,
+}
+
+impl From<MoveEdgeKind> for EdgeKind {
+    fn from(k: MoveEdgeKind) -> Self {
+        match k {
+            MoveEdgeKind::Gvd => EdgeKind::Gvd,
+            MoveEdgeKind::Shortcut => EdgeKind::Shortcut,
+        }
+    }
+}
+
+/// A node.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Node {
+    /// Position in the map frame.
+    #[serde(serialize_with = "ser_point")]
+    pub position: Point,
+    /// Layer (world state) index.
+    pub layer: u32,
+    /// What it is.
+    pub kind: NodeKind,
+}
+
+/// An edge. Movement edges are undirected; action edges go `from -> to`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Edge {
+    /// Tail.
+    pub from: NodeId,
+    /// Head.
+    pub to: NodeId,
+    /// Cost (metres for movement, the knowledge's cost for actions).
+    pub cost: f64,
+    /// What it is.
+    pub kind: EdgeKind,
+    /// The action label (`movement` for movement edges).
+    pub action: String,
+    /// The action's target object, if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target: Option<String>,
+    /// Whether it can be used both ways (movement).
+    pub undirected: bool,
+}
+
+/// One layer: the action possibility graph of one world state.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Layer {
+    /// Index (0 = the initial state).
+    pub index: u32,
+    /// Objects removed relative to the initial state.
+    pub removed: Vec<String>,
+    /// The layer's goal node, when the goal is reachable from within it.
+    pub goal: Option<NodeId>,
+    /// Counts of the layer's movement graph.
+    pub movement: MovementStats,
+}
+
+/// The whole layered graph.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct ActionGraph {
+    /// Layers in order.
+    pub layers: Vec<Layer>,
+    /// Nodes.
+    pub nodes: Vec<Node>,
+    /// Edges.
+    pub edges: Vec<Edge>,
+    /// The start node (layer 0).
+    pub start: NodeId,
+}
+
+fn ser_point<S: serde::Serializer>(p: &Point, s: S) -> Result<S::Ok, S::Error> {
+    [p.x, p.y].serialize(s)
+}
+
+impl ActionGraph {
+    /// Appends a movement graph as nodes and edges of `layer`; returns the
+    /// id of its first node.
+    pub fn add_movement_layer(&mut self, layer: u32, g: &MovementGraph) -> NodeId {
+        let base = self.nodes.len() as NodeId;
+        for (p, k) in g.points.iter().zip(&g.kinds) {
+            self.nodes.push(Node { position: *p, layer, kind: (*k).into() });
+        }
+        for &(a, b, kind) in &g.edges {
+            let (pa, pb) = (g.points[a as usize], g.points[b as usize]);
+            self.edges.push(Edge {
+                from: base + a,
+                to: base + b,
+                cost: (pb - pa).norm(),
+                kind: kind.into(),
+                action: "movement".into(),
+                target: None,
+                undirected: true,
+            });
+        }
+        base
+    }
+
+    /// Adds a node and returns its id.
+    pub fn add_node(&mut self, position: Point, layer: u32, kind: NodeKind) -> NodeId {
+        self.nodes.push(Node { position, layer, kind });
+        (self.nodes.len() - 1) as NodeId
+    }
+
+    /// Adds an undirected movement link between two nodes.
+    pub fn add_link(&mut self, a: NodeId, b: NodeId) {
+        let cost = (self.nodes[b as usize].position - self.nodes[a as usize].position).norm();
+        self.edges.push(Edge {
+            from: a,
+            to: b,
+            cost,
+            kind: EdgeKind::Link,
+            action: "movement".into(),
+            target: None,
+            undirected: true,
+        });
+    }
+
+    /// Number of nodes in a layer.
+    pub fn layer_node_count(&self, layer: u32) -> usize {
+        self.nodes.iter().filter(|n| n.layer == layer).count()
+    }
+}

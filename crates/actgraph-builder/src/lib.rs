@@ -1,0 +1,17 @@
+//! Builds actgraph's graphs: the movement action possibility graph of a
+//! world state (GVD considering obstacle shapes, valid nodes for the
+//! footprint, simplification, Delaunay shortcuts; Fig. 2.3) and the layered
+//! action graph `G*` the planners search.
+//!
+//! Depends on geometry, scene and knowledge; must not depend on planners,
+//! hri, rendering or the command line.
+
+pub mod build;
+pub mod graph;
+pub mod movement;
+pub mod settings;
+
+pub use build::build_geometric;
+pub use graph::{ActionGraph, Edge, EdgeKind, Layer, Node, NodeId, NodeKind};
+pub use movement::{MovementGraph, build_movement_graph};
+pub use settings::MovementSettings;

@@ -1,0 +1,62 @@
+//! Nodes close around obstacles: around each disc and at each convex
+//! polygon corner, at the footprint radius plus a small margin.
+//!
+//! The GVD runs through the middle of free space, so a path through GVD
+//! nodes alone keeps away from obstacles and is longer than needed (the
+//! peer is 3-10 % above the exact shortest path). The exact shortest path of
+//! a disc robot bends only around grown obstacles; nodes there let the
+//! Delaunay shortcuts follow it closely. Documented in `docs/gvd.md`.
+
+use super::MovementSettings;
+use actgraph_geometry::{ObstacleSet, PlacedShape, Point, Vector};
+
+/// Candidate nodes around the obstacles of `set` whose clearance is at
+/// least `radius` (the others are dropped), with their clearances.
+pub fn corner_nodes(set: &ObstacleSet, radius: f64, settings: &MovementSettings) -> Vec<(Point, f64)> {
+    if settings.corner_margin < 0.0 {
+        return Vec::new();
+    }
+    let offset = radius + settings.corner_margin;
+    let mut cands = Vec::new();
+    for o in set.obstacles() {
+        match &o.shape {
+            PlacedShape::Circle { center, radius: rc } => {
+                let ring = rc + offset;
+                let n = ((std::f64::consts::TAU * ring / settings.corner_spacing).ceil() as usize).max(6);
+                for k in 0..n {
+                    let a = std::f64::consts::TAU * k as f64 / n as f64;
+                    cands.push(center + Vector::new(a.cos(), a.sin()) * ring);
+                }
+            }
+            PlacedShape::Polygon { vertices } => {
+                let n = vertices.len();
+                for i in 0..n {
+                    let (p, v, q) = (vertices[(i + n - 1) % n], vertices[i], vertices[(i + 1) % n]);
+                    let (e1, e2) = ((v - p).normalize(), (q - v).normalize());
+                    let turn = e1.x * e2.y - e1.y * e2.x;
+                    if turn <= 1e-9 {
+                        continue; // reflex or straight corner (polygons are counter-clockwise)
+                    }
+                    let n1 = Vector::new(e1.y, -e1.x);
+                    let n2 = Vector::new(e2.y, -e2.x);
+                    let mid = (n1 + n2).normalize();
+                    // the grown corner is an arc from n1 to n2; place nodes on
+                    // its circumscribed polygon so they keep the full offset
+                    let half = 0.5 * n1.angle(&n2);
+                    cands.push(v + n1 * offset);
+                    cands.push(v + mid * (offset / half.cos().max(0.5)));
+                    cands.push(v + n2 * offset);
+                }
+            }
+        }
+    }
+    let extent = set.extent();
+    cands
+        .into_iter()
+        .filter(|p| extent.contains(p))
+        .filter_map(|p| {
+            let c = set.clearance(&p, offset + 1.0);
+            (c >= radius).then_some((p, c))
+        })
+        .collect()
+}

@@ -1,0 +1,120 @@
+//! The movement action possibility graph `G^m` (Fig. 2.3): GVD considering
+//! obstacle shapes, valid nodes for the footprint, simplification, nodes
+//! around obstacles, and Delaunay shortcuts whose swept footprint is free.
+
+mod corners;
+mod gvd;
+mod link;
+mod simplify;
+
+pub use crate::settings::MovementSettings;
+pub use corners::corner_nodes;
+pub use gvd::{Gvd, GvdStats, generalized_voronoi};
+pub use link::link_candidates;
+pub use simplify::{Simplified, simplify};
+
+use actgraph_geometry::delaunay::triangulate;
+use actgraph_geometry::{Footprint, ObstacleSet, Point};
+use std::collections::BTreeSet;
+
+/// Where a movement node comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MoveNodeKind {
+    /// A vertex of the simplified GVD.
+    Gvd,
+    /// A node close around an obstacle.
+    Corner,
+}
+
+/// Where a movement edge comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MoveEdgeKind {
+    /// A piece of the simplified GVD.
+    Gvd,
+    /// A Delaunay shortcut.
+    Shortcut,
+}
+
+/// Counts of one movement graph.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct MovementStats {
+    /// GVD construction counts.
+    pub gvd: GvdStats,
+    /// Nodes after simplification.
+    pub gvd_nodes: usize,
+    /// Nodes around obstacles.
+    pub corner_nodes: usize,
+    /// Edges of the simplified GVD.
+    pub gvd_edges: usize,
+    /// Delaunay edges tested for a shortcut.
+    pub delaunay_candidates: usize,
+    /// Delaunay shortcuts added.
+    pub shortcut_edges: usize,
+}
+
+/// The movement graph of one obstacle set.
+#[derive(Debug, Clone, Default)]
+pub struct MovementGraph {
+    /// Node positions.
+    pub points: Vec<Point>,
+    /// Node clearances (distance to the nearest obstacle).
+    pub clearance: Vec<f64>,
+    /// Node origins.
+    pub kinds: Vec<MoveNodeKind>,
+    /// Undirected edges `(a, b, kind)`, `a < b`, sorted.
+    pub edges: Vec<(u32, u32, MoveEdgeKind)>,
+    /// Counts.
+    pub stats: MovementStats,
+}
+
+/// Builds `G^m` for `set` and `footprint`. Every node's clearance is at
+/// least the footprint's circumscribed radius and every edge is swept
+/// collision-free.
+pub fn build_movement_graph(set: &ObstacleSet, footprint: &Footprint, settings: &MovementSettings) -> MovementGraph {
+    let r = footprint.radius();
+    let gvd = generalized_voronoi(set, r, settings);
+    let simple = simplify(&gvd, set, footprint, settings);
+    let mut g = MovementGraph {
+        points: simple.points,
+        clearance: simple.clearance,
+        kinds: Vec::new(),
+        edges: simple.edges.iter().map(|e| (e[0], e[1], MoveEdgeKind::Gvd)).collect(),
+        stats: MovementStats::default(),
+    };
+    g.kinds = vec![MoveNodeKind::Gvd; g.points.len()];
+    g.stats.gvd = gvd.stats;
+    g.stats.gvd_nodes = g.points.len();
+    g.stats.gvd_edges = g.edges.len();
+    for (p, c) in corner_nodes(set, r, settings) {
+        g.points.push(p);
+        g.clearance.push(c);
+        g.kinds.push(MoveNodeKind::Corner);
+    }
+    g.stats.corner_nodes = g.points.len() - g.stats.gvd_nodes;
+    if settings.delaunay_shortcuts {
+        add_shortcuts(&mut g, set, footprint);
+    }
+    g.edges.sort_unstable_by_key(|e| (e.0, e.1));
+    g
+}
+
+fn add_shortcuts(g: &mut MovementGraph, set: &ObstacleSet, footprint: &Footprint) {
+    let existing: BTreeSet<(u32, u32)> = g.edges.iter().map(|e| (e.0, e.1)).collect();
+    let tri = triangulate(&g.points);
+    let mut added = 0;
+    let mut tested = 0;
+    for [a, b] in tri.edges {
+        if existing.contains(&(a, b)) {
+            continue;
+        }
+        tested += 1;
+        if set.sweep_free(&g.points[a as usize], &g.points[b as usize], footprint) {
+            g.edges.push((a, b, MoveEdgeKind::Shortcut));
+            added += 1;
+        }
+    }
+    g.stats.delaunay_candidates = tested;
+    g.stats.shortcut_edges = added;
+}

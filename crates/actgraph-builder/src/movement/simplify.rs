@@ -1,0 +1,183 @@
+//! Graph simplification (Fig. 2.3 d): dead-end branches shorter than a
+//! threshold are pruned, and every chain of degree-2 vertices between two
+//! junctions is replaced by a Douglas-Peucker polyline whose pieces are
+//! short enough, stay within a tolerance of the chain, and are swept
+//! collision-free by the footprint.
+
+use super::{Gvd, MovementSettings};
+use actgraph_geometry::distance::distance_point_segment;
+use actgraph_geometry::{Footprint, ObstacleSet, Point};
+
+/// A simplified graph: positions, clearances, undirected edges.
+#[derive(Debug, Clone, Default)]
+pub struct Simplified {
+    /// Node positions.
+    pub points: Vec<Point>,
+    /// Node clearances.
+    pub clearance: Vec<f64>,
+    /// Undirected edges.
+    pub edges: Vec<[u32; 2]>,
+}
+
+fn adjacency(n: usize, edges: &[[u32; 2]], alive: &[bool]) -> Vec<Vec<u32>> {
+    let mut adj = vec![Vec::new(); n];
+    for (k, e) in edges.iter().enumerate() {
+        if alive[k] {
+            adj[e[0] as usize].push(k as u32);
+            adj[e[1] as usize].push(k as u32);
+        }
+    }
+    adj
+}
+
+fn other(e: &[u32; 2], v: u32) -> u32 {
+    if e[0] == v { e[1] } else { e[0] }
+}
+
+/// Removes dead-end branches (leaf to junction) shorter than `limit`.
+fn prune(g: &Gvd, limit: f64, alive: &mut [bool]) {
+    let n = g.points.len();
+    let adj = adjacency(n, &g.edges, alive);
+    let degree: Vec<usize> = adj.iter().map(|a| a.len()).collect();
+    for leaf in 0..n {
+        if degree[leaf] != 1 {
+            continue;
+        }
+        let mut chain = Vec::new();
+        let mut length = 0.0;
+        let (mut v, mut prev_edge) = (leaf as u32, u32::MAX);
+        loop {
+            let next = adj[v as usize].iter().copied().find(|&e| e != prev_edge && alive[e as usize]);
+            let Some(e) = next else { break };
+            let w = other(&g.edges[e as usize], v);
+            length += (g.points[w as usize] - g.points[v as usize]).norm();
+            chain.push(e);
+            if length >= limit {
+                chain.clear();
+                break;
+            }
+            if degree[w as usize] != 2 {
+                if degree[w as usize] < 3 {
+                    chain.clear(); // an isolated piece: keep it
+                }
+                break;
+            }
+            prev_edge = e;
+            v = w;
+        }
+        for e in chain {
+            alive[e as usize] = false;
+        }
+    }
+}
+
+/// Simplifies the GVD as described in the module docs.
+pub fn simplify(g: &Gvd, set: &ObstacleSet, footprint: &Footprint, settings: &MovementSettings) -> Simplified {
+    let n = g.points.len();
+    let mut alive = vec![true; g.edges.len()];
+    if settings.prune_length > 0.0 {
+        prune(g, settings.prune_length, &mut alive);
+    }
+    let adj = adjacency(n, &g.edges, &alive);
+    let key: Vec<bool> = adj.iter().map(|a| a.len() != 2).collect();
+    let mut edge_done = vec![false; g.edges.len()];
+    let mut out_index = vec![u32::MAX; n];
+    let mut out = Simplified::default();
+    let mut node = |v: u32, out: &mut Simplified| -> u32 {
+        if out_index[v as usize] == u32::MAX {
+            out.points.push(g.points[v as usize]);
+            out.clearance.push(g.clearance[v as usize]);
+            out_index[v as usize] = (out.points.len() - 1) as u32;
+        }
+        out_index[v as usize]
+    };
+
+    let walk = |start: u32, first_edge: u32, out: &mut Simplified, edge_done: &mut Vec<bool>, node: &mut dyn FnMut(u32, &mut Simplified) -> u32| {
+        let mut chain = vec![start];
+        let (mut v, mut e) = (start, first_edge);
+        loop {
+            edge_done[e as usize] = true;
+            let w = other(&g.edges[e as usize], v);
+            chain.push(w);
+            if key[w as usize] || w == start {
+                break;
+            }
+            let next = adj[w as usize].iter().copied().find(|&x| !edge_done[x as usize]);
+            match next {
+                Some(x) => {
+                    v = w;
+                    e = x;
+                }
+                None => break,
+            }
+        }
+        let pts: Vec<Point> = chain.iter().map(|&v| g.points[v as usize]).collect();
+        let mut keep = Vec::new();
+        douglas_peucker(&pts, 0, pts.len() - 1, set, footprint, settings, &mut keep);
+        for (i, j) in keep {
+            let (a, b) = (node(chain[i], out), node(chain[j], out));
+            if a != b {
+                out.edges.push([a.min(b), a.max(b)]);
+            }
+        }
+    };
+
+    for v in 0..n as u32 {
+        if !key[v as usize] {
+            continue;
+        }
+        for &e in &adj[v as usize] {
+            if !edge_done[e as usize] {
+                walk(v, e, &mut out, &mut edge_done, &mut node);
+            }
+        }
+    }
+    // pure cycles (no junction on them)
+    for v in 0..n as u32 {
+        for &e in &adj[v as usize] {
+            if !edge_done[e as usize] {
+                walk(v, e, &mut out, &mut edge_done, &mut node);
+            }
+        }
+    }
+    out.edges.sort_unstable();
+    out.edges.dedup();
+    out
+}
+
+/// Keeps pieces `(i, j)` of the chain `pts[lo..=hi]`.
+fn douglas_peucker(
+    pts: &[Point],
+    lo: usize,
+    hi: usize,
+    set: &ObstacleSet,
+    footprint: &Footprint,
+    settings: &MovementSettings,
+    keep: &mut Vec<(usize, usize)>,
+) {
+    if hi == lo + 1 {
+        if set.sweep_free(&pts[lo], &pts[hi], footprint) {
+            keep.push((lo, hi));
+        }
+        return;
+    }
+    let (a, b) = (pts[lo], pts[hi]);
+    let mut worst = (0.0, (lo + hi) / 2);
+    for (k, p) in pts.iter().enumerate().take(hi).skip(lo + 1) {
+        let d = distance_point_segment(p, &a, &b);
+        if d > worst.0 {
+            worst = (d, k);
+        }
+    }
+    let length = (b - a).norm();
+    if worst.0 <= settings.chain_tolerance
+        && length <= settings.max_chain_segment
+        && set.sweep_free(&a, &b, footprint)
+    {
+        keep.push((lo, hi));
+        return;
+    }
+    let split = if worst.0 > settings.chain_tolerance { worst.1 } else { (lo + hi) / 2 };
+    douglas_peucker(pts, lo, split, set, footprint, settings, keep);
+    douglas_peucker(pts, split, hi, set, footprint, settings, keep);
+}

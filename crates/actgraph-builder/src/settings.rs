@@ -1,0 +1,48 @@
+//! Settings of the movement-graph construction, with the defaults used
+//! throughout (documented in `docs/gvd.md`).
+
+use serde::{Deserialize, Serialize};
+
+/// How the movement action possibility graph is built.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MovementSettings {
+    /// Spacing of the boundary samples (Voronoi sites), metres.
+    pub sample_spacing: f64,
+    /// A Voronoi edge belongs to the GVD when the two sites it separates are
+    /// farther apart than this many sample spacings (edges between
+    /// neighbouring samples of one boundary are the "hairs" of a sampled
+    /// Voronoi diagram, not the skeleton). Clamped below `sqrt 2` footprint radii.
+    pub gvd_site_separation: f64,
+    /// Douglas-Peucker tolerance when simplifying GVD chains, metres.
+    pub chain_tolerance: f64,
+    /// Longest straight piece kept when simplifying a chain, metres.
+    pub max_chain_segment: f64,
+    /// Dead-end GVD branches shorter than this are pruned, metres.
+    pub prune_length: f64,
+    /// Add nodes around obstacle corners and discs at the footprint radius
+    /// plus this margin (metres); a negative value disables them.
+    pub corner_margin: f64,
+    /// Spacing of the nodes around discs, metres.
+    pub corner_spacing: f64,
+    /// Start and goal are linked to every visible node among this many nearest.
+    pub link_k: usize,
+    /// Add Delaunay shortcut edges between nodes.
+    pub delaunay_shortcuts: bool,
+}
+
+impl Default for MovementSettings {
+    fn default() -> Self {
+        Self {
+            sample_spacing: 0.10,
+            gvd_site_separation: 2.0,
+            chain_tolerance: 0.05,
+            max_chain_segment: 1.0,
+            prune_length: 0.25,
+            corner_margin: 0.02,
+            corner_spacing: 0.35,
+            link_k: 10,
+            delaunay_shortcuts: true,
+        }
+    }
+}

@@ -1,0 +1,78 @@
+//! Command-line arguments.
+
+use clap::{Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+/// Plan what a service robot does, in which order and where.
+#[derive(Debug, Parser)]
+#[command(name = "actgraph", version, about)]
+pub(crate) struct Cli {
+    #[command(subcommand)]
+    pub(crate) command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub(crate) enum Command {
+    /// Build the action graph (all layers) and plan; print every strategy and the best.
+    Plan {
+        /// The scene file (JSON or YAML).
+        scene: PathBuf,
+        /// Which method (the dissertation's comparison methods).
+        #[arg(long, value_enum, default_value_t = Method::Full)]
+        method: Method,
+        /// Print the contract's JSON report instead of text.
+        #[arg(long)]
+        json: bool,
+        /// Draw the layers, action edges and the best strategy as SVG.
+        #[arg(long, value_name = "FILE")]
+        svg: Option<PathBuf>,
+        /// Do not shorten movement runs by line of sight.
+        #[arg(long)]
+        no_shorten: bool,
+    },
+    /// Build and describe / draw the action graph only.
+    Graph {
+        /// The scene file (JSON or YAML).
+        scene: PathBuf,
+        /// Which method's graph.
+        #[arg(long, value_enum, default_value_t = Method::Full)]
+        method: Method,
+        /// Print the graph as JSON (counts, layers, nodes, edges).
+        #[arg(long)]
+        json: bool,
+        /// Draw the graph (obstacles, objects by label, nodes, edges, path) as SVG.
+        #[arg(long, value_name = "FILE")]
+        svg: Option<PathBuf>,
+    },
+    /// List the linked plugins.
+    Plugins,
+}
+
+/// Planning methods (`--method`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum Method {
+    /// Prior and posterior layers (the dissertation's Pro.).
+    Full,
+    /// Movement only (Com. 1.1).
+    Geometric,
+    /// Actions without geometric feasibility (Com. 1.2).
+    Association,
+    /// Remove the obstacle on the shortest path, one state (Com. 2.1).
+    Namo,
+    /// Actions in the prior graph, no posterior layers (Com. 2.2).
+    PriorOnly,
+}
+
+impl Method {
+    /// The name used in reports.
+    pub(crate) fn name(self) -> &'static str {
+        match self {
+            Method::Full => "full",
+            Method::Geometric => "geometric",
+            Method::Association => "association",
+            Method::Namo => "namo",
+            Method::PriorOnly => "prior-only",
+        }
+    }
+}

@@ -1,0 +1,54 @@
+//! `actgraph graph`: builds the graph, describes and/or draws it.
+
+use super::common::{build, write_svg};
+use crate::cli::Method;
+use crate::context::load;
+use crate::exit::CliError;
+use crate::report::{GraphReport, Timing, ms};
+use actgraph_planner::{PlanSettings, best_strategy, plan_strategies};
+use std::path::Path;
+
+pub(crate) fn run(path: &Path, method: Method, json: bool, svg: Option<&Path>) -> Result<i32, CliError> {
+    let scene = load(path)?;
+    let built = build(&scene, method)?;
+    if let Some(svg_path) = svg {
+        let sets = [built.world.initial()];
+        let strategies = plan_strategies(&built.graph, &sets, &scene.robot.footprint, &PlanSettings::default());
+        let best = best_strategy(&strategies).and_then(|b| strategies.iter().find(|s| s.id == b));
+        let fig = actgraph_render::graph_svg(&scene, &built.world, &built.graph, best, &Default::default());
+        write_svg(svg_path, &fig)?;
+    }
+    let g = &built.graph;
+    if json {
+        let report = GraphReport::new(
+            &scene.name,
+            method.name(),
+            g,
+            built.world.has_virtual_bounds(),
+            Timing { build: ms(built.build_time), plan: None },
+        );
+        crate::output::emit(&format!("{}\n", serde_json::to_string_pretty(&report).expect("reports serialise")));
+    } else {
+        use std::fmt::Write as _;
+        let mut o = String::new();
+        let _ = writeln!(
+            o,
+            "scene {}: {} layer(s), {} nodes, {} edges, build {:.1} ms",
+            scene.name,
+            g.layers.len(),
+            g.nodes.len(),
+            g.edges.len(),
+            ms(built.build_time)
+        );
+        for l in &g.layers {
+            let m = &l.movement;
+            let _ = writeln!(
+                o,
+                "  layer {}: {} sites, {} voronoi vertices, {} valid, {} gvd nodes, {} corner nodes, {} gvd edges, {} shortcuts (of {} delaunay edges tested)",
+                l.index, m.gvd.sites, m.gvd.voronoi_vertices, m.gvd.valid_vertices, m.gvd_nodes, m.corner_nodes, m.gvd_edges, m.shortcut_edges, m.delaunay_candidates
+            );
+        }
+        crate::output::emit(&o);
+    }
+    Ok(0)
+}

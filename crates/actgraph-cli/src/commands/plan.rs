@@ -1,0 +1,123 @@
+//! `actgraph plan`: builds the graph, plans every strategy, prints them.
+
+use super::common::{build, write_svg};
+use crate::cli::Method;
+use crate::context::load;
+use crate::exit::CliError;
+use crate::report::{GraphCounts, PlanReport, Timing, ms};
+use actgraph_planner::{PlanSettings, Strategy, best_strategy, plan_strategies};
+use std::path::Path;
+use std::time::Instant;
+
+pub(crate) fn run(path: &Path, method: Method, json: bool, svg: Option<&Path>, shorten: bool) -> Result<i32, CliError> {
+    let scene = load(path)?;
+    if scene.task.goal.position.is_none() {
+        return Err(CliError::BadInput(format!(
+            "{}: task.goal.position: plan needs a goal position (relation goals need the action layers)",
+            path.display()
+        )));
+    }
+    let built = build(&scene, method)?;
+    let t0 = Instant::now();
+    let sets = [built.world.initial()];
+    let strategies = plan_strategies(&built.graph, &sets, &scene.robot.footprint, &PlanSettings { shorten, ..Default::default() });
+    let best = best_strategy(&strategies);
+    let plan_time = t0.elapsed();
+
+    if let Some(svg_path) = svg {
+        let fig = actgraph_render::plan_svg(&scene, &built.world, &built.graph, &strategies, best, &Default::default());
+        write_svg(svg_path, &fig)?;
+    }
+    let reason = best.is_none().then(|| "no strategy reaches the goal".to_string());
+    if json {
+        let report = PlanReport {
+            scene: &scene.name,
+            method: method.name(),
+            graph: GraphCounts::of(&built.graph),
+            strategies: &strategies,
+            best,
+            timing_ms: Timing { build: ms(built.build_time), plan: Some(ms(plan_time)) },
+            reason: reason.clone(),
+        };
+        crate::output::emit(&format!("{}\n", serde_json::to_string_pretty(&report).expect("reports serialise")));
+    } else {
+        crate::output::emit(&text_report(&scene.name, method, &built.graph, &strategies, best, ms(built.build_time), ms(plan_time), &scene));
+    }
+    if best.is_none() {
+        eprintln!("actgraph: {}: no path: no strategy reaches the goal", path.display());
+        return Ok(3);
+    }
+    Ok(0)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn text_report(
+    name: &str,
+    method: Method,
+    g: &actgraph_builder::ActionGraph,
+    strategies: &[Strategy],
+    best: Option<usize>,
+    build_ms: f64,
+    plan_ms: f64,
+    scene: &actgraph_scene::Scene,
+) -> String {
+    use std::fmt::Write as _;
+    let mut o = String::new();
+    let _ = writeln!(o, 
+        "scene {name}, method {}: {} layer(s), {} nodes, {} edges (build {build_ms:.1} ms, plan {plan_ms:.2} ms)",
+        method.name(),
+        g.layers.len(),
+        g.nodes.len(),
+        g.edges.len()
+    );
+    let start = scene.robot.pose.position();
+    for s in strategies {
+        let mark = if Some(s.id) == best { "  <- best" } else { "" };
+        match s.cost {
+            None => {
+                let _ = writeln!(o, "strategy {}: N/A (infeasible){}", s.id, describe_changes(s));
+            }
+            Some(c) => {
+                let _ = writeln!(o, "strategy {}: cost {c:.2}{}{mark}", s.id, describe_changes(s));
+                let _ = writeln!(o, "  Start ({:.2}, {:.2})", start.x, start.y);
+                for st in &s.steps {
+                    match (&st.to, &st.at) {
+                        (Some(to), _) => {
+                            let _ = writeln!(o, "  -> movement to ({:.2}, {:.2})  [{:.2}]", to[0], to[1], st.cost);
+                        }
+                        (None, Some(at)) => {
+                            let _ = writeln!(
+                                o,
+                                "  -> {} to {} at ({:.2}, {:.2})  [{:.2}]",
+                                st.action,
+                                st.target.as_deref().unwrap_or("-"),
+                                at[0],
+                                at[1],
+                                st.cost
+                            );
+                        }
+                        _ => {
+                            let _ = writeln!(o, "  -> {}  [{:.2}]", st.action, st.cost);
+                        }
+                    }
+                }
+                if let Some(goal) = scene.task.goal.position {
+                    let _ = writeln!(o, "  Goal ({:.2}, {:.2})", goal.x, goal.y);
+                }
+            }
+        }
+    }
+    match best {
+        Some(b) => {
+            let _ = writeln!(o, "best: strategy {b}");
+        }
+        None => {
+            let _ = writeln!(o, "best: none (no strategy reaches the goal)");
+        }
+    }
+    o
+}
+
+fn describe_changes(s: &Strategy) -> String {
+    if s.state_changes.is_empty() { String::new() } else { format!(" ({})", s.state_changes.join(", ")) }
+}

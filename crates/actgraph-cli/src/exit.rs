@@ -1,0 +1,35 @@
+//! Errors of the command line and their exit codes.
+
+use std::fmt;
+
+/// A failure with its exit code.
+#[derive(Debug)]
+pub(crate) enum CliError {
+    /// Bad input: exit 2.
+    BadInput(String),
+    /// Anything else (an output file that cannot be written): exit 1.
+    Other(String),
+}
+
+impl CliError {
+    pub(crate) fn code(&self) -> i32 {
+        match self {
+            CliError::BadInput(_) => 2,
+            CliError::Other(_) => 1,
+        }
+    }
+}
+
+impl fmt::Display for CliError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CliError::BadInput(m) | CliError::Other(m) => write!(f, "{m}"),
+        }
+    }
+}
+
+impl From<actgraph_scene::SceneError> for CliError {
+    fn from(e: actgraph_scene::SceneError) -> Self {
+        CliError::BadInput(e.to_string())
+    }
+}

@@ -1,0 +1,113 @@
+//! The JSON reports of `plan` and `graph` (contract.md shapes plus extras).
+
+use actgraph_builder::{ActionGraph, EdgeKind, NodeKind};
+use actgraph_planner::Strategy;
+use actgraph_planner::strategy::round6;
+use serde::Serialize;
+
+/// `graph` counts as in the contract.
+#[derive(Debug, Serialize)]
+pub(crate) struct GraphCounts {
+    pub(crate) layers: usize,
+    pub(crate) world_states: usize,
+    pub(crate) nodes: usize,
+    pub(crate) edges: usize,
+}
+
+impl GraphCounts {
+    pub(crate) fn of(g: &ActionGraph) -> Self {
+        Self { layers: g.layers.len(), world_states: g.layers.len(), nodes: g.nodes.len(), edges: g.edges.len() }
+    }
+}
+
+/// `timing_ms`.
+#[derive(Debug, Serialize)]
+pub(crate) struct Timing {
+    pub(crate) build: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(crate) plan: Option<f64>,
+}
+
+/// Milliseconds, rounded to microseconds.
+pub(crate) fn ms(d: std::time::Duration) -> f64 {
+    (d.as_secs_f64() * 1e6).round() / 1e3
+}
+
+/// The `plan --json` report.
+#[derive(Debug, Serialize)]
+pub(crate) struct PlanReport<'a> {
+    pub(crate) scene: &'a str,
+    pub(crate) method: &'a str,
+    pub(crate) graph: GraphCounts,
+    pub(crate) strategies: &'a [Strategy],
+    pub(crate) best: Option<usize>,
+    pub(crate) timing_ms: Timing,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(crate) reason: Option<String>,
+}
+
+/// One node in `graph --json`.
+#[derive(Debug, Serialize)]
+pub(crate) struct NodeOut {
+    pub(crate) id: u32,
+    pub(crate) position: [f64; 2],
+    pub(crate) layer: u32,
+    pub(crate) kind: NodeKind,
+}
+
+/// One edge in `graph --json`.
+#[derive(Debug, Serialize)]
+pub(crate) struct EdgeOut<'a> {
+    pub(crate) from: u32,
+    pub(crate) to: u32,
+    pub(crate) cost: f64,
+    pub(crate) kind: EdgeKind,
+    pub(crate) action: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(crate) target: Option<&'a str>,
+    pub(crate) undirected: bool,
+}
+
+/// The `graph --json` report.
+#[derive(Debug, Serialize)]
+pub(crate) struct GraphReport<'a> {
+    pub(crate) scene: &'a str,
+    pub(crate) method: &'a str,
+    pub(crate) graph: GraphCounts,
+    pub(crate) layers: &'a [actgraph_builder::Layer],
+    pub(crate) start: u32,
+    pub(crate) nodes: Vec<NodeOut>,
+    pub(crate) edges: Vec<EdgeOut<'a>>,
+    pub(crate) virtual_bounds: bool,
+    pub(crate) timing_ms: Timing,
+}
+
+impl<'a> GraphReport<'a> {
+    pub(crate) fn new(scene: &'a str, method: &'a str, g: &'a ActionGraph, virtual_bounds: bool, timing: Timing) -> Self {
+        let nodes = g
+            .nodes
+            .iter()
+            .enumerate()
+            .map(|(i, n)| NodeOut {
+                id: i as u32,
+                position: [round6(n.position.x), round6(n.position.y)],
+                layer: n.layer,
+                kind: n.kind,
+            })
+            .collect();
+        let edges = g
+            .edges
+            .iter()
+            .map(|e| EdgeOut {
+                from: e.from,
+                to: e.to,
+                cost: round6(e.cost),
+                kind: e.kind,
+                action: &e.action,
+                target: e.target.as_deref(),
+                undirected: e.undirected,
+            })
+            .collect();
+        Self { scene, method, graph: GraphCounts::of(g), layers: &g.layers, start: g.start, nodes, edges, virtual_bounds, timing_ms: timing }
+    }
+}

@@ -1,0 +1,192 @@
+//! Object and obstacle shapes: the closed set circle, box, polygon.
+
+use crate::distance::{ring_self_intersects, signed_area};
+use crate::{Aabb, GeometryError, Point, Pose2};
+use serde::{Deserialize, Serialize};
+
+/// A 2-D shape in its own frame, written as in the scene format:
+/// `{"circle": r}`, `{"box": [size_x, size_y]}` (centred, turned by the
+/// pose's yaw) or `{"polygon": [[x, y], ...]}` (in the object's frame).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase", deny_unknown_fields)]
+pub enum Shape {
+    /// A disc of the given radius centred on the pose.
+    Circle(f64),
+    /// A rectangle of the given full sizes along the pose's x and y.
+    Box([f64; 2]),
+    /// A simple polygon in the object's frame.
+    Polygon(Vec<[f64; 2]>),
+}
+
+impl Shape {
+    /// Checks sizes (finite, positive) and polygons (at least 3 vertices,
+    /// non-zero area, not self-intersecting).
+    pub fn validate(&self) -> Result<(), GeometryError> {
+        match self {
+            Shape::Circle(r) => check_positive("circle radius", *r),
+            Shape::Box([sx, sy]) => {
+                check_positive("box size_x", *sx)?;
+                check_positive("box size_y", *sy)
+            }
+            Shape::Polygon(pts) => validate_polygon(pts),
+        }
+    }
+
+    /// The largest distance from the frame origin to the shape.
+    pub fn circumradius(&self) -> f64 {
+        match self {
+            Shape::Circle(r) => *r,
+            Shape::Box([sx, sy]) => 0.5 * sx.hypot(*sy),
+            Shape::Polygon(pts) => pts.iter().map(|p| p[0].hypot(p[1])).fold(0.0, f64::max),
+        }
+    }
+
+    /// The shape placed at a pose in the map frame.
+    pub fn placed(&self, pose: &Pose2) -> PlacedShape {
+        match self {
+            Shape::Circle(r) => PlacedShape::Circle { center: pose.position(), radius: *r },
+            Shape::Box([sx, sy]) => {
+                let (hx, hy) = (0.5 * sx, 0.5 * sy);
+                let local = [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)];
+                PlacedShape::Polygon {
+                    vertices: local
+                        .iter()
+                        .map(|&(x, y)| pose.transform_point(&Point::new(x, y)))
+                        .collect(),
+                }
+            }
+            Shape::Polygon(pts) => {
+                let mut vertices: Vec<Point> = pts
+                    .iter()
+                    .map(|p| pose.transform_point(&Point::new(p[0], p[1])))
+                    .collect();
+                if signed_area(&vertices) < 0.0 {
+                    vertices.reverse();
+                }
+                PlacedShape::Polygon { vertices }
+            }
+        }
+    }
+}
+
+fn check_finite(what: &'static str, v: f64) -> Result<(), GeometryError> {
+    if v.is_finite() { Ok(()) } else { Err(GeometryError::NonFinite { what, value: v }) }
+}
+
+fn check_positive(what: &'static str, v: f64) -> Result<(), GeometryError> {
+    check_finite(what, v)?;
+    if v > 0.0 { Ok(()) } else { Err(GeometryError::NonPositive { what, value: v }) }
+}
+
+/// Checks that a ring of `[x, y]` pairs is a usable simple polygon.
+pub fn validate_polygon(pts: &[[f64; 2]]) -> Result<(), GeometryError> {
+    for p in pts {
+        check_finite("polygon vertex", p[0])?;
+        check_finite("polygon vertex", p[1])?;
+    }
+    if pts.len() < 3 {
+        return Err(GeometryError::DegeneratePolygon {
+            reason: format!("{} vertices, at least 3 are needed", pts.len()),
+        });
+    }
+    let ring: Vec<Point> = pts.iter().map(|p| Point::new(p[0], p[1])).collect();
+    let area = signed_area(&ring).abs();
+    if area < 1e-9 {
+        return Err(GeometryError::DegeneratePolygon { reason: "zero area".into() });
+    }
+    if ring_self_intersects(&ring) {
+        return Err(GeometryError::DegeneratePolygon { reason: "edges cross each other".into() });
+    }
+    Ok(())
+}
+
+/// A shape placed in the map frame: a disc, or a counter-clockwise polygon.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PlacedShape {
+    /// A disc.
+    Circle {
+        /// Centre in the map frame.
+        center: Point,
+        /// Radius.
+        radius: f64,
+    },
+    /// A simple polygon, counter-clockwise, in the map frame.
+    Polygon {
+        /// Vertices, counter-clockwise.
+        vertices: Vec<Point>,
+    },
+}
+
+impl PlacedShape {
+    /// The bounding box.
+    pub fn aabb(&self) -> Aabb {
+        match self {
+            PlacedShape::Circle { center, radius } => Aabb::new(
+                Point::new(center.x - radius, center.y - radius),
+                Point::new(center.x + radius, center.y + radius),
+            ),
+            PlacedShape::Polygon { vertices } => {
+                Aabb::from_points(vertices.iter()).expect("validated polygons have vertices")
+            }
+        }
+    }
+
+    /// Distance from `p` to the shape (0 inside).
+    pub fn distance_to_point(&self, p: &Point) -> f64 {
+        match self {
+            PlacedShape::Circle { center, radius } => ((p - center).norm() - radius).max(0.0),
+            PlacedShape::Polygon { vertices } => {
+                if crate::distance::point_in_polygon(p, vertices) {
+                    0.0
+                } else {
+                    crate::distance::distance_point_ring(p, vertices)
+                }
+            }
+        }
+    }
+
+    /// A representative centre (disc centre or vertex centroid).
+    pub fn center(&self) -> Point {
+        match self {
+            PlacedShape::Circle { center, .. } => *center,
+            PlacedShape::Polygon { vertices } => {
+                let n = vertices.len() as f64;
+                let s = vertices.iter().fold(crate::Vector::zeros(), |acc, v| acc + v.coords);
+                Point::from(s / n)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_contract_shapes() {
+        let c: Shape = serde_json::from_str(r#"{"circle": 0.25}"#).unwrap();
+        assert_eq!(c, Shape::Circle(0.25));
+        let b: Shape = serde_json::from_str(r#"{"box": [1.2, 0.6]}"#).unwrap();
+        assert_eq!(b, Shape::Box([1.2, 0.6]));
+        assert!(serde_json::from_str::<Shape>(r#"{"triangle": 1}"#).is_err());
+    }
+
+    #[test]
+    fn rejects_bad_sizes() {
+        assert!(Shape::Circle(-1.0).validate().is_err());
+        assert!(Shape::Circle(f64::NAN).validate().is_err());
+        assert!(Shape::Box([1.0, 0.0]).validate().is_err());
+        assert!(Shape::Polygon(vec![[0.0, 0.0], [1.0, 0.0]]).validate().is_err());
+        assert!(Shape::Polygon(vec![[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]).validate().is_err());
+        assert!(Shape::Polygon(vec![[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]).validate().is_err());
+    }
+
+    #[test]
+    fn box_is_turned_by_yaw() {
+        let s = Shape::Box([2.0, 1.0]).placed(&Pose2::new(0.0, 0.0, std::f64::consts::FRAC_PI_2));
+        let a = s.aabb();
+        assert!((a.width() - 1.0).abs() < 1e-12 && (a.height() - 2.0).abs() < 1e-12);
+        assert_eq!(s.distance_to_point(&Point::new(0.0, 0.0)), 0.0);
+        assert!((s.distance_to_point(&Point::new(1.5, 0.0)) - 1.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,15 @@
+//! Planning over the layered action graph: one Dijkstra search from the
+//! start gives the cheapest way into every layer's goal (the strategies);
+//! the best strategy is the cheapest feasible one. Movement runs inside a
+//! layer can be shortened by line-of-sight checks (string pulling).
+//!
+//! Depends on geometry, scene and builder; must not depend on hri,
+//! rendering or the command line.
+
+pub mod any_angle;
+pub mod search;
+pub mod shorten;
+pub mod strategy;
+
+pub use search::{SearchGraph, ShortestPaths};
+pub use strategy::{PlanSettings, Step, Strategy, best_strategy, plan_strategies};

@@ -1,0 +1,149 @@
+//! Dijkstra over a compressed sparse row graph (petgraph's `Csr`) with a
+//! flat distance array and a binary heap: the layout that keeps searches
+//! over 10 000-node graphs well below a millisecond.
+
+use actgraph_builder::{ActionGraph, NodeId};
+use petgraph::csr::Csr;
+use petgraph::visit::EdgeRef;
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+/// Edge weight in the search graph: the cost and the action-graph edge it came from.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Arc {
+    /// Cost of the edge.
+    pub cost: f64,
+    /// Index into [`ActionGraph::edges`].
+    pub edge: u32,
+}
+
+/// The action graph as a directed CSR graph (undirected edges both ways).
+#[derive(Debug, Clone)]
+pub struct SearchGraph {
+    csr: Csr<(), Arc, petgraph::Directed, u32>,
+    reverse: Csr<(), Arc, petgraph::Directed, u32>,
+}
+
+impl SearchGraph {
+    /// Builds the CSR graph.
+    pub fn new(g: &ActionGraph) -> Self {
+        let mut arcs: Vec<(u32, u32, Arc)> = Vec::with_capacity(g.edges.len() * 2);
+        for (i, e) in g.edges.iter().enumerate() {
+            let a = Arc { cost: e.cost, edge: i as u32 };
+            arcs.push((e.from, e.to, a));
+            if e.undirected {
+                arcs.push((e.to, e.from, a));
+            }
+        }
+        arcs.sort_by_key(|a| (a.0, a.1, a.2.edge));
+        let mut csr = Csr::with_nodes(g.nodes.len());
+        for &(a, b, w) in &arcs {
+            csr.add_edge(a, b, w);
+        }
+        arcs.sort_by_key(|a| (a.1, a.0, a.2.edge));
+        let mut reverse = Csr::with_nodes(g.nodes.len());
+        for &(a, b, w) in &arcs {
+            reverse.add_edge(b, a, w);
+        }
+        Self { csr, reverse }
+    }
+
+    /// The arcs leaving `node` as `(head, weight)`.
+    pub fn arcs(&self, node: NodeId) -> impl Iterator<Item = (NodeId, Arc)> + '_ {
+        self.csr.edges(node).map(|e| (e.target(), *e.weight()))
+    }
+
+    /// The arcs entering `node` as `(tail, weight)`.
+    pub fn in_arcs(&self, node: NodeId) -> impl Iterator<Item = (NodeId, Arc)> + '_ {
+        self.reverse.edges(node).map(|e| (e.target(), *e.weight()))
+    }
+
+    /// Number of nodes.
+    pub fn node_count(&self) -> usize {
+        self.csr.node_count()
+    }
+
+    /// The heads of the arcs leaving `node`.
+    pub fn neighbors(&self, node: NodeId) -> impl Iterator<Item = NodeId> + '_ {
+        self.csr.neighbors_slice(node).iter().copied()
+    }
+
+    /// Dijkstra from `source` over every node.
+    pub fn dijkstra(&self, source: NodeId) -> ShortestPaths {
+        let n = self.csr.node_count();
+        let mut dist = vec![f64::INFINITY; n];
+        let mut pred: Vec<u32> = vec![u32::MAX; n];
+        let mut heap = BinaryHeap::new();
+        dist[source as usize] = 0.0;
+        heap.push(Entry { cost: 0.0, node: source });
+        while let Some(Entry { cost, node }) = heap.pop() {
+            if cost > dist[node as usize] {
+                continue;
+            }
+            for e in self.csr.edges(node) {
+                let next = e.target();
+                let c = cost + e.weight().cost;
+                if c < dist[next as usize] {
+                    dist[next as usize] = c;
+                    pred[next as usize] = e.weight().edge;
+                    heap.push(Entry { cost: c, node: next });
+                }
+            }
+        }
+        ShortestPaths { source, dist, pred }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Entry {
+    cost: f64,
+    node: u32,
+}
+
+impl Eq for Entry {}
+
+impl Ord for Entry {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other.cost.total_cmp(&self.cost).then_with(|| other.node.cmp(&self.node))
+    }
+}
+
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+/// The result of one search.
+#[derive(Debug, Clone)]
+pub struct ShortestPaths {
+    source: NodeId,
+    dist: Vec<f64>,
+    pred: Vec<u32>,
+}
+
+impl ShortestPaths {
+    /// Cost from the source to `node` (infinite when unreachable).
+    pub fn cost(&self, node: NodeId) -> f64 {
+        self.dist[node as usize]
+    }
+
+    /// The action-graph edges from the source to `node`, in order, or None
+    /// when `node` is unreachable.
+    pub fn edges_to(&self, g: &ActionGraph, node: NodeId) -> Option<Vec<(u32, NodeId, NodeId)>> {
+        if !self.dist[node as usize].is_finite() {
+            return None;
+        }
+        let mut out = Vec::new();
+        let mut v = node;
+        while v != self.source {
+            let e = self.pred[v as usize];
+            let edge = &g.edges[e as usize];
+            let u = if edge.to == v { edge.from } else { edge.to };
+            out.push((e, u, v));
+            v = u;
+        }
+        out.reverse();
+        Some(out)
+    }
+}

@@ -1,0 +1,138 @@
+//! Shortening a run of movement steps inside one layer.
+//!
+//! 1. **String pulling**: from each kept node, jump to the farthest later
+//!    node of the run that the footprint reaches in one straight
+//!    collision-free sweep.
+//! 2. **Bend relaxation**: each remaining bend may move to any node of its
+//!    layer within [`RELAX_RADIUS`] of it (the nodes close around obstacles
+//!    sit where a shortest path bends) when that shortens the two segments
+//!    beside it and both still sweep free; then string pulling runs again.
+//!
+//! Every new segment passes the same sweep test as graph edges, so a
+//! shortened run is as safe as a graph path, and never longer.
+
+use actgraph_builder::{ActionGraph, NodeId};
+use actgraph_geometry::{Footprint, ObstacleSet, Point};
+
+/// How far a bend may move in one relaxation step, metres.
+pub const RELAX_RADIUS: f64 = 1.5;
+
+/// The nodes of one layer bucketed in square cells of [`RELAX_RADIUS`].
+#[derive(Debug, Clone)]
+pub struct NodeBuckets {
+    cells: std::collections::HashMap<(i64, i64), Vec<NodeId>>,
+}
+
+impl NodeBuckets {
+    /// Buckets the nodes of `layer`.
+    pub fn new(graph: &ActionGraph, layer: u32) -> Self {
+        let mut cells: std::collections::HashMap<(i64, i64), Vec<NodeId>> = std::collections::HashMap::new();
+        for (i, n) in graph.nodes.iter().enumerate() {
+            if n.layer == layer {
+                cells.entry(Self::key(&n.position)).or_default().push(i as NodeId);
+            }
+        }
+        Self { cells }
+    }
+
+    fn key(p: &Point) -> (i64, i64) {
+        ((p.x / RELAX_RADIUS).floor() as i64, (p.y / RELAX_RADIUS).floor() as i64)
+    }
+
+    /// Nodes within [`RELAX_RADIUS`] of `p` (and a few more from the same cells).
+    fn near(&self, p: &Point) -> impl Iterator<Item = NodeId> + '_ {
+        let (cx, cy) = Self::key(p);
+        (-1..=1).flat_map(move |dy| (-1..=1).map(move |dx| (cx + dx, cy + dy)))
+            .filter_map(|k| self.cells.get(&k))
+            .flatten()
+            .copied()
+    }
+}
+
+/// What shortening needs to see of the graph and the world.
+pub struct ShortenContext<'a> {
+    /// The graph (node positions and layers).
+    pub graph: &'a ActionGraph,
+    /// The layer's obstacles.
+    pub obstacles: &'a ObstacleSet,
+    /// The robot footprint.
+    pub footprint: &'a Footprint,
+    /// The layer's nodes by position.
+    pub buckets: &'a NodeBuckets,
+}
+
+impl ShortenContext<'_> {
+    fn pos(&self, n: NodeId) -> Point {
+        self.graph.nodes[n as usize].position
+    }
+
+    fn free(&self, a: NodeId, b: NodeId) -> bool {
+        self.obstacles.sweep_free(&self.pos(a), &self.pos(b), self.footprint)
+    }
+
+    fn dist(&self, a: NodeId, b: NodeId) -> f64 {
+        (self.pos(b) - self.pos(a)).norm()
+    }
+}
+
+/// String pulling over node ids (first and last kept).
+pub fn pull_string(run: &[NodeId], ctx: &ShortenContext<'_>) -> Vec<NodeId> {
+    if run.len() <= 2 {
+        return run.to_vec();
+    }
+    let mut keep = vec![run[0]];
+    let mut i = 0;
+    while i < run.len() - 1 {
+        let mut next = i + 1;
+        for j in (i + 2..run.len()).rev() {
+            if ctx.free(run[i], run[j]) {
+                next = j;
+                break;
+            }
+        }
+        keep.push(run[next]);
+        i = next;
+    }
+    keep
+}
+
+/// Moves bends to nearby graph nodes while that shortens the run.
+fn relax_bends(run: &mut [NodeId], ctx: &ShortenContext<'_>) -> bool {
+    let mut improved = false;
+    let mut cands: Vec<(f64, NodeId)> = Vec::new();
+    for i in 1..run.len().saturating_sub(1) {
+        let (prev, cur, next) = (run[i - 1], run[i], run[i + 1]);
+        let current = ctx.dist(prev, cur) + ctx.dist(cur, next);
+        cands.clear();
+        let pc = ctx.pos(cur);
+        for n in ctx.buckets.near(&pc) {
+            if n == cur || (ctx.pos(n) - pc).norm() > RELAX_RADIUS {
+                continue;
+            }
+            let c = ctx.dist(prev, n) + ctx.dist(n, next);
+            if c < current - 1e-9 {
+                cands.push((c, n));
+            }
+        }
+        cands.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        cands.dedup_by_key(|c| c.1);
+        if let Some(&(_, n)) = cands.iter().take(12).find(|&&(_, n)| ctx.free(prev, n) && ctx.free(n, next)) {
+            run[i] = n;
+            improved = true;
+        }
+    }
+    improved
+}
+
+/// String pulling, then up to `rounds` rounds of bend relaxation each
+/// followed by string pulling.
+pub fn shorten_run(run: &[NodeId], ctx: &ShortenContext<'_>, rounds: usize) -> Vec<NodeId> {
+    let mut path = pull_string(run, ctx);
+    for _ in 0..rounds {
+        if !relax_bends(&mut path, ctx) {
+            break;
+        }
+        path = pull_string(&path, ctx);
+    }
+    path
+}

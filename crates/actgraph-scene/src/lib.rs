@@ -1,0 +1,27 @@
+//! The scene model of actgraph: scene files (JSON or YAML, see
+//! `docs/formats.md` and the contract), ROS map_server occupancy maps, the
+//! robot with its subsystem plugins, and the obstacle set of a world state.
+//!
+//! Loading validates everything a later stage relies on and reports bad
+//! input as a [`SceneError`] naming the file and the field. It never panics
+//! on user input.
+//!
+//! This crate depends on `actgraph-geometry` only; it must not know about
+//! knowledge, actions, graphs, planners or the command line.
+
+pub mod error;
+pub mod load;
+pub mod model;
+pub mod raw;
+pub mod ros_map;
+pub mod subsystem;
+pub mod world;
+
+pub use error::SceneError;
+pub use load::{LoadOptions, load_scene, parse_scene_str};
+pub use model::{Goal, HriSettings, KnowledgeSource, Object, Relation, Robot, Scene, Task};
+pub use subsystem::{Subsystem, SubsystemRegistration, SubsystemRegistry};
+pub use world::{WorldGeometry, WorldGeometryOptions};
+
+/// Re-exported so plugin crates need only this crate to register subsystems.
+pub use inventory;

@@ -1,0 +1,142 @@
+//! The validated scene: what every later stage works with.
+
+use actgraph_geometry::{Aabb, Footprint, OccupancyGrid, Point, Pose2, Shape};
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// A loaded and validated scene.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    /// The scene's name.
+    pub name: String,
+    /// The file it was read from (for messages), or `<inline>`.
+    pub source: PathBuf,
+    /// The room's outer wall.
+    pub bounds: Option<Aabb>,
+    /// The decoded occupancy map and the path of its YAML.
+    pub occupancy: Option<(PathBuf, Arc<OccupancyGrid>)>,
+    /// Plain polygon obstacles (map frame, counter-clockwise).
+    pub obstacles: Vec<Vec<Point>>,
+    /// Objects with semantics, in file order.
+    pub objects: Vec<Object>,
+    /// Given relations.
+    pub relations: Vec<Relation>,
+    /// The robot.
+    pub robot: Robot,
+    /// Where the knowledge comes from, if any.
+    pub knowledge: Option<KnowledgeSource>,
+    /// The task.
+    pub task: Task,
+    /// Approaching-people settings.
+    pub hri: Option<HriSettings>,
+}
+
+/// One object of the environment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Object {
+    /// Unique id.
+    pub id: String,
+    /// Label matched by the knowledge (kept as written).
+    pub label: String,
+    /// Pose in the map frame.
+    pub pose: Pose2,
+    /// Shape in the object's frame.
+    pub shape: Shape,
+}
+
+/// A relation `subject predicate object` (`bottle1 on table1`).
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Relation {
+    /// The subject id.
+    pub subject: String,
+    /// The predicate (`on`, `in`, `held`, `around`, `beside`, ...).
+    pub predicate: String,
+    /// The object id.
+    pub object: String,
+}
+
+impl std::fmt::Display for Relation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} {} {}", self.subject, self.predicate, self.object)
+    }
+}
+
+/// The robot.
+#[derive(Debug, Clone)]
+pub struct Robot {
+    /// Name.
+    pub name: String,
+    /// Start pose.
+    pub pose: Pose2,
+    /// Footprint.
+    pub footprint: Footprint,
+    /// Subsystem names, each a registered plugin.
+    pub subsystems: Vec<String>,
+    /// The held object's id.
+    pub holding: Option<String>,
+}
+
+/// Where the knowledge is.
+#[derive(Debug, Clone, PartialEq)]
+pub enum KnowledgeSource {
+    /// A file (resolved against the scene's folder; existence checked).
+    File(PathBuf),
+    /// An inline JSON object.
+    Inline(serde_json::Value),
+}
+
+/// The task.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Task {
+    /// The goal.
+    pub goal: Goal,
+}
+
+/// The goal condition.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Goal {
+    /// Where the robot must end.
+    pub position: Option<Point>,
+    /// Relations that must all hold at the end.
+    pub relations: Vec<Relation>,
+}
+
+/// Approaching-people settings of the `hri` block, validated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HriSettings {
+    /// `taking_orders` / `serving_drinks` when given.
+    pub task: Option<String>,
+    /// Explicit task weight.
+    pub w_s: Option<f64>,
+    /// Held reliability per person id, each in [0, 1].
+    pub held_reliability: BTreeMap<String, f64>,
+    /// Grid spacing in metres.
+    pub grid_resolution: Option<f64>,
+    /// Other settings (for the approach loop), as written.
+    pub extra: BTreeMap<String, serde_json::Value>,
+}
+
+impl Scene {
+    /// The object with this id.
+    pub fn object(&self, id: &str) -> Option<&Object> {
+        self.objects.iter().find(|o| o.id == id)
+    }
+
+    /// Ids of objects that are not obstacles for the base: subjects of an
+    /// `on`, `in` or `held` relation, and the held object.
+    pub fn carried_or_supported(&self) -> Vec<&str> {
+        let mut v: Vec<&str> = self
+            .relations
+            .iter()
+            .filter(|r| matches!(r.predicate.as_str(), "on" | "in" | "held"))
+            .map(|r| r.subject.as_str())
+            .collect();
+        if let Some(h) = &self.robot.holding {
+            v.push(h.as_str());
+        }
+        v.sort_unstable();
+        v.dedup();
+        v
+    }
+}

@@ -1,0 +1,136 @@
+//! The scene file exactly as written (serde shapes of the contract). Only
+//! [`crate::load`] turns these into the validated [`crate::Scene`].
+
+use actgraph_geometry::{Pose2, Shape};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+/// The top level of a scene file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawScene {
+    /// Scene name (defaults to the file stem).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// The room's outer wall.
+    #[serde(default)]
+    pub bounds: Option<RawBounds>,
+    /// A ROS map_server YAML, relative to the scene file.
+    #[serde(default)]
+    pub occupancy: Option<String>,
+    /// Plain polygon obstacles in the map frame.
+    #[serde(default)]
+    pub obstacles: Vec<RawObstacle>,
+    /// Objects with semantics.
+    #[serde(default)]
+    pub objects: Vec<RawObject>,
+    /// Given relations `[subject, predicate, object]`.
+    #[serde(default)]
+    pub relations: Vec<[String; 3]>,
+    /// The robot.
+    pub robot: RawRobot,
+    /// Knowledge file path or inline object.
+    #[serde(default)]
+    pub knowledge: Option<serde_json::Value>,
+    /// The task.
+    #[serde(default)]
+    pub task: Option<RawTask>,
+    /// Approaching-people settings.
+    #[serde(default)]
+    pub hri: Option<RawHri>,
+    /// Free-form metadata, ignored by actgraph.
+    #[serde(default)]
+    pub meta: Option<serde_json::Value>,
+}
+
+/// `{"min": [x, y], "max": [x, y]}`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawBounds {
+    /// Lower-left corner.
+    pub min: [f64; 2],
+    /// Upper-right corner.
+    pub max: [f64; 2],
+}
+
+/// `{"polygon": [[x, y], ...]}`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawObstacle {
+    /// Vertices in the map frame.
+    pub polygon: Vec<[f64; 2]>,
+}
+
+/// One object.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawObject {
+    /// Unique id.
+    pub id: String,
+    /// Free-text label matched by the knowledge.
+    pub label: String,
+    /// `[x, y, yaw]`.
+    pub pose: Pose2,
+    /// The shape.
+    pub shape: Shape,
+}
+
+/// The robot.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawRobot {
+    /// Robot name.
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Start pose.
+    pub pose: Pose2,
+    /// Footprint shape in the robot frame.
+    pub footprint: Shape,
+    /// Subsystem plugin names.
+    #[serde(default)]
+    pub subsystems: Vec<String>,
+    /// Id of the held object.
+    #[serde(default)]
+    pub holding: Option<String>,
+}
+
+/// The task.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawTask {
+    /// The goal.
+    pub goal: RawGoal,
+}
+
+/// The goal: a position and/or relations that must hold.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawGoal {
+    /// `[x, y]`.
+    #[serde(default)]
+    pub position: Option<[f64; 2]>,
+    /// Relations that must all hold at the end.
+    #[serde(default)]
+    pub relations: Vec<[String; 3]>,
+}
+
+/// The `hri` block.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawHri {
+    /// `taking_orders` or `serving_drinks`.
+    #[serde(default)]
+    pub task: Option<String>,
+    /// Task weight in [0, 1].
+    #[serde(default)]
+    pub w_s: Option<f64>,
+    /// Held reliability per person id.
+    #[serde(default)]
+    pub held_reliability: BTreeMap<String, f64>,
+    /// Grid spacing of the field in metres.
+    #[serde(default)]
+    pub grid_resolution: Option<f64>,
+    /// Further settings for the approach loop, passed through.
+    #[serde(flatten)]
+    pub extra: BTreeMap<String, serde_json::Value>,
+}

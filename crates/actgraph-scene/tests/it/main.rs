@@ -1,0 +1,3 @@
+//! Integration tests of actgraph-scene.
+
+mod ros_map;
