@@ -8,10 +8,12 @@
 
 pub mod build;
 pub mod graph;
+pub mod method;
 pub mod movement;
 pub mod settings;
 
 pub use build::build_geometric;
+pub use method::Method;
 pub use graph::{ActionGraph, Edge, EdgeKind, Layer, Node, NodeId, NodeKind};
 pub use movement::{MovementGraph, build_movement_graph};
 pub use settings::MovementSettings;

@@ -19,8 +19,8 @@ pub(crate) enum Command {
         /// The scene file (JSON or YAML).
         scene: PathBuf,
         /// Which method (the dissertation's comparison methods).
-        #[arg(long, value_enum, default_value_t = Method::Full)]
-        method: Method,
+        #[arg(long, value_enum, default_value_t = MethodArg::Full)]
+        method: MethodArg,
         /// Print the contract's JSON report instead of text.
         #[arg(long)]
         json: bool,
@@ -36,8 +36,8 @@ pub(crate) enum Command {
         /// The scene file (JSON or YAML).
         scene: PathBuf,
         /// Which method's graph.
-        #[arg(long, value_enum, default_value_t = Method::Full)]
-        method: Method,
+        #[arg(long, value_enum, default_value_t = MethodArg::Full)]
+        method: MethodArg,
         /// Print the graph as JSON (counts, layers, nodes, edges).
         #[arg(long)]
         json: bool,
@@ -49,9 +49,9 @@ pub(crate) enum Command {
     Plugins,
 }
 
-/// Planning methods (`--method`).
+/// Planning methods (`--method`), mirrored from [`actgraph_builder::Method`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub(crate) enum Method {
+pub(crate) enum MethodArg {
     /// Prior and posterior layers (the dissertation's Pro.).
     Full,
     /// Movement only (Com. 1.1).
@@ -64,15 +64,15 @@ pub(crate) enum Method {
     PriorOnly,
 }
 
-impl Method {
-    /// The name used in reports.
-    pub(crate) fn name(self) -> &'static str {
-        match self {
-            Method::Full => "full",
-            Method::Geometric => "geometric",
-            Method::Association => "association",
-            Method::Namo => "namo",
-            Method::PriorOnly => "prior-only",
+impl From<MethodArg> for actgraph_builder::Method {
+    fn from(m: MethodArg) -> Self {
+        use actgraph_builder::Method as M;
+        match m {
+            MethodArg::Full => M::Full,
+            MethodArg::Geometric => M::Geometric,
+            MethodArg::Association => M::Association,
+            MethodArg::Namo => M::Namo,
+            MethodArg::PriorOnly => M::PriorOnly,
         }
     }
 }

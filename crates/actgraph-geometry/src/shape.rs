@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 /// `{"circle": r}`, `{"box": [size_x, size_y]}` (centred, turned by the
 /// pose's yaw) or `{"polygon": [[x, y], ...]}` (in the object's frame).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase", deny_unknown_fields)]
+#[serde(rename_all = "lowercase", try_from = "ShapeRepr")]
 pub enum Shape {
     /// A disc of the given radius centred on the pose.
     Circle(f64),
@@ -16,6 +16,31 @@ pub enum Shape {
     Box([f64; 2]),
     /// A simple polygon in the object's frame.
     Polygon(Vec<[f64; 2]>),
+}
+
+/// The written form of a shape: a map with exactly one of the keys. A
+/// plain struct (not an externally tagged enum) so YAML reads it as a map
+/// too, and a wrong key is named in the error.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ShapeRepr {
+    circle: Option<f64>,
+    #[serde(rename = "box")]
+    rect: Option<[f64; 2]>,
+    polygon: Option<Vec<[f64; 2]>>,
+}
+
+impl TryFrom<ShapeRepr> for Shape {
+    type Error = String;
+    fn try_from(r: ShapeRepr) -> Result<Self, Self::Error> {
+        match (r.circle, r.rect, r.polygon) {
+            (Some(c), None, None) => Ok(Shape::Circle(c)),
+            (None, Some(b), None) => Ok(Shape::Box(b)),
+            (None, None, Some(p)) => Ok(Shape::Polygon(p)),
+            (None, None, None) => Err("a shape needs one of `circle`, `box`, `polygon`".into()),
+            _ => Err("a shape has exactly one of `circle`, `box`, `polygon`".into()),
+        }
+    }
 }
 
 impl Shape {
@@ -168,7 +193,10 @@ mod tests {
         assert_eq!(c, Shape::Circle(0.25));
         let b: Shape = serde_json::from_str(r#"{"box": [1.2, 0.6]}"#).unwrap();
         assert_eq!(b, Shape::Box([1.2, 0.6]));
-        assert!(serde_json::from_str::<Shape>(r#"{"triangle": 1}"#).is_err());
+        let e = serde_json::from_str::<Shape>(r#"{"triangle": 1}"#).unwrap_err().to_string();
+        assert!(e.contains("unknown field `triangle`"), "{e}");
+        assert!(serde_json::from_str::<Shape>(r#"{"circle": 1, "box": [1, 1]}"#).is_err());
+        assert_eq!(serde_json::to_string(&Shape::Circle(0.5)).unwrap(), r#"{"circle":0.5}"#);
     }
 
     #[test]

@@ -7,9 +7,11 @@
 //! rendering or the command line.
 
 pub mod any_angle;
+pub mod pipeline;
 pub mod search;
 pub mod shorten;
 pub mod strategy;
 
+pub use pipeline::{Built, PipelineError, Planned, build, plan_scene};
 pub use search::{SearchGraph, ShortestPaths};
 pub use strategy::{PlanSettings, Step, Strategy, best_strategy, plan_strategies};

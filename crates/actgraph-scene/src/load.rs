@@ -68,7 +68,10 @@ fn parse_yaml(text: &str, path: &Path) -> Result<RawScene, SceneError> {
         let inner = e.into_inner();
         let loc = inner.location().map(|l| format!("line {} column {}", l.line(), l.column()));
         let field = if field == "." { loc.unwrap_or_default() } else { field };
-        SceneError::new(path, field, strip_position(&inner.to_string()))
+        let msg = strip_position(&inner.to_string());
+        // serde_yaml_ng starts its messages with the path too
+        let msg = msg.strip_prefix(&format!("{field}: ")).map(str::to_string).unwrap_or(msg);
+        SceneError::new(path, field, msg)
     })
 }
 

@@ -1,16 +1,17 @@
 //! `actgraph graph`: builds the graph, describes and/or draws it.
 
-use super::common::{build, write_svg};
-use crate::cli::Method;
+use super::common::{pipeline_error, write_svg};
+use actgraph_builder::Method;
 use crate::context::load;
 use crate::exit::CliError;
 use crate::report::{GraphReport, Timing, ms};
-use actgraph_planner::{PlanSettings, best_strategy, plan_strategies};
+use actgraph_builder::MovementSettings;
+use actgraph_planner::{PlanSettings, best_strategy, build, plan_strategies};
 use std::path::Path;
 
 pub(crate) fn run(path: &Path, method: Method, json: bool, svg: Option<&Path>) -> Result<i32, CliError> {
     let scene = load(path)?;
-    let built = build(&scene, method)?;
+    let built = build(&scene, method, &MovementSettings::default()).map_err(|e| pipeline_error(&scene, e))?;
     if let Some(svg_path) = svg {
         let sets = [built.world.initial()];
         let strategies = plan_strategies(&built.graph, &sets, &scene.robot.footprint, &PlanSettings::default());

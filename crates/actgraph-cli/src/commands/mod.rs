@@ -12,9 +12,9 @@ use crate::exit::CliError;
 pub(crate) fn run(cli: &Cli) -> Result<i32, CliError> {
     match &cli.command {
         Command::Plan { scene, method, json, svg, no_shorten } => {
-            plan::run(scene, *method, *json, svg.as_deref(), !*no_shorten)
+            plan::run(scene, (*method).into(), *json, svg.as_deref(), !*no_shorten)
         }
-        Command::Graph { scene, method, json, svg } => graph::run(scene, *method, *json, svg.as_deref()),
+        Command::Graph { scene, method, json, svg } => graph::run(scene, (*method).into(), *json, svg.as_deref()),
         Command::Plugins => plugins::run(),
     }
 }

@@ -1,13 +1,13 @@
 //! `actgraph plan`: builds the graph, plans every strategy, prints them.
 
-use super::common::{build, write_svg};
-use crate::cli::Method;
+use super::common::{pipeline_error, write_svg};
+use actgraph_builder::Method;
 use crate::context::load;
 use crate::exit::CliError;
 use crate::report::{GraphCounts, PlanReport, Timing, ms};
-use actgraph_planner::{PlanSettings, Strategy, best_strategy, plan_strategies};
+use actgraph_builder::MovementSettings;
+use actgraph_planner::{PlanSettings, Strategy, plan_scene};
 use std::path::Path;
-use std::time::Instant;
 
 pub(crate) fn run(path: &Path, method: Method, json: bool, svg: Option<&Path>, shorten: bool) -> Result<i32, CliError> {
     let scene = load(path)?;
@@ -17,15 +17,13 @@ pub(crate) fn run(path: &Path, method: Method, json: bool, svg: Option<&Path>, s
             path.display()
         )));
     }
-    let built = build(&scene, method)?;
-    let t0 = Instant::now();
-    let sets = [built.world.initial()];
-    let strategies = plan_strategies(&built.graph, &sets, &scene.robot.footprint, &PlanSettings { shorten, ..Default::default() });
-    let best = best_strategy(&strategies);
-    let plan_time = t0.elapsed();
+    let planning = PlanSettings { shorten, ..Default::default() };
+    let planned = plan_scene(&scene, method, &MovementSettings::default(), &planning)
+        .map_err(|e| pipeline_error(&scene, e))?;
+    let (built, strategies, best, plan_time) = (&planned.built, &planned.strategies, planned.best, planned.plan_time);
 
     if let Some(svg_path) = svg {
-        let fig = actgraph_render::plan_svg(&scene, &built.world, &built.graph, &strategies, best, &Default::default());
+        let fig = actgraph_render::plan_svg(&scene, &built.world, &built.graph, strategies, best, &Default::default());
         write_svg(svg_path, &fig)?;
     }
     let reason = best.is_none().then(|| "no strategy reaches the goal".to_string());
@@ -34,14 +32,14 @@ pub(crate) fn run(path: &Path, method: Method, json: bool, svg: Option<&Path>, s
             scene: &scene.name,
             method: method.name(),
             graph: GraphCounts::of(&built.graph),
-            strategies: &strategies,
+            strategies,
             best,
             timing_ms: Timing { build: ms(built.build_time), plan: Some(ms(plan_time)) },
             reason: reason.clone(),
         };
         crate::output::emit(&format!("{}\n", serde_json::to_string_pretty(&report).expect("reports serialise")));
     } else {
-        crate::output::emit(&text_report(&scene.name, method, &built.graph, &strategies, best, ms(built.build_time), ms(plan_time), &scene));
+        crate::output::emit(&text_report(&scene.name, method, &built.graph, strategies, best, ms(built.build_time), ms(plan_time), &scene));
     }
     if best.is_none() {
         eprintln!("actgraph: {}: no path: no strategy reaches the goal", path.display());

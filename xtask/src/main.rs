@@ -1,0 +1,62 @@
+//! `cargo xtask`: the workspace's long jobs.
+//!
+//! * `cargo xtask verify [--filter TEXT]`: runs every fixture expectation
+//!   under `fixtures/expect/`, shows progress, prints a table and exits
+//!   non-zero when an expectation breaks.
+//! * `cargo xtask peer [--scenes DIR]`: runs the Python peer and actgraph
+//!   side by side on the same scenes and prints the timing ratio table.
+
+mod peer;
+mod verify;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+use actgraph_plugin_manipulator as _;
+use actgraph_plugin_mobile_base as _;
+use actgraph_plugin_speaker as _;
+
+#[derive(Debug, Parser)]
+#[command(name = "xtask", about = "actgraph's long jobs")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run every fixture expectation and compare with the dissertation's tables.
+    Verify {
+        /// Only expectations whose file name contains this text.
+        #[arg(long)]
+        filter: Option<String>,
+    },
+    /// Compare build / field timings with the Python peer, side by side.
+    Peer(peer::PeerArgs),
+}
+
+/// The workspace root (the folder above `xtask/`).
+fn workspace_root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask lives in the workspace").to_path_buf()
+}
+
+fn main() -> std::process::ExitCode {
+    let _ = (
+        actgraph_plugin_mobile_base::CAPABILITIES,
+        actgraph_plugin_speaker::CAPABILITIES,
+        actgraph_plugin_manipulator::CAPABILITIES,
+    );
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Verify { filter } => verify::run(&workspace_root(), filter.as_deref()),
+        Command::Peer(args) => peer::run(&workspace_root(), &args),
+    };
+    match result {
+        Ok(true) => std::process::ExitCode::SUCCESS,
+        Ok(false) => std::process::ExitCode::FAILURE,
+        Err(e) => {
+            eprintln!("xtask: {e:#}");
+            std::process::ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,201 @@
+//! `cargo xtask verify`: every fixture expectation, with progress and a
+//! table, exiting non-zero when one breaks.
+//!
+//! An expectation file (`fixtures/expect/*.json`, format in
+//! `docs/formats.md`) names a scene and, per method, what must come out:
+//! the number of strategies, which are feasible, the best one, and bounds
+//! on the costs; `dissertation` gives the dissertation's value for the
+//! side-by-side table. Every movement step of every feasible strategy is
+//! also re-checked for collisions.
+
+use actgraph_builder::{Method, MovementSettings};
+use actgraph_planner::{PlanSettings, plan_scene};
+use actgraph_scene::{LoadOptions, SubsystemRegistry, load_scene};
+use anyhow::{Context, bail};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Expectation {
+    scene: String,
+    #[serde(default)]
+    description: String,
+    runs: Vec<Run>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Run {
+    method: String,
+    strategies: usize,
+    feasible: Vec<bool>,
+    best: Option<usize>,
+    /// Per strategy: `[min, max]` cost bounds, or null for no bound.
+    #[serde(default)]
+    cost_bounds: Vec<Option<[f64; 2]>>,
+    /// Per strategy: the dissertation's cost (for the table only).
+    #[serde(default)]
+    dissertation: Vec<Option<f64>>,
+}
+
+struct Row {
+    fixture: String,
+    method: String,
+    strategy: usize,
+    feasible: bool,
+    cost: Option<f64>,
+    bounds: Option<[f64; 2]>,
+    dissertation: Option<f64>,
+    problems: Vec<String>,
+}
+
+fn expectation_files(root: &Path, filter: Option<&str>) -> anyhow::Result<Vec<PathBuf>> {
+    let dir = root.join("fixtures/expect");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .with_context(|| format!("reading {}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .filter(|p| filter.is_none_or(|f| p.file_name().is_some_and(|n| n.to_string_lossy().contains(f))))
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
+fn check_run(file: &Path, exp: &Expectation, run: &Run, registry: &SubsystemRegistry) -> anyhow::Result<Vec<Row>> {
+    let scene_path = file.parent().expect("expectation in a folder").join(&exp.scene);
+    let scene = load_scene(&scene_path, &LoadOptions { subsystems: registry, check_positions: true })
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    let Some(method) = Method::from_name(&run.method) else {
+        bail!("{}: unknown method '{}'", file.display(), run.method);
+    };
+    let planned = plan_scene(&scene, method, &MovementSettings::default(), &PlanSettings::default())
+        .map_err(|e| anyhow::anyhow!("{}: {e}", scene_path.display()))?;
+    let fixture = file.file_stem().unwrap_or_default().to_string_lossy().to_string();
+    let mut rows = Vec::new();
+    let mut general = Vec::new();
+    if planned.strategies.len() != run.strategies {
+        general.push(format!("{} strategies, expected {}", planned.strategies.len(), run.strategies));
+    }
+    if planned.best != run.best {
+        general.push(format!("best {:?}, expected {:?}", planned.best, run.best));
+    }
+    let n = planned.strategies.len().max(run.strategies);
+    for k in 0..n {
+        let s = planned.strategies.get(k);
+        let mut problems = if k == 0 { general.clone() } else { Vec::new() };
+        let feasible = s.is_some_and(|s| s.feasible);
+        if let Some(&want) = run.feasible.get(k) {
+            if want != feasible {
+                problems.push(format!("feasible {feasible}, expected {want}"));
+            }
+        }
+        let cost = s.and_then(|s| s.cost);
+        let bounds = run.cost_bounds.get(k).copied().flatten();
+        if let (Some(c), Some([lo, hi])) = (cost, bounds) {
+            if c < lo - 1e-9 || c > hi + 1e-9 {
+                problems.push(format!("cost {c:.3} outside [{lo:.3}, {hi:.3}]"));
+            }
+        }
+        if let Some(s) = s {
+            for st in s.steps.iter().filter(|st| st.action == "movement") {
+                let (Some(a), Some(b)) = (st.from, st.to) else { continue };
+                let set = planned.built.world.initial();
+                let (a, b) = (actgraph_geometry::Point::new(a[0], a[1]), actgraph_geometry::Point::new(b[0], b[1]));
+                // the report rounds to micrometres: allow that much
+                let fp = &scene.robot.footprint;
+                let free = if fp.is_circle() { set.capsule_free(&a, &b, fp.radius() - 1e-5) } else { set.sweep_free(&a, &b, fp) };
+                if !free {
+                    problems.push(format!("movement step ({:.3}, {:.3}) -> ({:.3}, {:.3}) collides", a.x, a.y, b.x, b.y));
+                }
+            }
+        }
+        rows.push(Row {
+            fixture: fixture.clone(),
+            method: run.method.clone(),
+            strategy: k + 1,
+            feasible,
+            cost,
+            bounds,
+            dissertation: run.dissertation.get(k).copied().flatten(),
+            problems,
+        });
+    }
+    Ok(rows)
+}
+
+fn fmt_cost(c: Option<f64>) -> String {
+    c.map_or("N/A".to_string(), |c| format!("{c:.2}"))
+}
+
+/// Runs every expectation; Ok(false) when one breaks.
+pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
+    let registry = SubsystemRegistry::from_inventory().map_err(|e| anyhow::anyhow!("{e}"))?;
+    let files = expectation_files(root, filter)?;
+    if files.is_empty() {
+        bail!("no expectation files under fixtures/expect matched");
+    }
+    let mut jobs: Vec<(PathBuf, Expectation)> = Vec::new();
+    for f in &files {
+        let text = std::fs::read_to_string(f).with_context(|| format!("reading {}", f.display()))?;
+        let exp: Expectation = serde_json::from_str(&text).with_context(|| format!("parsing {}", f.display()))?;
+        jobs.push((f.clone(), exp));
+    }
+    let total: usize = jobs.iter().map(|(_, e)| e.runs.len()).sum();
+    let bar = ProgressBar::new(total as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{prefix:>8} [{bar:30}] {pos}/{len} {msg}")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    bar.set_prefix("verify");
+    let mut rows = Vec::new();
+    let mut errors = Vec::new();
+    for (file, exp) in &jobs {
+        for run in &exp.runs {
+            bar.set_message(format!("{} --method {}", file.file_stem().unwrap_or_default().to_string_lossy(), run.method));
+            match check_run(file, exp, run, &registry) {
+                Ok(r) => rows.extend(r),
+                Err(e) => errors.push(format!("{e:#}")),
+            }
+            bar.inc(1);
+        }
+        let _ = &exp.description;
+    }
+    bar.finish_and_clear();
+
+    println!(
+        "{:<28} {:<12} {:>5} {:>9} {:>8} {:>17} {:>12}  status",
+        "fixture", "method", "strat", "feasible", "cost", "expected", "dissertation"
+    );
+    let mut broken = 0;
+    for r in &rows {
+        let expected = r.bounds.map_or("-".to_string(), |[lo, hi]| format!("[{lo:.2}, {hi:.2}]"));
+        let status = if r.problems.is_empty() { "ok".to_string() } else { format!("BROKEN: {}", r.problems.join("; ")) };
+        if !r.problems.is_empty() {
+            broken += 1;
+        }
+        println!(
+            "{:<28} {:<12} {:>5} {:>9} {:>8} {:>17} {:>12}  {}",
+            r.fixture,
+            r.method,
+            r.strategy,
+            if r.feasible { "yes" } else { "no" },
+            fmt_cost(r.cost),
+            expected,
+            r.dissertation.map_or("-".to_string(), |d| format!("{d:.2}")),
+            status
+        );
+    }
+    for e in &errors {
+        println!("ERROR: {e}");
+    }
+    let ok = broken == 0 && errors.is_empty();
+    println!(
+        "{} passed, {} failed",
+        rows.len() - broken,
+        broken + errors.len()
+    );
+    Ok(ok)
+}
