@@ -63,7 +63,12 @@ fn expectation_files(root: &Path, filter: Option<&str>) -> anyhow::Result<Vec<Pa
     Ok(files)
 }
 
-fn check_run(file: &Path, exp: &Expectation, run: &Run, registry: &SubsystemRegistry) -> anyhow::Result<Vec<Row>> {
+fn check_run(
+    file: &Path,
+    exp: &Expectation,
+    run: &Run,
+    registry: &SubsystemRegistry,
+) -> anyhow::Result<Vec<Row>> {
     let scene_path = file.parent().expect("expectation in a folder").join(&exp.scene);
     let scene = load_scene(&scene_path, &LoadOptions { subsystems: registry, check_positions: true })
         .map_err(|e| anyhow::anyhow!("{e}"))?;
@@ -86,28 +91,36 @@ fn check_run(file: &Path, exp: &Expectation, run: &Run, registry: &SubsystemRegi
         let s = planned.strategies.get(k);
         let mut problems = if k == 0 { general.clone() } else { Vec::new() };
         let feasible = s.is_some_and(|s| s.feasible);
-        if let Some(&want) = run.feasible.get(k) {
-            if want != feasible {
-                problems.push(format!("feasible {feasible}, expected {want}"));
-            }
+        if let Some(&want) = run.feasible.get(k)
+            && want != feasible
+        {
+            problems.push(format!("feasible {feasible}, expected {want}"));
         }
         let cost = s.and_then(|s| s.cost);
         let bounds = run.cost_bounds.get(k).copied().flatten();
-        if let (Some(c), Some([lo, hi])) = (cost, bounds) {
-            if c < lo - 1e-9 || c > hi + 1e-9 {
-                problems.push(format!("cost {c:.3} outside [{lo:.3}, {hi:.3}]"));
-            }
+        if let (Some(c), Some([lo, hi])) = (cost, bounds)
+            && (c < lo - 1e-9 || c > hi + 1e-9)
+        {
+            problems.push(format!("cost {c:.3} outside [{lo:.3}, {hi:.3}]"));
         }
         if let Some(s) = s {
             for st in s.steps.iter().filter(|st| st.action == "movement") {
                 let (Some(a), Some(b)) = (st.from, st.to) else { continue };
                 let set = planned.built.world.initial();
-                let (a, b) = (actgraph_geometry::Point::new(a[0], a[1]), actgraph_geometry::Point::new(b[0], b[1]));
+                let (a, b) =
+                    (actgraph_geometry::Point::new(a[0], a[1]), actgraph_geometry::Point::new(b[0], b[1]));
                 // the report rounds to micrometres: allow that much
                 let fp = &scene.robot.footprint;
-                let free = if fp.is_circle() { set.capsule_free(&a, &b, fp.radius() - 1e-5) } else { set.sweep_free(&a, &b, fp) };
+                let free = if fp.is_circle() {
+                    set.capsule_free(&a, &b, fp.radius() - 1e-5)
+                } else {
+                    set.sweep_free(&a, &b, fp)
+                };
                 if !free {
-                    problems.push(format!("movement step ({:.3}, {:.3}) -> ({:.3}, {:.3}) collides", a.x, a.y, b.x, b.y));
+                    problems.push(format!(
+                        "movement step ({:.3}, {:.3}) -> ({:.3}, {:.3}) collides",
+                        a.x, a.y, b.x, b.y
+                    ));
                 }
             }
         }
@@ -139,7 +152,8 @@ pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
     let mut jobs: Vec<(PathBuf, Expectation)> = Vec::new();
     for f in &files {
         let text = std::fs::read_to_string(f).with_context(|| format!("reading {}", f.display()))?;
-        let exp: Expectation = serde_json::from_str(&text).with_context(|| format!("parsing {}", f.display()))?;
+        let exp: Expectation =
+            serde_json::from_str(&text).with_context(|| format!("parsing {}", f.display()))?;
         jobs.push((f.clone(), exp));
     }
     let total: usize = jobs.iter().map(|(_, e)| e.runs.len()).sum();
@@ -154,7 +168,11 @@ pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
     let mut errors = Vec::new();
     for (file, exp) in &jobs {
         for run in &exp.runs {
-            bar.set_message(format!("{} --method {}", file.file_stem().unwrap_or_default().to_string_lossy(), run.method));
+            bar.set_message(format!(
+                "{} --method {}",
+                file.file_stem().unwrap_or_default().to_string_lossy(),
+                run.method
+            ));
             match check_run(file, exp, run, &registry) {
                 Ok(r) => rows.extend(r),
                 Err(e) => errors.push(format!("{e:#}")),
@@ -172,7 +190,11 @@ pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
     let mut broken = 0;
     for r in &rows {
         let expected = r.bounds.map_or("-".to_string(), |[lo, hi]| format!("[{lo:.2}, {hi:.2}]"));
-        let status = if r.problems.is_empty() { "ok".to_string() } else { format!("BROKEN: {}", r.problems.join("; ")) };
+        let status = if r.problems.is_empty() {
+            "ok".to_string()
+        } else {
+            format!("BROKEN: {}", r.problems.join("; "))
+        };
         if !r.problems.is_empty() {
             broken += 1;
         }
@@ -192,10 +214,6 @@ pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
         println!("ERROR: {e}");
     }
     let ok = broken == 0 && errors.is_empty();
-    println!(
-        "{} passed, {} failed",
-        rows.len() - broken,
-        broken + errors.len()
-    );
+    println!("{} passed, {} failed", rows.len() - broken, broken + errors.len());
     Ok(ok)
 }

@@ -13,7 +13,7 @@ pub mod movement;
 pub mod settings;
 
 pub use build::build_geometric;
-pub use method::Method;
 pub use graph::{ActionGraph, Edge, EdgeKind, Layer, Node, NodeId, NodeKind};
+pub use method::Method;
 pub use movement::{MovementGraph, build_movement_graph};
 pub use settings::MovementSettings;

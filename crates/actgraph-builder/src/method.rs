@@ -21,7 +21,8 @@ pub enum Method {
 
 impl Method {
     /// Every method, in the order of the dissertation's tables.
-    pub const ALL: [Method; 5] = [Method::Geometric, Method::Association, Method::Namo, Method::PriorOnly, Method::Full];
+    pub const ALL: [Method; 5] =
+        [Method::Geometric, Method::Association, Method::Namo, Method::PriorOnly, Method::Full];
 
     /// The name used on the command line and in reports.
     pub fn name(self) -> &'static str {

@@ -16,7 +16,12 @@ pub(crate) struct GraphCounts {
 
 impl GraphCounts {
     pub(crate) fn of(g: &ActionGraph) -> Self {
-        Self { layers: g.layers.len(), world_states: g.layers.len(), nodes: g.nodes.len(), edges: g.edges.len() }
+        Self {
+            layers: g.layers.len(),
+            world_states: g.layers.len(),
+            nodes: g.nodes.len(),
+            edges: g.edges.len(),
+        }
     }
 }
 
@@ -83,7 +88,13 @@ pub(crate) struct GraphReport<'a> {
 }
 
 impl<'a> GraphReport<'a> {
-    pub(crate) fn new(scene: &'a str, method: &'a str, g: &'a ActionGraph, virtual_bounds: bool, timing: Timing) -> Self {
+    pub(crate) fn new(
+        scene: &'a str,
+        method: &'a str,
+        g: &'a ActionGraph,
+        virtual_bounds: bool,
+        timing: Timing,
+    ) -> Self {
         let nodes = g
             .nodes
             .iter()
@@ -108,6 +119,16 @@ impl<'a> GraphReport<'a> {
                 undirected: e.undirected,
             })
             .collect();
-        Self { scene, method, graph: GraphCounts::of(g), layers: &g.layers, start: g.start, nodes, edges, virtual_bounds, timing_ms: timing }
+        Self {
+            scene,
+            method,
+            graph: GraphCounts::of(g),
+            layers: &g.layers,
+            start: g.start,
+            nodes,
+            edges,
+            virtual_bounds,
+            timing_ms: timing,
+        }
     }
 }

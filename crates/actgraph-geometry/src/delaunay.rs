@@ -124,7 +124,8 @@ mod tests {
 
     #[test]
     fn voronoi_vertices_are_equidistant() {
-        let pts: Vec<Point> = (0..30).map(|i| Point::new((i * 7 % 11) as f64, (i * 5 % 13) as f64 + 0.1 * i as f64)).collect();
+        let pts: Vec<Point> =
+            (0..30).map(|i| Point::new((i * 7 % 11) as f64, (i * 5 % 13) as f64 + 0.1 * i as f64)).collect();
         let v = voronoi(&pts);
         assert!(!v.vertices.is_empty());
         for (c, r) in v.vertices.iter().zip(&v.radii) {

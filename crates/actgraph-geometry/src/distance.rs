@@ -34,11 +34,7 @@ pub fn segments_intersect(a: &Point, b: &Point, c: &Point, d: &Point) -> bool {
         return true;
     }
     let on = |p: &Point, q: &Point, r: &Point, o: f64| {
-        o == 0.0
-            && r.x >= p.x.min(q.x)
-            && r.x <= p.x.max(q.x)
-            && r.y >= p.y.min(q.y)
-            && r.y <= p.y.max(q.y)
+        o == 0.0 && r.x >= p.x.min(q.x) && r.x <= p.x.max(q.x) && r.y >= p.y.min(q.y) && r.y <= p.y.max(q.y)
     };
     on(c, d, a, d1) || on(c, d, b, d2) || on(a, b, c, d3) || on(a, b, d, d4)
 }
@@ -76,9 +72,7 @@ pub fn point_in_polygon(p: &Point, poly: &[Point]) -> bool {
 /// Distance from `p` to the boundary of `poly` (closed ring).
 pub fn distance_point_ring(p: &Point, poly: &[Point]) -> f64 {
     let n = poly.len();
-    (0..n)
-        .map(|i| distance_point_segment(p, &poly[i], &poly[(i + 1) % n]))
-        .fold(f64::INFINITY, f64::min)
+    (0..n).map(|i| distance_point_segment(p, &poly[i], &poly[(i + 1) % n])).fold(f64::INFINITY, f64::min)
 }
 
 /// Signed area of a ring (positive when counter-clockwise).
@@ -151,7 +145,10 @@ mod tests {
         assert!((distance_point_segment(&p(0.5, 1.0), &p(0.0, 0.0), &p(1.0, 0.0)) - 1.0).abs() < 1e-12);
         assert!((distance_point_segment(&p(2.0, 0.0), &p(0.0, 0.0), &p(1.0, 0.0)) - 1.0).abs() < 1e-12);
         assert_eq!(distance_segment_segment(&p(0.0, -1.0), &p(0.0, 1.0), &p(-1.0, 0.0), &p(1.0, 0.0)), 0.0);
-        assert!((distance_segment_segment(&p(0.0, 0.0), &p(1.0, 0.0), &p(0.0, 2.0), &p(1.0, 2.0)) - 2.0).abs() < 1e-12);
+        assert!(
+            (distance_segment_segment(&p(0.0, 0.0), &p(1.0, 0.0), &p(0.0, 2.0), &p(1.0, 2.0)) - 2.0).abs()
+                < 1e-12
+        );
     }
 
     #[test]

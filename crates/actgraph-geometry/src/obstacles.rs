@@ -192,10 +192,10 @@ impl ObstacleSet {
         if self.bounds_clearance(p) < r {
             return Some(Collision::Bounds);
         }
-        if let Some(g) = &self.grid {
-            if g.clearance(p, r) < r {
-                return Some(Collision::Map);
-            }
+        if let Some(g) = &self.grid
+            && g.clearance(p, r) < r
+        {
+            return Some(Collision::Map);
         }
         let mut cands = Vec::new();
         self.candidates(&Aabb::new(p - crate::Vector::new(r, r), p + crate::Vector::new(r, r)), &mut cands);
@@ -218,10 +218,10 @@ impl ObstacleSet {
         if self.bounds_clearance(a) < r || self.bounds_clearance(b) < r {
             return false;
         }
-        if let Some(g) = &self.grid {
-            if !g.capsule_free(a, b, r) {
-                return false;
-            }
+        if let Some(g) = &self.grid
+            && !g.capsule_free(a, b, r)
+        {
+            return false;
         }
         let mut region = Aabb::from_points([a, b]).expect("two points");
         region = region.inflated(r);
@@ -243,10 +243,10 @@ impl ObstacleSet {
                 return false;
             }
         }
-        if let Some(g) = &self.grid {
-            if !g.convex_free(&hull) {
-                return false;
-            }
+        if let Some(g) = &self.grid
+            && !g.convex_free(&hull)
+        {
+            return false;
         }
         let region = Aabb::from_points(hull.iter()).expect("hull has points");
         let mut cands = Vec::new();
@@ -278,8 +278,16 @@ mod tests {
     use crate::{Pose2, Shape};
 
     fn room() -> ObstacleSet {
-        let table = Obstacle::new("table1", ObstacleKind::Object, Shape::Box([1.2, 0.6]).placed(&Pose2::new(0.0, 3.0, 0.0)));
-        let chair = Obstacle::new("chair1", ObstacleKind::Object, Shape::Circle(0.25).placed(&Pose2::new(1.0, 2.0, 0.0)));
+        let table = Obstacle::new(
+            "table1",
+            ObstacleKind::Object,
+            Shape::Box([1.2, 0.6]).placed(&Pose2::new(0.0, 3.0, 0.0)),
+        );
+        let chair = Obstacle::new(
+            "chair1",
+            ObstacleKind::Object,
+            Shape::Circle(0.25).placed(&Pose2::new(1.0, 2.0, 0.0)),
+        );
         let bounds = Aabb::new(Point::new(-2.0, 0.0), Point::new(2.0, 6.0));
         ObstacleSet::new(vec![table, chair], Some(bounds), None, 1.0)
     }
@@ -308,7 +316,8 @@ mod tests {
         let shapes = [
             Shape::Box([1.2, 0.6]).placed(&Pose2::new(0.3, 0.2, 0.4)),
             Shape::Circle(0.3).placed(&Pose2::new(-0.2, 0.1, 0.0)),
-            Shape::Polygon(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.5, 0.3], [0.0, 1.0]]).placed(&Pose2::new(0.1, -0.4, 0.2)),
+            Shape::Polygon(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.5, 0.3], [0.0, 1.0]])
+                .placed(&Pose2::new(0.1, -0.4, 0.2)),
         ];
         let mut k = 0u64;
         for shape in &shapes {

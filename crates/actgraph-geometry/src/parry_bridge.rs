@@ -48,14 +48,14 @@ impl ParryShape {
                 concave_ring: None,
             },
             PlacedShape::Polygon { vertices } => {
-                if is_convex(vertices) {
-                    if let Some(cp) = ConvexPolygon::from_convex_hull(vertices) {
-                        return Self {
-                            shape: SharedShape::new(cp),
-                            iso: na::Isometry2::identity(),
-                            concave_ring: None,
-                        };
-                    }
+                if is_convex(vertices)
+                    && let Some(cp) = ConvexPolygon::from_convex_hull(vertices)
+                {
+                    return Self {
+                        shape: SharedShape::new(cp),
+                        iso: na::Isometry2::identity(),
+                        concave_ring: None,
+                    };
                 }
                 let n = vertices.len() as u32;
                 let indices: Vec<[u32; 2]> = (0..n).map(|i| [i, (i + 1) % n]).collect();
@@ -71,10 +71,10 @@ impl ParryShape {
     /// Whether the capsule of radius `r` around segment `ab` overlaps the
     /// shape (touching counts as overlap).
     pub fn hits_capsule(&self, a: &Point, b: &Point, r: f64) -> bool {
-        if let Some(ring) = &self.concave_ring {
-            if point_in_polygon(a, ring) || point_in_polygon(b, ring) {
-                return true;
-            }
+        if let Some(ring) = &self.concave_ring
+            && (point_in_polygon(a, ring) || point_in_polygon(b, ring))
+        {
+            return true;
         }
         let capsule = Capsule::new(*a, *b, r);
         query::intersection_test(&na::Isometry2::identity(), &capsule, &self.iso, self.shape.as_ref())
@@ -117,7 +117,8 @@ mod tests {
         assert!(boxed.hits_capsule(&Point::new(-2.0, 0.0), &Point::new(2.0, 0.0), 0.1));
         assert!(!boxed.hits_capsule(&Point::new(-2.0, 1.0), &Point::new(2.0, 1.0), 0.4));
         assert!(boxed.hits_capsule(&Point::new(-2.0, 1.0), &Point::new(2.0, 1.0), 0.6));
-        let ball = ParryShape::from_placed(&PlacedShape::Circle { center: Point::new(0.0, 0.0), radius: 0.5 });
+        let ball =
+            ParryShape::from_placed(&PlacedShape::Circle { center: Point::new(0.0, 0.0), radius: 0.5 });
         assert!(!ball.hits_capsule(&Point::new(-2.0, 1.0), &Point::new(2.0, 1.0), 0.4));
         assert!((ball.distance_to_disc(&Point::new(2.0, 0.0), 0.5) - 1.0).abs() < 1e-9);
     }

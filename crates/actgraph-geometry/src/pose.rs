@@ -110,7 +110,10 @@ mod tests {
         for a in [-10.0, -3.2, 0.0, 3.2, 7.0, std::f64::consts::PI] {
             let n = normalize_angle(a);
             assert!(n > -std::f64::consts::PI - 1e-12 && n <= std::f64::consts::PI + 1e-12);
-            assert!(((n - a) / std::f64::consts::TAU).fract().abs() < 1e-9 || ((n - a) / std::f64::consts::TAU).fract().abs() > 1.0 - 1e-9);
+            assert!(
+                ((n - a) / std::f64::consts::TAU).fract().abs() < 1e-9
+                    || ((n - a) / std::f64::consts::TAU).fract().abs() > 1.0 - 1e-9
+            );
         }
     }
 }

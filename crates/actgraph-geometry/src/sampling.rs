@@ -55,14 +55,17 @@ mod tests {
 
     #[test]
     fn samples_are_on_boundaries_and_dense() {
-        let c = Obstacle::new("c", ObstacleKind::Object, Shape::Circle(0.5).placed(&Pose2::new(2.0, 2.0, 0.0)));
-        let set = ObstacleSet::new(vec![c], Some(Aabb::new(Point::new(0.0, 0.0), Point::new(4.0, 4.0))), None, 1.0);
+        let c =
+            Obstacle::new("c", ObstacleKind::Object, Shape::Circle(0.5).placed(&Pose2::new(2.0, 2.0, 0.0)));
+        let set =
+            ObstacleSet::new(vec![c], Some(Aabb::new(Point::new(0.0, 0.0), Point::new(4.0, 4.0))), None, 1.0);
         let sites = boundary_sites(&set, 0.1);
         // 16 m of wall at 0.1 m plus a circle of ~3.14 m
         assert!(sites.len() >= 160 + 31);
         for s in &sites {
             let on_circle = ((s - Point::new(2.0, 2.0)).norm() - 0.5).abs() < 1e-9;
-            let on_wall = s.x.abs() < 1e-9 || s.y.abs() < 1e-9 || (s.x - 4.0).abs() < 1e-9 || (s.y - 4.0).abs() < 1e-9;
+            let on_wall =
+                s.x.abs() < 1e-9 || s.y.abs() < 1e-9 || (s.x - 4.0).abs() < 1e-9 || (s.y - 4.0).abs() < 1e-9;
             assert!(on_circle || on_wall);
         }
     }

@@ -74,17 +74,12 @@ impl Shape {
                 let (hx, hy) = (0.5 * sx, 0.5 * sy);
                 let local = [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)];
                 PlacedShape::Polygon {
-                    vertices: local
-                        .iter()
-                        .map(|&(x, y)| pose.transform_point(&Point::new(x, y)))
-                        .collect(),
+                    vertices: local.iter().map(|&(x, y)| pose.transform_point(&Point::new(x, y))).collect(),
                 }
             }
             Shape::Polygon(pts) => {
-                let mut vertices: Vec<Point> = pts
-                    .iter()
-                    .map(|p| pose.transform_point(&Point::new(p[0], p[1])))
-                    .collect();
+                let mut vertices: Vec<Point> =
+                    pts.iter().map(|p| pose.transform_point(&Point::new(p[0], p[1]))).collect();
                 if signed_area(&vertices) < 0.0 {
                     vertices.reverse();
                 }

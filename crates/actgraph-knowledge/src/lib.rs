@@ -83,8 +83,9 @@ pub fn load_knowledge(source: &KnowledgeSource, scene: &Path) -> Result<Knowledg
         KnowledgeSource::Inline(_) => "knowledge.".to_string(),
     };
     let k: Knowledge = match source {
-        KnowledgeSource::Inline(v) => serde_path_to_error::deserialize(v.clone())
-            .map_err(|e| SceneError::new(&file, format!("{prefix}{}", e.path()), e.into_inner().to_string()))?,
+        KnowledgeSource::Inline(v) => serde_path_to_error::deserialize(v.clone()).map_err(|e| {
+            SceneError::new(&file, format!("{prefix}{}", e.path()), e.into_inner().to_string())
+        })?,
         KnowledgeSource::File(p) => {
             let text = std::fs::read_to_string(p)
                 .map_err(|e| SceneError::new(p, "", format!("cannot read the knowledge file: {e}")))?;

@@ -28,8 +28,9 @@ fn main() {
     let _ = actgraph_plugin_mobile_base::CAPABILITIES;
     let reg = SubsystemRegistry::from_inventory().expect("registry");
     let arg = std::env::args().nth(1).expect("scene path");
-    let scene = load_scene(std::path::Path::new(&arg), &LoadOptions { subsystems: &reg, check_positions: true })
-        .unwrap_or_else(|e| panic!("{e}"));
+    let scene =
+        load_scene(std::path::Path::new(&arg), &LoadOptions { subsystems: &reg, check_positions: true })
+            .unwrap_or_else(|e| panic!("{e}"));
     let s = MovementSettings::default();
     let fp = &scene.robot.footprint;
     let world = time("world geometry", || WorldGeometry::new(&scene, &WorldGeometryOptions::default()));
@@ -37,7 +38,16 @@ fn main() {
     let sites = time("sampling", || boundary_sites(set, s.sample_spacing));
     time("voronoi", || voronoi(&sites));
     time("triangulate", || actgraph_geometry::delaunay::triangulate(&sites));
-    let jitter: Vec<_> = sites.iter().enumerate().map(|(i, p)| actgraph_geometry::Point::new(p.x + 1e-7 * ((i * 7919 % 1000) as f64), p.y + 1e-7 * ((i * 104729 % 1000) as f64))).collect();
+    let jitter: Vec<_> = sites
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            actgraph_geometry::Point::new(
+                p.x + 1e-7 * ((i * 7919 % 1000) as f64),
+                p.y + 1e-7 * ((i * 104729 % 1000) as f64),
+            )
+        })
+        .collect();
     time("triangulate jittered", || actgraph_geometry::delaunay::triangulate(&jitter));
     let gvd = time("gvd (incl. voronoi)", || generalized_voronoi(set, fp.radius(), &s));
     time("simplify", || simplify(&gvd, set, fp, &s));

@@ -38,7 +38,12 @@ fn main() {
         let t0 = Instant::now();
         let s = plan_strategies(&g, &[w.initial()], &scene.robot.footprint, &PlanSettings::default());
         let plan_ms = t0.elapsed().as_secs_f64() * 1e3;
-        let raw = plan_strategies(&g, &[w.initial()], &scene.robot.footprint, &PlanSettings { shorten: false, ..Default::default() });
+        let raw = plan_strategies(
+            &g,
+            &[w.initial()],
+            &scene.robot.footprint,
+            &PlanSettings { shorten: false, ..Default::default() },
+        );
         let m = &g.layers[0].movement;
         println!(
             "{:<28} sites {:>6} vor {:>6} valid {:>6} gvd {:>5} corner {:>5} edges {:>6} | cost {:>8.3} raw {:>8.3} | build {:>8.2} ms plan {:>6.3} ms",

@@ -94,7 +94,8 @@ pub fn any_angle_search(
         if link[s as usize] == Link::Straight {
             let p = parent[s as usize];
             let layer = g.nodes[s as usize].layer as usize;
-            let direct_edge = sg.arcs(p).any(|(t, a)| t == s && g.edges[a.edge as usize].kind != EdgeKind::Action);
+            let direct_edge =
+                sg.arcs(p).any(|(t, a)| t == s && g.edges[a.edge as usize].kind != EdgeKind::Action);
             if !direct_edge && !layer_sets[layer].sweep_free(&pos(p), &pos(s), footprint) {
                 // fall back to the best expanded movement neighbour
                 let mut best = (f64::INFINITY, NONE);
@@ -127,7 +128,9 @@ pub fn any_angle_search(
                 (gs + a.cost, s, Link::Action(a.edge))
             } else {
                 let ps = parent[s as usize];
-                if link[s as usize] == Link::Straight && g.nodes[ps as usize].layer == g.nodes[t as usize].layer {
+                if link[s as usize] == Link::Straight
+                    && g.nodes[ps as usize].layer == g.nodes[t as usize].layer
+                {
                     (cost[ps as usize] + (pos(t) - pos(ps)).norm(), ps, Link::Straight)
                 } else {
                     (gs + a.cost, s, Link::Straight)

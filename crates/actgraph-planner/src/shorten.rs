@@ -42,7 +42,8 @@ impl NodeBuckets {
     /// Nodes within [`RELAX_RADIUS`] of `p` (and a few more from the same cells).
     fn near(&self, p: &Point) -> impl Iterator<Item = NodeId> + '_ {
         let (cx, cy) = Self::key(p);
-        (-1..=1).flat_map(move |dy| (-1..=1).map(move |dx| (cx + dx, cy + dy)))
+        (-1..=1)
+            .flat_map(move |dy| (-1..=1).map(move |dx| (cx + dx, cy + dy)))
             .filter_map(|k| self.cells.get(&k))
             .flatten()
             .copied()

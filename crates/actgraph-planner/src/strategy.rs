@@ -193,6 +193,8 @@ pub fn best_strategy(strategies: &[Strategy]) -> Option<usize> {
     strategies
         .iter()
         .filter(|s| s.feasible)
-        .min_by(|a, b| a.cost.unwrap_or(f64::INFINITY).total_cmp(&b.cost.unwrap_or(f64::INFINITY)).then(a.id.cmp(&b.id)))
+        .min_by(|a, b| {
+            a.cost.unwrap_or(f64::INFINITY).total_cmp(&b.cost.unwrap_or(f64::INFINITY)).then(a.id.cmp(&b.id))
+        })
         .map(|s| s.id)
 }

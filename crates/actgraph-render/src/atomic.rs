@@ -31,10 +31,7 @@ fn create_temp(dir: &Path, name: &str) -> io::Result<(PathBuf, File)> {
 /// file name.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
     let name = path.file_name().and_then(|n| n.to_str()).ok_or_else(|| {
-        io::Error::new(
-            io::ErrorKind::InvalidInput,
-            format!("'{}' does not name a file", path.display()),
-        )
+        io::Error::new(io::ErrorKind::InvalidInput, format!("'{}' does not name a file", path.display()))
     })?;
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
@@ -55,10 +52,7 @@ mod tests {
     use super::*;
 
     fn scratch(tag: &str) -> PathBuf {
-        let d = std::env::temp_dir().join(format!(
-            "actgraph-render-atomic-{tag}-{}",
-            std::process::id()
-        ));
+        let d = std::env::temp_dir().join(format!("actgraph-render-atomic-{tag}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&d);
         std::fs::create_dir_all(&d).unwrap();
         d
@@ -111,9 +105,6 @@ mod tests {
 
     #[test]
     fn path_without_file_name_is_rejected() {
-        assert_eq!(
-            write_atomically(Path::new("/"), b"x").unwrap_err().kind(),
-            io::ErrorKind::InvalidInput
-        );
+        assert_eq!(write_atomically(Path::new("/"), b"x").unwrap_err().kind(), io::ErrorKind::InvalidInput);
     }
 }

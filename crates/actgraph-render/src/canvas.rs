@@ -59,21 +59,12 @@ pub(crate) struct Transform {
 impl Transform {
     /// The transform of `view` at `ppm` pixels per metre, offset by `(ox, oy)`.
     pub(crate) fn new(view: &Aabb, ppm: f64, ox: f64, oy: f64) -> Self {
-        Self {
-            min_x: view.min.x,
-            max_y: view.max.y,
-            ppm,
-            ox,
-            oy,
-        }
+        Self { min_x: view.min.x, max_y: view.max.y, ppm, ox, oy }
     }
 
     /// Pixel coordinates of a map-frame point.
     pub(crate) fn apply(&self, p: &Point) -> (f64, f64) {
-        (
-            self.ox + (p.x - self.min_x) * self.ppm,
-            self.oy + (self.max_y - p.y) * self.ppm,
-        )
+        (self.ox + (p.x - self.min_x) * self.ppm, self.oy + (self.max_y - p.y) * self.ppm)
     }
 
     /// A length in metres as pixels.
@@ -147,10 +138,7 @@ impl PathData {
     pub(crate) fn disc(&mut self, (cx, cy): (f64, f64), r: f64) -> &mut Self {
         self.sep();
         let (r_s, x0, x1, y) = (num(r), num(cx - r), num(cx + r), num(cy));
-        let _ = write!(
-            self.d,
-            "M{x0} {y}A{r_s} {r_s} 0 1 0 {x1} {y}A{r_s} {r_s} 0 1 0 {x0} {y}Z"
-        );
+        let _ = write!(self.d, "M{x0} {y}A{r_s} {r_s} 0 1 0 {x1} {y}A{r_s} {r_s} 0 1 0 {x0} {y}Z");
         self
     }
 
@@ -182,10 +170,7 @@ impl Svg {
              version=\"1.1\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" \
              font-family=\"{FONT}\">"
         );
-        let _ = writeln!(
-            buf,
-            "<rect x=\"0\" y=\"0\" width=\"{w}\" height=\"{h}\" fill=\"#ffffff\"/>"
-        );
+        let _ = writeln!(buf, "<rect x=\"0\" y=\"0\" width=\"{w}\" height=\"{h}\" fill=\"#ffffff\"/>");
         Self { buf }
     }
 
@@ -218,13 +203,8 @@ impl Svg {
 
     /// A `<circle>` (used only for graph node dots).
     pub(crate) fn circle(&mut self, (cx, cy): (f64, f64), r: f64, attrs: &str) {
-        let _ = writeln!(
-            self.buf,
-            "<circle cx=\"{}\" cy=\"{}\" r=\"{}\" {attrs}/>",
-            num(cx),
-            num(cy),
-            num(r)
-        );
+        let _ =
+            writeln!(self.buf, "<circle cx=\"{}\" cy=\"{}\" r=\"{}\" {attrs}/>", num(cx), num(cy), num(r));
     }
 
     /// A `<rect>`.
@@ -253,13 +233,8 @@ impl Svg {
 
     /// A `<text>` at pixel `(x, y)`; `content` is escaped.
     pub(crate) fn text(&mut self, (x, y): (f64, f64), content: &str, attrs: &str) {
-        let _ = writeln!(
-            self.buf,
-            "<text x=\"{}\" y=\"{}\" {attrs}>{}</text>",
-            num(x),
-            num(y),
-            escape(content)
-        );
+        let _ =
+            writeln!(self.buf, "<text x=\"{}\" y=\"{}\" {attrs}>{}</text>", num(x), num(y), escape(content));
     }
 
     /// Closes the document.
@@ -298,10 +273,7 @@ mod tests {
 
     #[test]
     fn xml_is_escaped() {
-        assert_eq!(
-            escape("a<b & c>\"d\" 'e'"),
-            "a&lt;b &amp; c&gt;&quot;d&quot; &apos;e&apos;"
-        );
+        assert_eq!(escape("a<b & c>\"d\" 'e'"), "a&lt;b &amp; c&gt;&quot;d&quot; &apos;e&apos;");
         assert_eq!(escape("chair1"), "chair1");
         assert_eq!(escape("x\u{1}y"), "x y");
         let mut svg = Svg::new(10.0, 10.0);
@@ -315,9 +287,6 @@ mod tests {
     fn disc_path_is_two_arcs() {
         let mut d = PathData::new();
         d.disc((10.0, 20.0), 5.0);
-        assert_eq!(
-            d.as_str(),
-            "M5.00 20.00A5.00 5.00 0 1 0 15.00 20.00A5.00 5.00 0 1 0 5.00 20.00Z"
-        );
+        assert_eq!(d.as_str(), "M5.00 20.00A5.00 5.00 0 1 0 15.00 20.00A5.00 5.00 0 1 0 5.00 20.00Z");
     }
 }

@@ -29,10 +29,7 @@ fn draw_title(svg: &mut Svg, title: &str, subtitle: &str, max_width: f64) {
     svg.text(
         (MARGIN, MARGIN + 14.0),
         &fit_text(title, max_width, 16.0),
-        &format!(
-            "font-size=\"16\" font-weight=\"bold\" fill=\"{}\"",
-            palette::TEXT
-        ),
+        &format!("font-size=\"16\" font-weight=\"bold\" fill=\"{}\"", palette::TEXT),
     );
     svg.text(
         (MARGIN, MARGIN + 31.0),
@@ -57,10 +54,7 @@ pub(crate) fn graph_svg(
     let height = (map_top + v.height + SCALE_HEIGHT).max(map_top + legend_h) + MARGIN;
     let mut svg = Svg::new(width, height);
     defs(&mut svg, world, &v);
-    let title = opts
-        .title
-        .clone()
-        .unwrap_or_else(|| format!("{} \u{2014} action graph", scene.name));
+    let title = opts.title.clone().unwrap_or_else(|| format!("{} \u{2014} action graph", scene.name));
     let mut subtitle = format!(
         "{} nodes, {} edges, {} layer{}",
         graph.nodes.len(),
@@ -72,13 +66,8 @@ pub(crate) fn graph_svg(
         subtitle.push_str(&format!("; highlighted {}", cost_text(s)));
     }
     draw_title(&mut svg, &title, &subtitle, width - 2.0 * MARGIN);
-    let panel = Panel {
-        filter: None,
-        removed: &[],
-        strategy: highlight,
-        execution_rings: false,
-        emphasis: false,
-    };
+    let panel =
+        Panel { filter: None, removed: &[], strategy: highlight, execution_rings: false, emphasis: false };
     draw_panel(&mut svg, scene, world, graph, &v, (MARGIN, map_top), &panel);
     scale_bar::draw_scale_bar(&mut svg, v.ppm, (MARGIN, map_top + v.height + 14.0));
     legend::draw_legend(&mut svg, &entries, (MARGIN + v.width + GAP, map_top));
@@ -100,11 +89,7 @@ pub(crate) fn plan_svg(
     let layers: Vec<(u32, &[String])> = if graph.layers.is_empty() {
         vec![(0, &[][..])]
     } else {
-        graph
-            .layers
-            .iter()
-            .map(|l| (l.index, l.removed.as_slice()))
-            .collect()
+        graph.layers.iter().map(|l| (l.index, l.removed.as_slice())).collect()
     };
     let cols = layers.len().clamp(1, MAX_COLUMNS);
     let rows = layers.len().div_ceil(cols);
@@ -118,10 +103,7 @@ pub(crate) fn plan_svg(
     let mut svg = Svg::new(width, height);
     defs(&mut svg, world, &v);
 
-    let title = opts
-        .title
-        .clone()
-        .unwrap_or_else(|| format!("{} \u{2014} strategies per layer", scene.name));
+    let title = opts.title.clone().unwrap_or_else(|| format!("{} \u{2014} strategies per layer", scene.name));
     let feasible = strategies.iter().filter(|s| s.feasible).count();
     let mut subtitle = format!("{} strategies, {feasible} feasible", strategies.len());
     match best_s {
@@ -142,10 +124,7 @@ pub(crate) fn plan_svg(
         svg.text(
             (x, y + 14.0),
             &fit_text(&head, v.width, 13.0),
-            &format!(
-                "font-size=\"13\" font-weight=\"bold\" fill=\"{}\"",
-                palette::TEXT
-            ),
+            &format!("font-size=\"13\" font-weight=\"bold\" fill=\"{}\"", palette::TEXT),
         );
         let here: Vec<&Strategy> = strategies.iter().filter(|s| s.layer == *index).collect();
         let is_best_goal = best_s.is_some_and(|b| b.layer == *index);
@@ -153,11 +132,7 @@ pub(crate) fn plan_svg(
         if is_best_goal {
             sub.push("best".to_string());
         }
-        let sub_fill = if is_best_goal {
-            palette::PATH
-        } else {
-            "#555555"
-        };
+        let sub_fill = if is_best_goal { palette::PATH } else { "#555555" };
         svg.text(
             (x, y + 29.0),
             &fit_text(&sub.join(" \u{b7} "), v.width, 11.0),
@@ -170,15 +145,7 @@ pub(crate) fn plan_svg(
             execution_rings: true,
             emphasis: is_best_goal,
         };
-        draw_panel(
-            &mut svg,
-            scene,
-            world,
-            graph,
-            &v,
-            (x, y + PANEL_HEADER),
-            &panel,
-        );
+        draw_panel(&mut svg, scene, world, graph, &v, (x, y + PANEL_HEADER), &panel);
     }
     scale_bar::draw_scale_bar(&mut svg, v.ppm, (MARGIN, top + grid_h + 14.0));
     legend::draw_legend(&mut svg, &entries, (MARGIN + grid_w + GAP, top));
@@ -201,11 +168,7 @@ mod tests {
             source: PathBuf::from("<inline>"),
             bounds: Some(Aabb::new(Point::new(0.0, 0.0), Point::new(4.0, 3.0))),
             occupancy: None,
-            obstacles: vec![vec![
-                Point::new(3.0, 0.0),
-                Point::new(4.0, 0.0),
-                Point::new(4.0, 0.5),
-            ]],
+            obstacles: vec![vec![Point::new(3.0, 0.0), Point::new(4.0, 0.0), Point::new(4.0, 0.5)]],
             objects: vec![
                 Object {
                     id: "chair1".into(),
@@ -229,22 +192,13 @@ mod tests {
                 holding: None,
             },
             knowledge: None,
-            task: Task {
-                goal: Goal {
-                    position: Some(Point::new(3.5, 2.5)),
-                    relations: vec![],
-                },
-            },
+            task: Task { goal: Goal { position: Some(Point::new(3.5, 2.5)), relations: vec![] } },
             hri: None,
         }
     }
 
     fn node(x: f64, y: f64, layer: u32, kind: NodeKind) -> Node {
-        Node {
-            position: Point::new(x, y),
-            layer,
-            kind,
-        }
+        Node { position: Point::new(x, y), layer, kind }
     }
 
     fn edge(from: u32, to: u32, kind: EdgeKind, action: &str) -> Edge {
@@ -264,18 +218,8 @@ mod tests {
         let stats = Default::default();
         ActionGraph {
             layers: vec![
-                Layer {
-                    index: 0,
-                    removed: vec![],
-                    goal: Some(2),
-                    movement: stats,
-                },
-                Layer {
-                    index: 1,
-                    removed: vec!["chair1".into()],
-                    goal: Some(5),
-                    movement: stats,
-                },
+                Layer { index: 0, removed: vec![], goal: Some(2), movement: stats },
+                Layer { index: 1, removed: vec!["chair1".into()], goal: Some(5), movement: stats },
             ],
             nodes: vec![
                 node(0.5, 0.5, 0, NodeKind::Start),
@@ -307,14 +251,7 @@ mod tests {
             layer,
         };
         vec![
-            Strategy {
-                id: 1,
-                feasible: false,
-                cost: None,
-                state_changes: vec![],
-                steps: vec![],
-                layer: 0,
-            },
+            Strategy { id: 1, feasible: false, cost: None, state_changes: vec![], steps: vec![], layer: 0 },
             Strategy {
                 id: 2,
                 feasible: true,
@@ -367,10 +304,7 @@ mod tests {
         let w = WorldGeometry::new(&s, &WorldGeometryOptions::default());
         let g = graph();
         let st = strategies();
-        let opts = FigureOptions {
-            title: Some("Fig".into()),
-            ..Default::default()
-        };
+        let opts = FigureOptions { title: Some("Fig".into()), ..Default::default() };
         let svg = plan_svg(&s, &w, &g, &st, Some(2), &opts);
         well_formed(&svg);
         assert_eq!(svg.matches("class=\"panel\"").count(), 2);
@@ -379,10 +313,7 @@ mod tests {
         assert!(svg.contains("layer 1 \u{2014} chair1 removed"));
         assert!(svg.contains("strategy 2: cost 4.20"));
         assert!(svg.contains("strategy 1: infeasible"));
-        assert!(
-            svg.contains("stroke-dasharray=\"4 3\""),
-            "removed chair is dashed"
-        );
+        assert!(svg.contains("stroke-dasharray=\"4 3\""), "removed chair is dashed");
         assert!(svg.contains("class=\"execution-positions\""));
         // Deterministic.
         assert_eq!(svg, plan_svg(&s, &w, &g, &st, Some(2), &opts));
@@ -396,12 +327,7 @@ mod tests {
         s.robot.footprint = Footprint::new(Shape::Box([0.4, 0.3])).unwrap();
         let mut g = graph();
         for k in 2..5 {
-            g.layers.push(Layer {
-                index: k,
-                removed: vec![],
-                goal: None,
-                movement: Default::default(),
-            });
+            g.layers.push(Layer { index: k, removed: vec![], goal: None, movement: Default::default() });
         }
         let svg = plan_svg(&s, &w, &g, &[], None, &FigureOptions::default());
         well_formed(&svg);
@@ -421,15 +347,7 @@ mod tests {
         let s = scene();
         let w = WorldGeometry::new(&s, &WorldGeometryOptions::default());
         let g = graph();
-        let v = view(
-            &s,
-            &w,
-            &g,
-            &FigureOptions {
-                pixels_per_metre: 10_000.0,
-                title: None,
-            },
-        );
+        let v = view(&s, &w, &g, &FigureOptions { pixels_per_metre: 10_000.0, title: None });
         assert!(v.width <= 2400.0 + 1e-9 && v.height <= 2400.0 + 1e-9);
         assert!(v.area.min.x < 0.0 && v.area.max.x > 4.0);
     }

@@ -54,20 +54,14 @@ pub(crate) fn draw_edges(svg: &mut Svg, g: &ActionGraph, filter: LayerFilter, t:
             if !in_layer(filter, b.layer) {
                 continue;
             }
-            movement
-                .entry(rank(e.kind))
-                .or_default()
-                .move_to(pa)
-                .line_to(pb);
+            movement.entry(rank(e.kind)).or_default().move_to(pa).line_to(pb);
         }
     }
     svg.open_group("class=\"edges\" fill=\"none\" stroke-linecap=\"round\"");
     for (r, d) in &movement {
         let kind = [EdgeKind::Shortcut, EdgeKind::Gvd, EdgeKind::Link][*r as usize];
         let (colour, width, dash) = palette::edge_style(kind);
-        let dash = dash
-            .map(|d| format!(" stroke-dasharray=\"{d}\""))
-            .unwrap_or_default();
+        let dash = dash.map(|d| format!(" stroke-dasharray=\"{d}\"")).unwrap_or_default();
         svg.path(
             d,
             &format!(
@@ -81,11 +75,14 @@ pub(crate) fn draw_edges(svg: &mut Svg, g: &ActionGraph, filter: LayerFilter, t:
         let colour = palette::action_color(action);
         let (_, width, dash) = palette::edge_style(EdgeKind::Action);
         let dash = dash.unwrap_or("5 2");
-        svg.path(lines, &format!("class=\"edge-action\" stroke=\"{colour}\" stroke-width=\"{}\" stroke-dasharray=\"{dash}\"", num(width)));
         svg.path(
-            rings,
-            &format!("class=\"edge-action\" stroke=\"{colour}\" stroke-width=\"2\""),
+            lines,
+            &format!(
+                "class=\"edge-action\" stroke=\"{colour}\" stroke-width=\"{}\" stroke-dasharray=\"{dash}\"",
+                num(width)
+            ),
         );
+        svg.path(rings, &format!("class=\"edge-action\" stroke=\"{colour}\" stroke-width=\"2\""));
     }
     svg.close_group();
 }
@@ -111,20 +108,14 @@ pub(crate) fn draw_nodes(svg: &mut Svg, g: &ActionGraph, filter: LayerFilter, t:
         NodeKind::Goal => 3,
         NodeKind::Start => 4,
     };
-    let mut order: Vec<usize> = (0..g.nodes.len())
-        .filter(|&i| in_layer(filter, g.nodes[i].layer))
-        .collect();
+    let mut order: Vec<usize> = (0..g.nodes.len()).filter(|&i| in_layer(filter, g.nodes[i].layer)).collect();
     order.sort_by_key(|&i| (rank(g.nodes[i].kind), i));
     svg.open_group("class=\"nodes\"");
     for i in order {
         let n = &g.nodes[i];
         let r = node_radius(n.kind, t);
         let big = !matches!(n.kind, NodeKind::Gvd | NodeKind::Corner);
-        let stroke = if big {
-            " stroke=\"#ffffff\" stroke-width=\"0.8\""
-        } else {
-            ""
-        };
+        let stroke = if big { " stroke=\"#ffffff\" stroke-width=\"0.8\"" } else { "" };
         svg.circle(
             t.apply(&n.position),
             r,
@@ -139,19 +130,10 @@ pub(crate) fn draw_nodes(svg: &mut Svg, g: &ActionGraph, filter: LayerFilter, t:
 }
 
 /// A ring around every execution position (NodeKind::ActionPosition).
-pub(crate) fn draw_execution_rings(
-    svg: &mut Svg,
-    g: &ActionGraph,
-    filter: LayerFilter,
-    t: &Transform,
-) {
+pub(crate) fn draw_execution_rings(svg: &mut Svg, g: &ActionGraph, filter: LayerFilter, t: &Transform) {
     let mut d = PathData::new();
     let r = ring_radius(t) + 2.5;
-    for n in g
-        .nodes
-        .iter()
-        .filter(|n| n.kind == NodeKind::ActionPosition && in_layer(filter, n.layer))
-    {
+    for n in g.nodes.iter().filter(|n| n.kind == NodeKind::ActionPosition && in_layer(filter, n.layer)) {
         d.disc(t.apply(&n.position), r);
     }
     svg.path(
@@ -196,14 +178,8 @@ pub(crate) fn draw_strategy(svg: &mut Svg, s: &Strategy, filter: LayerFilter, t:
     }
     svg.open_group(&format!("class=\"strategy\" data-strategy=\"{}\"", s.id));
     let base = "fill=\"none\" stroke-linecap=\"round\" stroke-linejoin=\"round\"";
-    svg.path(
-        &d,
-        &format!("{base} stroke=\"#ffffff\" stroke-width=\"7\" stroke-opacity=\"0.85\""),
-    );
-    svg.path(
-        &d,
-        &format!("{base} stroke=\"{}\" stroke-width=\"3.5\"", palette::PATH),
-    );
+    svg.path(&d, &format!("{base} stroke=\"#ffffff\" stroke-width=\"7\" stroke-opacity=\"0.85\""));
+    svg.path(&d, &format!("{base} stroke=\"{}\" stroke-width=\"3.5\"", palette::PATH));
     let fs = (0.14 * t.ppm()).clamp(8.0, 11.0);
     let r = ring_radius(t) + 1.5;
     for (at, step) in actions {
@@ -211,13 +187,7 @@ pub(crate) fn draw_strategy(svg: &mut Svg, s: &Strategy, filter: LayerFilter, t:
         let mut m = PathData::new();
         diamond(&mut m, p, r);
         let colour = palette::action_color(&step.action);
-        svg.path(
-            &m,
-            &format!(
-                "fill=\"{colour}\" stroke=\"{}\" stroke-width=\"2\"",
-                palette::PATH
-            ),
-        );
+        svg.path(&m, &format!("fill=\"{colour}\" stroke=\"{}\" stroke-width=\"2\"", palette::PATH));
         let label = match &step.target {
             Some(target) => format!("{} {target}", step.action),
             None => step.action.clone(),
@@ -225,11 +195,7 @@ pub(crate) fn draw_strategy(svg: &mut Svg, s: &Strategy, filter: LayerFilter, t:
         svg.text(
             (p.0 + r + 3.0, p.1 - r),
             &label,
-            &format!(
-                "font-size=\"{}\" font-weight=\"bold\" fill=\"{}\" {HALO}",
-                num(fs),
-                palette::PATH
-            ),
+            &format!("font-size=\"{}\" font-weight=\"bold\" fill=\"{}\" {HALO}", num(fs), palette::PATH),
         );
     }
     svg.close_group();

@@ -66,57 +66,39 @@ fn swatch(svg: &mut Svg, s: &Swatch, (x, y): (f64, f64)) {
             svg.path(&d, &format!("fill=\"{colour}\""));
         }
         Swatch::Line(colour, w, dash) => {
-            let dash = dash
-                .map(|d| format!(" stroke-dasharray=\"{d}\""))
-                .unwrap_or_default();
+            let dash = dash.map(|d| format!(" stroke-dasharray=\"{d}\"")).unwrap_or_default();
             svg.line(
                 (x, y),
                 (x + 24.0, y),
-                &format!(
-                    "stroke=\"{colour}\" stroke-width=\"{}\"{dash}",
-                    num(w.max(1.0))
-                ),
+                &format!("stroke=\"{colour}\" stroke-width=\"{}\"{dash}", num(w.max(1.0))),
             );
         }
         Swatch::Area(fill, stroke, opacity, dashed) => {
-            let dash = if *dashed {
-                " stroke-dasharray=\"4 3\""
-            } else {
-                ""
-            };
+            let dash = if *dashed { " stroke-dasharray=\"4 3\"" } else { "" };
             svg.rect(
                 (x + 2.0, y - 5.5),
                 (20.0, 11.0),
-                &format!("fill=\"{fill}\" fill-opacity=\"{}\" stroke=\"{stroke}\" stroke-width=\"1.2\"{dash}", num(*opacity)),
+                &format!(
+                    "fill=\"{fill}\" fill-opacity=\"{}\" stroke=\"{stroke}\" stroke-width=\"1.2\"{dash}",
+                    num(*opacity)
+                ),
             );
         }
         Swatch::Ring(colour) => {
             let mut d = PathData::new();
             d.disc(c, 5.5);
-            svg.path(
-                &d,
-                &format!("fill=\"none\" stroke=\"{colour}\" stroke-width=\"1.8\""),
-            );
+            svg.path(&d, &format!("fill=\"none\" stroke=\"{colour}\" stroke-width=\"1.8\""));
         }
         Swatch::Star => {
             let mut d = PathData::new();
             star(&mut d, c, 7.0);
-            svg.path(
-                &d,
-                &format!(
-                    "fill=\"{}\" stroke=\"#7a5a00\" stroke-width=\"1\"",
-                    palette::GOAL
-                ),
-            );
+            svg.path(&d, &format!("fill=\"{}\" stroke=\"#7a5a00\" stroke-width=\"1\"", palette::GOAL));
         }
         Swatch::Footprint => {
             let mut d = PathData::new();
             d.disc(c, 6.0);
             let g = palette::START;
-            svg.path(
-                &d,
-                &format!("fill=\"{g}\" fill-opacity=\"0.18\" stroke=\"{g}\" stroke-width=\"2\""),
-            );
+            svg.path(&d, &format!("fill=\"{g}\" fill-opacity=\"0.18\" stroke=\"{g}\" stroke-width=\"2\""));
             svg.line(
                 c,
                 (c.0 + 10.0, c.1),
@@ -127,22 +109,13 @@ fn swatch(svg: &mut Svg, s: &Swatch, (x, y): (f64, f64)) {
             svg.line(
                 (x, y),
                 (x + 24.0, y),
-                &format!(
-                    "stroke=\"{}\" stroke-width=\"3.5\" stroke-linecap=\"round\"",
-                    palette::PATH
-                ),
+                &format!("stroke=\"{}\" stroke-width=\"3.5\" stroke-linecap=\"round\"", palette::PATH),
             );
         }
         Swatch::Diamond(colour) => {
             let mut d = PathData::new();
             crate::graph_layer::diamond(&mut d, c, 6.0);
-            svg.path(
-                &d,
-                &format!(
-                    "fill=\"{colour}\" stroke=\"{}\" stroke-width=\"1.5\"",
-                    palette::PATH
-                ),
-            );
+            svg.path(&d, &format!("fill=\"{colour}\" stroke=\"{}\" stroke-width=\"1.5\"", palette::PATH));
         }
     }
 }
@@ -151,18 +124,11 @@ fn swatch(svg: &mut Svg, s: &Swatch, (x, y): (f64, f64)) {
 pub(crate) fn draw_legend(svg: &mut Svg, entries: &[Entry], (x, y): (f64, f64)) {
     let h = legend_height(entries.len());
     svg.open_group("class=\"legend\"");
-    svg.rect(
-        (x, y),
-        (LEGEND_WIDTH, h),
-        "fill=\"#ffffff\" stroke=\"#bbbbbb\" stroke-width=\"1\" rx=\"3\"",
-    );
+    svg.rect((x, y), (LEGEND_WIDTH, h), "fill=\"#ffffff\" stroke=\"#bbbbbb\" stroke-width=\"1\" rx=\"3\"");
     svg.text(
         (x + PAD, y + PAD + 11.0),
         "Legend",
-        &format!(
-            "font-size=\"12\" font-weight=\"bold\" fill=\"{}\"",
-            palette::TEXT
-        ),
+        &format!("font-size=\"12\" font-weight=\"bold\" fill=\"{}\"", palette::TEXT),
     );
     for (i, e) in entries.iter().enumerate() {
         let cy = y + PAD + HEADING + (i as f64 + 0.5) * ROW;
@@ -193,12 +159,7 @@ pub(crate) fn legend_entries(
     layered: bool,
 ) -> Vec<Entry> {
     let mut out = Vec::new();
-    let mut push = |swatch: Swatch, text: &str| {
-        out.push(Entry {
-            swatch,
-            text: text.to_string(),
-        })
-    };
+    let mut push = |swatch: Swatch, text: &str| out.push(Entry { swatch, text: text.to_string() });
     let mut labels: Vec<&str> = Vec::new();
     for o in &scene.objects {
         if !labels.contains(&o.label.as_str()) {
@@ -211,36 +172,22 @@ pub(crate) fn legend_entries(
     }
     let set = world.initial();
     let counts = set.grid().map(|g| g.grid().counts());
-    let plain = set
-        .obstacles()
-        .any(|o| o.kind == actgraph_geometry::ObstacleKind::Polygon);
+    let plain = set.obstacles().any(|o| o.kind == actgraph_geometry::ObstacleKind::Polygon);
     if plain || counts.is_some_and(|c| c.1 > 0) {
-        push(
-            Swatch::Area(palette::OBSTACLE, palette::OBSTACLE, 1.0, false),
-            "obstacle / occupied",
-        );
+        push(Swatch::Area(palette::OBSTACLE, palette::OBSTACLE, 1.0, false), "obstacle / occupied");
     }
     if counts.is_some_and(|c| c.2 > 0) {
-        push(
-            Swatch::Area(palette::UNKNOWN, palette::UNKNOWN, 1.0, false),
-            "unknown (map)",
-        );
+        push(Swatch::Area(palette::UNKNOWN, palette::UNKNOWN, 1.0, false), "unknown (map)");
     }
     if set.bounds().is_some() {
         if world.has_virtual_bounds() {
-            push(
-                Swatch::Line(palette::WALL, 1.0, Some("6 4")),
-                "virtual bounds",
-            );
+            push(Swatch::Line(palette::WALL, 1.0, Some("6 4")), "virtual bounds");
         } else {
             push(Swatch::Line(palette::WALL, 3.0, None), "wall");
         }
     }
     if layered && graph.layers.iter().any(|l| !l.removed.is_empty()) {
-        push(
-            Swatch::Area("#999999", "#777777", 0.12, true),
-            "removed in this layer",
-        );
+        push(Swatch::Area("#999999", "#777777", 0.12, true), "removed in this layer");
     }
     for kind in [EdgeKind::Gvd, EdgeKind::Shortcut, EdgeKind::Link] {
         if graph.edges.iter().any(|e| e.kind == kind) {
@@ -253,33 +200,19 @@ pub(crate) fn legend_entries(
             push(Swatch::Line(c, w, d), text);
         }
     }
-    let mut actions: Vec<&str> = graph
-        .edges
-        .iter()
-        .filter(|e| e.kind == EdgeKind::Action)
-        .map(|e| e.action.as_str())
-        .collect();
+    let mut actions: Vec<&str> =
+        graph.edges.iter().filter(|e| e.kind == EdgeKind::Action).map(|e| e.action.as_str()).collect();
     actions.sort_unstable();
     actions.dedup();
     for a in actions {
-        push(
-            Swatch::Line(palette::action_color(a), 2.0, Some("5 2")),
-            &format!("action: {a}"),
-        );
+        push(Swatch::Line(palette::action_color(a), 2.0, Some("5 2")), &format!("action: {a}"));
     }
-    for (kind, text) in [
-        (NodeKind::Gvd, "GVD node"),
-        (NodeKind::Corner, "corner node"),
-    ] {
+    for (kind, text) in [(NodeKind::Gvd, "GVD node"), (NodeKind::Corner, "corner node")] {
         if graph.nodes.iter().any(|n| n.kind == kind) {
             push(Swatch::Dot(palette::node_color(kind), 2.5), text);
         }
     }
-    if graph
-        .nodes
-        .iter()
-        .any(|n| n.kind == NodeKind::ActionPosition)
-    {
+    if graph.nodes.iter().any(|n| n.kind == NodeKind::ActionPosition) {
         let c = palette::node_color(NodeKind::ActionPosition);
         if layered {
             push(Swatch::Ring(c), "execution position");
@@ -294,10 +227,7 @@ pub(crate) fn legend_entries(
     if let Some(s) = highlight {
         push(Swatch::Path, &format!("plan (strategy {})", s.id));
         if let Some(step) = s.steps.iter().find(|st| st.at.is_some()) {
-            push(
-                Swatch::Diamond(palette::action_color(&step.action)),
-                "action step of the plan",
-            );
+            push(Swatch::Diamond(palette::action_color(&step.action)), "action step of the plan");
         }
     }
     out

@@ -49,11 +49,7 @@ fn blocked_rects(grid: &OccupancyGrid) -> (Vec<CellRect>, Vec<CellRect>) {
     let (mut occupied, mut unknown) = (Vec::new(), Vec::new());
     let mut emit = |x0: usize, x1: usize, occ: bool, y0: usize, y1: usize| {
         let r = CellRect { x0, x1, y0, y1 };
-        if occ {
-            occupied.push(r)
-        } else {
-            unknown.push(r)
-        }
+        if occ { occupied.push(r) } else { unknown.push(r) }
     };
     for iy in 0..grid.height() {
         let runs = row_runs(grid, iy);
@@ -80,17 +76,10 @@ fn rect_corners(grid: &OccupancyGrid, t: &Transform, r: &CellRect) -> [(f64, f64
     let o = grid.origin();
     let (x0, x1) = (r.x0 as f64 * res, r.x1 as f64 * res);
     let (y0, y1) = (r.y0 as f64 * res, r.y1 as f64 * res);
-    [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
-        .map(|(x, y)| t.apply(&o.transform_point(&Point::new(x, y))))
+    [(x0, y0), (x1, y0), (x1, y1), (x0, y1)].map(|(x, y)| t.apply(&o.transform_point(&Point::new(x, y))))
 }
 
-fn paths_markup(
-    grid: &OccupancyGrid,
-    t: &Transform,
-    rects: &[CellRect],
-    fill: &str,
-    out: &mut String,
-) {
+fn paths_markup(grid: &OccupancyGrid, t: &Transform, rects: &[CellRect], fill: &str, out: &mut String) {
     for chunk in rects.chunks(RECTS_PER_PATH) {
         let mut d = PathData::new();
         for r in chunk {
@@ -147,13 +136,7 @@ fn png_image(grid: &OccupancyGrid, t: &Transform) -> String {
         }
     }
     let mut bytes = Vec::new();
-    if img
-        .write_to(
-            &mut std::io::Cursor::new(&mut bytes),
-            image::ImageFormat::Png,
-        )
-        .is_err()
-    {
+    if img.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png).is_err() {
         return String::new();
     }
     let o = grid.origin();
@@ -179,24 +162,12 @@ pub(crate) fn base64(bytes: &[u8]) -> String {
     const ABC: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
     for chunk in bytes.chunks(3) {
-        let b = [
-            chunk[0],
-            *chunk.get(1).unwrap_or(&0),
-            *chunk.get(2).unwrap_or(&0),
-        ];
+        let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
         let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
         out.push(ABC[(n >> 18) as usize & 63] as char);
         out.push(ABC[(n >> 12) as usize & 63] as char);
-        out.push(if chunk.len() > 1 {
-            ABC[(n >> 6) as usize & 63] as char
-        } else {
-            '='
-        });
-        out.push(if chunk.len() > 2 {
-            ABC[n as usize & 63] as char
-        } else {
-            '='
-        });
+        out.push(if chunk.len() > 1 { ABC[(n >> 6) as usize & 63] as char } else { '=' });
+        out.push(if chunk.len() > 2 { ABC[n as usize & 63] as char } else { '=' });
     }
     out
 }
@@ -223,30 +194,9 @@ mod tests {
         let (occ, unk) = blocked_rects(&grid());
         assert_eq!(
             occ,
-            vec![
-                CellRect {
-                    x0: 0,
-                    x1: 2,
-                    y0: 0,
-                    y1: 2
-                },
-                CellRect {
-                    x0: 1,
-                    x1: 2,
-                    y0: 2,
-                    y1: 3
-                }
-            ]
+            vec![CellRect { x0: 0, x1: 2, y0: 0, y1: 2 }, CellRect { x0: 1, x1: 2, y0: 2, y1: 3 }]
         );
-        assert_eq!(
-            unk,
-            vec![CellRect {
-                x0: 3,
-                x1: 4,
-                y0: 0,
-                y1: 2
-            }]
-        );
+        assert_eq!(unk, vec![CellRect { x0: 3, x1: 4, y0: 0, y1: 2 }]);
     }
 
     #[test]
@@ -254,16 +204,7 @@ mod tests {
         let g = grid();
         let view = g.extent();
         let t = Transform::new(&view, 10.0, 0.0, 0.0);
-        let c = rect_corners(
-            &g,
-            &t,
-            &CellRect {
-                x0: 0,
-                x1: 1,
-                y0: 0,
-                y1: 1,
-            },
-        );
+        let c = rect_corners(&g, &t, &CellRect { x0: 0, x1: 1, y0: 0, y1: 1 });
         // Cell (0, 0) spans pixels x 0..5 and y 10..15 of a 15 px tall map.
         assert_eq!(c[0], (0.0, 15.0));
         assert_eq!(c[2], (5.0, 10.0));
@@ -272,29 +213,13 @@ mod tests {
     #[test]
     fn turned_maps_are_turned() {
         let cells = vec![CellState::Occupied; 2];
-        let g = OccupancyGrid::new(
-            2,
-            1,
-            1.0,
-            Pose2::new(0.0, 0.0, std::f64::consts::FRAC_PI_2),
-            cells,
-        )
-        .unwrap();
+        let g =
+            OccupancyGrid::new(2, 1, 1.0, Pose2::new(0.0, 0.0, std::f64::consts::FRAC_PI_2), cells).unwrap();
         let view = Aabb::new(Point::new(-1.0, 0.0), Point::new(0.0, 2.0));
         let t = Transform::new(&view, 10.0, 0.0, 0.0);
         // Turned a quarter: the grid's x axis points up the page.
-        let c = rect_corners(
-            &g,
-            &t,
-            &CellRect {
-                x0: 0,
-                x1: 2,
-                y0: 0,
-                y1: 1,
-            },
-        );
-        let near =
-            |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).abs() < 1e-9 && (a.1 - b.1).abs() < 1e-9;
+        let c = rect_corners(&g, &t, &CellRect { x0: 0, x1: 2, y0: 0, y1: 1 });
+        let near = |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).abs() < 1e-9 && (a.1 - b.1).abs() < 1e-9;
         assert!(near(c[0], (10.0, 20.0)), "{c:?}");
         assert!(near(c[1], (10.0, 0.0)), "{c:?}");
         assert!(near(c[2], (0.0, 0.0)), "{c:?}");
@@ -305,12 +230,7 @@ mod tests {
     #[test]
     fn large_maps_fall_back_to_png() {
         let g = grid();
-        let t = Transform::new(
-            &Aabb::new(Point::new(1.0, 2.0), Point::new(3.0, 3.5)),
-            10.0,
-            0.0,
-            0.0,
-        );
+        let t = Transform::new(&Aabb::new(Point::new(1.0, 2.0), Point::new(3.0, 3.5)), 10.0, 0.0, 0.0);
         let paths = grid_markup(&g, &t, MAX_PATH_BYTES);
         assert_eq!(paths.matches("<path").count(), 2);
         let png = grid_markup(&g, &t, 10);

@@ -19,10 +19,7 @@ pub const MAX_PANEL_PIXELS: f64 = 2400.0;
 
 impl Default for FigureOptions {
     fn default() -> Self {
-        Self {
-            pixels_per_metre: DEFAULT_PIXELS_PER_METRE,
-            title: None,
-        }
+        Self { pixels_per_metre: DEFAULT_PIXELS_PER_METRE, title: None }
     }
 }
 
@@ -36,11 +33,7 @@ impl FigureOptions {
             DEFAULT_PIXELS_PER_METRE
         };
         let side = width.max(height);
-        if side.is_finite() && side > 0.0 {
-            asked.min(MAX_PANEL_PIXELS / side)
-        } else {
-            asked
-        }
+        if side.is_finite() && side > 0.0 { asked.min(MAX_PANEL_PIXELS / side) } else { asked }
     }
 }
 
@@ -54,10 +47,7 @@ mod tests {
         assert_eq!(o.effective_ppm(10.0, 10.0), 80.0);
         assert_eq!(o.effective_ppm(60.0, 10.0), 40.0);
         assert_eq!(o.effective_ppm(10.0, 120.0), 20.0);
-        let bad = FigureOptions {
-            pixels_per_metre: -1.0,
-            title: None,
-        };
+        let bad = FigureOptions { pixels_per_metre: -1.0, title: None };
         assert_eq!(bad.effective_ppm(1.0, 1.0), 80.0);
     }
 }

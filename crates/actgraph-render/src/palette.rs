@@ -22,14 +22,13 @@ const LABELS: &[(&str, &str)] = &[
 
 /// Colours for labels that are not in [`LABELS`], picked by hash.
 const EXTRA: &[&str] = &[
-    "#e15759", "#17becf", "#bcbd22", "#8c564b", "#e377c2", "#7f7f7f", "#6b6ecf", "#ff9da7",
-    "#637939", "#9467bd", "#ad494a", "#3182bd",
+    "#e15759", "#17becf", "#bcbd22", "#8c564b", "#e377c2", "#7f7f7f", "#6b6ecf", "#ff9da7", "#637939",
+    "#9467bd", "#ad494a", "#3182bd",
 ];
 
 /// Colours of action labels (by hash), distinct from the movement blues.
-const ACTIONS: &[&str] = &[
-    "#e15759", "#b07aa1", "#f28e2b", "#59a14f", "#edc948", "#ff9da7", "#17becf", "#9c755f",
-];
+const ACTIONS: &[&str] =
+    &["#e15759", "#b07aa1", "#f28e2b", "#59a14f", "#edc948", "#ff9da7", "#17becf", "#9c755f"];
 
 /// Fill of plain obstacles (polygons without semantics) and occupied cells.
 pub(crate) const OBSTACLE: &str = "#8a8a8a";
@@ -63,11 +62,7 @@ fn pick<'a>(table: &'a [&'a str], key: &str) -> &'a str {
 /// The colour of an object label (case-insensitive).
 pub(crate) fn label_color(label: &str) -> &'static str {
     let lower = label.to_ascii_lowercase();
-    LABELS
-        .iter()
-        .find(|(l, _)| *l == lower)
-        .map(|(_, c)| *c)
-        .unwrap_or_else(|| pick(EXTRA, &lower))
+    LABELS.iter().find(|(l, _)| *l == lower).map(|(_, c)| *c).unwrap_or_else(|| pick(EXTRA, &lower))
 }
 
 /// The colour of an action label.
@@ -147,9 +142,7 @@ mod tests {
 
     #[test]
     fn different_labels_usually_differ() {
-        let labels = [
-            "lamp", "tv", "bin", "bed", "fridge", "oven", "robot", "cart",
-        ];
+        let labels = ["lamp", "tv", "bin", "bed", "fridge", "oven", "robot", "cart"];
         let mut colours: Vec<&str> = labels.iter().map(|l| label_color(l)).collect();
         colours.sort_unstable();
         colours.dedup();

@@ -27,11 +27,7 @@ pub(crate) fn defs(svg: &mut Svg, world: &WorldGeometry, v: &View) {
     ));
     if let Some(g) = world.initial().grid() {
         svg.raw(&format!("<g id=\"{MAP_ID}\">\n"));
-        svg.raw(&occupancy::grid_markup(
-            g.grid(),
-            &v.transform(),
-            occupancy::MAX_PATH_BYTES,
-        ));
+        svg.raw(&occupancy::grid_markup(g.grid(), &v.transform(), occupancy::MAX_PATH_BYTES));
         svg.raw("</g>\n");
     }
     svg.raw("</defs>\n");
@@ -63,11 +59,7 @@ pub(crate) fn draw_panel(
 ) {
     let t = v.transform();
     let set = world.initial();
-    svg.open_group(&format!(
-        "class=\"panel\" transform=\"translate({} {})\"",
-        num(x),
-        num(y)
-    ));
+    svg.open_group(&format!("class=\"panel\" transform=\"translate({} {})\"", num(x), num(y)));
     svg.open_group(&format!("clip-path=\"url(#{CLIP_ID})\""));
     // Outside a real wall is not free space: tint it.
     let walled = set.bounds().is_some() && !world.has_virtual_bounds();
@@ -105,11 +97,7 @@ pub(crate) fn draw_panel(
         scene_layer::draw_start_goal_captions(svg, scene, &t);
     }
     svg.close_group();
-    let (stroke, width) = if p.emphasis {
-        (palette::PATH, "2")
-    } else {
-        ("#b0b0b0", "1")
-    };
+    let (stroke, width) = if p.emphasis { (palette::PATH, "2") } else { ("#b0b0b0", "1") };
     svg.rect(
         (0.0, 0.0),
         (v.width, v.height),

@@ -26,21 +26,11 @@ pub(crate) fn draw_bounds(svg: &mut Svg, set: &ObstacleSet, virtual_bounds: bool
     let (x0, y0) = t.apply(&Point::new(b.min.x, b.max.y));
     let (x1, y1) = t.apply(&Point::new(b.max.x, b.min.y));
     let attrs = if virtual_bounds {
-        format!(
-            "fill=\"none\" stroke=\"{}\" stroke-width=\"1\" stroke-dasharray=\"6 4\"",
-            palette::WALL
-        )
+        format!("fill=\"none\" stroke=\"{}\" stroke-width=\"1\" stroke-dasharray=\"6 4\"", palette::WALL)
     } else {
-        format!(
-            "fill=\"none\" stroke=\"{}\" stroke-width=\"3\"",
-            palette::WALL
-        )
+        format!("fill=\"none\" stroke=\"{}\" stroke-width=\"3\"", palette::WALL)
     };
-    svg.rect(
-        (x0, y0),
-        (x1 - x0, y1 - y0),
-        &format!("class=\"bounds\" {attrs}"),
-    );
+    svg.rect((x0, y0), (x1 - x0, y1 - y0), &format!("class=\"bounds\" {attrs}"));
 }
 
 /// Plain polygon obstacles (those without semantics), grey.
@@ -51,10 +41,7 @@ pub(crate) fn draw_plain_obstacles(svg: &mut Svg, set: &ObstacleSet, t: &Transfo
     }
     svg.path(
         &d,
-        &format!(
-            "class=\"obstacles\" fill=\"{0}\" stroke=\"{0}\" stroke-width=\"0.8\"",
-            palette::OBSTACLE
-        ),
+        &format!("class=\"obstacles\" fill=\"{0}\" stroke=\"{0}\" stroke-width=\"0.8\"", palette::OBSTACLE),
     );
 }
 
@@ -82,9 +69,7 @@ pub(crate) fn draw_objects(svg: &mut Svg, scene: &Scene, removed: &[String], t: 
         } else if is_loose(&o.id) {
             format!("fill=\"{colour}\" fill-opacity=\"0.95\" stroke=\"#ffffff\" stroke-width=\"1\"")
         } else {
-            format!(
-                "fill=\"{colour}\" fill-opacity=\"0.55\" stroke=\"{colour}\" stroke-width=\"1.2\""
-            )
+            format!("fill=\"{colour}\" fill-opacity=\"0.55\" stroke=\"{colour}\" stroke-width=\"1.2\"")
         };
         svg.path(&d, &style);
     }
@@ -118,11 +103,7 @@ pub(crate) fn draw_object_ids(svg: &mut Svg, scene: &Scene, removed: &[String], 
             y += 0.35 * fs;
         }
         let gone = removed.contains(&o.id);
-        let extra = if gone {
-            "fill-opacity=\"0.6\" font-style=\"italic\""
-        } else {
-            ""
-        };
+        let extra = if gone { "fill-opacity=\"0.6\" font-style=\"italic\"" } else { "" };
         svg.text((x, y), &o.id, extra);
     }
     svg.close_group();
@@ -137,20 +118,15 @@ pub(crate) fn draw_start(svg: &mut Svg, scene: &Scene, pose: &Pose2, t: &Transfo
             d.disc(t.apply(&pose.position()), t.len(*r));
         }
         _ => {
-            let pts: Vec<(f64, f64)> = fp
-                .local_hull()
-                .iter()
-                .map(|p| t.apply(&pose.transform_point(p)))
-                .collect();
+            let pts: Vec<(f64, f64)> =
+                fp.local_hull().iter().map(|p| t.apply(&pose.transform_point(p))).collect();
             d.polygon(&pts);
         }
     }
     let c = palette::START;
     svg.path(
         &d,
-        &format!(
-            "class=\"start\" fill=\"{c}\" fill-opacity=\"0.18\" stroke=\"{c}\" stroke-width=\"2\""
-        ),
+        &format!("class=\"start\" fill=\"{c}\" fill-opacity=\"0.18\" stroke=\"{c}\" stroke-width=\"2\""),
     );
     let tip = pose.transform_point(&Point::new(1.5 * fp.radius(), 0.0));
     svg.line(
@@ -184,7 +160,10 @@ pub(crate) fn draw_goal(svg: &mut Svg, goal: &Point, t: &Transform) {
     star(&mut d, t.apply(goal), goal_radius(t));
     svg.path(
         &d,
-        &format!("class=\"goal\" fill=\"{}\" stroke=\"#7a5a00\" stroke-width=\"1.2\" stroke-linejoin=\"round\"", palette::GOAL),
+        &format!(
+            "class=\"goal\" fill=\"{}\" stroke=\"#7a5a00\" stroke-width=\"1.2\" stroke-linejoin=\"round\"",
+            palette::GOAL
+        ),
     );
 }
 
@@ -195,18 +174,10 @@ pub(crate) fn draw_start_goal_captions(svg: &mut Svg, scene: &Scene, t: &Transfo
     let start = scene.robot.pose.position();
     let (sx, sy) = t.apply(&start);
     let r = t.len(scene.robot.footprint.radius());
-    svg.text(
-        (sx + r + 3.0, sy - r * 0.4),
-        "start",
-        &format!("fill=\"{}\" {attrs}", palette::START),
-    );
+    svg.text((sx + r + 3.0, sy - r * 0.4), "start", &format!("fill=\"{}\" {attrs}", palette::START));
     if let Some(g) = scene.task.goal.position {
         let (gx, gy) = t.apply(&g);
         let gr = goal_radius(t);
-        svg.text(
-            (gx + gr + 2.0, gy - gr * 0.4),
-            "goal",
-            &format!("fill=\"#8a6500\" {attrs}"),
-        );
+        svg.text((gx + gr + 2.0, gy - gr * 0.4), "goal", &format!("fill=\"#8a6500\" {attrs}"));
     }
 }

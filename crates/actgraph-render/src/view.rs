@@ -57,12 +57,7 @@ fn known_area(g: &OccupancyGrid) -> Option<Aabb> {
 
 /// The working extent (the known part of a map) plus everything drawn (objects, start, goal, nodes),
 /// with a small margin.
-pub(crate) fn view(
-    scene: &Scene,
-    world: &WorldGeometry,
-    graph: &ActionGraph,
-    opts: &FigureOptions,
-) -> View {
+pub(crate) fn view(scene: &Scene, world: &WorldGeometry, graph: &ActionGraph, opts: &FigureOptions) -> View {
     let mut ext = world.initial().extent();
     if let Some(known) = world.initial().grid().and_then(|g| known_area(g.grid())) {
         // Maps often have wide unknown margins: show the known part only.
@@ -91,17 +86,10 @@ pub(crate) fn view(
     for n in &graph.nodes {
         include(&mut b, &n.position);
     }
-    let mut area = b
-        .unwrap_or(Aabb::new(Point::new(-1.0, -1.0), Point::new(1.0, 1.0)))
-        .inflated(0.25);
+    let mut area = b.unwrap_or(Aabb::new(Point::new(-1.0, -1.0), Point::new(1.0, 1.0))).inflated(0.25);
     if area.width() < 1.0 || area.height() < 1.0 {
         area = area.inflated(0.5);
     }
     let ppm = opts.effective_ppm(area.width(), area.height());
-    View {
-        area,
-        ppm,
-        width: area.width() * ppm,
-        height: area.height() * ppm,
-    }
+    View { area, ppm, width: area.width() * ppm, height: area.height() * ppm }
 }

@@ -92,17 +92,14 @@ fn finite(path: &Path, field: &str, v: &[f64]) -> Result<(), SceneError> {
 
 fn resolve(base: &Path, rel: &str) -> PathBuf {
     let p = Path::new(rel);
-    if p.is_absolute() {
-        p.to_path_buf()
-    } else {
-        base.parent().unwrap_or(Path::new(".")).join(p)
-    }
+    if p.is_absolute() { p.to_path_buf() } else { base.parent().unwrap_or(Path::new(".")).join(p) }
 }
 
 fn validate(raw: RawScene, path: &Path, options: &LoadOptions<'_>) -> Result<Scene, SceneError> {
-    let name = raw.name.clone().unwrap_or_else(|| {
-        path.file_stem().and_then(|s| s.to_str()).unwrap_or("scene").to_string()
-    });
+    let name = raw
+        .name
+        .clone()
+        .unwrap_or_else(|| path.file_stem().and_then(|s| s.to_str()).unwrap_or("scene").to_string());
 
     let bounds = match &raw.bounds {
         None => None,
@@ -121,7 +118,11 @@ fn validate(raw: RawScene, path: &Path, options: &LoadOptions<'_>) -> Result<Sce
         Some(rel) => {
             let yaml = resolve(path, rel);
             if !yaml.exists() {
-                return Err(SceneError::new(path, "occupancy", format!("map file not found: {}", yaml.display())));
+                return Err(SceneError::new(
+                    path,
+                    "occupancy",
+                    format!("map file not found: {}", yaml.display()),
+                ));
             }
             let grid = crate::ros_map::load_ros_map(&yaml)?;
             Some((yaml, Arc::new(grid)))
@@ -158,35 +159,54 @@ fn validate(raw: RawScene, path: &Path, options: &LoadOptions<'_>) -> Result<Sce
         o.shape
             .validate()
             .map_err(|e| SceneError::new(path, format!("objects[{i}].shape"), e.to_string()))?;
-        objects.push(Object { id: o.id.clone(), label: o.label.clone(), pose: o.pose, shape: o.shape.clone() });
+        objects.push(Object {
+            id: o.id.clone(),
+            label: o.label.clone(),
+            pose: o.pose,
+            shape: o.shape.clone(),
+        });
     }
 
     // robot
     let r = &raw.robot;
     finite(path, "robot.pose", &[r.pose.x, r.pose.y, r.pose.yaw])?;
-    let footprint =
-        Footprint::new(r.footprint.clone()).map_err(|e| SceneError::new(path, "robot.footprint", e.to_string()))?;
+    let footprint = Footprint::new(r.footprint.clone())
+        .map_err(|e| SceneError::new(path, "robot.footprint", e.to_string()))?;
     let mut subsystems = Vec::new();
     for (i, s) in r.subsystems.iter().enumerate() {
-        options.subsystems.create(s).map_err(|m| SceneError::new(path, format!("robot.subsystems[{i}]"), m))?;
+        options
+            .subsystems
+            .create(s)
+            .map_err(|m| SceneError::new(path, format!("robot.subsystems[{i}]"), m))?;
         if subsystems.contains(s) {
-            return Err(SceneError::new(path, format!("robot.subsystems[{i}]"), format!("'{s}' is listed twice")));
+            return Err(SceneError::new(
+                path,
+                format!("robot.subsystems[{i}]"),
+                format!("'{s}' is listed twice"),
+            ));
         }
         subsystems.push(s.clone());
     }
-    if let Some(h) = &r.holding {
-        if !seen.contains_key(h) {
-            return Err(SceneError::new(path, "robot.holding", format!("unknown object id '{h}'")));
-        }
+    if let Some(h) = &r.holding
+        && !seen.contains_key(h)
+    {
+        return Err(SceneError::new(path, "robot.holding", format!("unknown object id '{h}'")));
     }
     let robot_name = r.name.clone().unwrap_or_else(|| "robot".to_string());
-    let robot = Robot { name: robot_name.clone(), pose: r.pose, footprint, subsystems, holding: r.holding.clone() };
+    let robot =
+        Robot { name: robot_name.clone(), pose: r.pose, footprint, subsystems, holding: r.holding.clone() };
 
-    let known = |id: &str| seen.contains_key(id) || id == robot_name || robot.subsystems.iter().any(|s| s == id) || id == "robot";
+    let known = |id: &str| {
+        seen.contains_key(id) || id == robot_name || robot.subsystems.iter().any(|s| s == id) || id == "robot"
+    };
     let relation = |field: String, t: &[String; 3]| -> Result<Relation, SceneError> {
         for (k, id) in [(0, &t[0]), (2, &t[2])] {
             if !known(id) {
-                return Err(SceneError::new(path, format!("{field}[{k}]"), format!("unknown object id '{id}'")));
+                return Err(SceneError::new(
+                    path,
+                    format!("{field}[{k}]"),
+                    format!("unknown object id '{id}'"),
+                ));
             }
         }
         if t[1].trim().is_empty() {
@@ -206,7 +226,11 @@ fn validate(raw: RawScene, path: &Path, options: &LoadOptions<'_>) -> Result<Sce
         Some(serde_json::Value::String(rel)) => {
             let p = resolve(path, rel);
             if !p.is_file() {
-                return Err(SceneError::new(path, "knowledge", format!("knowledge file not found: {}", p.display())));
+                return Err(SceneError::new(
+                    path,
+                    "knowledge",
+                    format!("knowledge file not found: {}", p.display()),
+                ));
             }
             Some(KnowledgeSource::File(p))
         }
@@ -255,19 +279,20 @@ fn validate(raw: RawScene, path: &Path, options: &LoadOptions<'_>) -> Result<Sce
 }
 
 fn validate_hri(h: &RawHri, path: &Path, ids: &BTreeMap<String, usize>) -> Result<HriSettings, SceneError> {
-    if let Some(t) = &h.task {
-        if t != "taking_orders" && t != "serving_drinks" {
-            return Err(SceneError::new(
-                path,
-                "hri.task",
-                format!("unknown task '{t}', known: serving_drinks, taking_orders"),
-            ));
-        }
+    if let Some(t) = &h.task
+        && t != "taking_orders"
+        && t != "serving_drinks"
+    {
+        return Err(SceneError::new(
+            path,
+            "hri.task",
+            format!("unknown task '{t}', known: serving_drinks, taking_orders"),
+        ));
     }
-    if let Some(w) = h.w_s {
-        if !w.is_finite() || !(0.0..=1.0).contains(&w) {
-            return Err(SceneError::new(path, "hri.w_s", format!("must be in [0, 1], got {w}")));
-        }
+    if let Some(w) = h.w_s
+        && (!w.is_finite() || !(0.0..=1.0).contains(&w))
+    {
+        return Err(SceneError::new(path, "hri.w_s", format!("must be in [0, 1], got {w}")));
     }
     for (id, r) in &h.held_reliability {
         let field = format!("hri.held_reliability.{id}");
@@ -278,10 +303,14 @@ fn validate_hri(h: &RawHri, path: &Path, ids: &BTreeMap<String, usize>) -> Resul
             return Err(SceneError::new(path, field, format!("must be in [0, 1], got {r}")));
         }
     }
-    if let Some(g) = h.grid_resolution {
-        if !g.is_finite() || g <= 0.0 {
-            return Err(SceneError::new(path, "hri.grid_resolution", format!("must be a positive number, got {g}")));
-        }
+    if let Some(g) = h.grid_resolution
+        && (!g.is_finite() || g <= 0.0)
+    {
+        return Err(SceneError::new(
+            path,
+            "hri.grid_resolution",
+            format!("must be a positive number, got {g}"),
+        ));
     }
     Ok(HriSettings {
         task: h.task.clone(),
@@ -301,17 +330,20 @@ fn check_positions(scene: &Scene, path: &Path) -> Result<(), SceneError> {
         return Err(SceneError::new(
             path,
             "robot.pose",
-            format!("the start ({:.3}, {:.3}) is not free for the footprint: it touches {c}", start.x, start.y),
+            format!(
+                "the start ({:.3}, {:.3}) is not free for the footprint: it touches {c}",
+                start.x, start.y
+            ),
         ));
     }
-    if let Some(g) = scene.task.goal.position {
-        if let Some(c) = set.footprint_collision(&g, fp) {
-            return Err(SceneError::new(
-                path,
-                "task.goal.position",
-                format!("the goal ({:.3}, {:.3}) is not free for the footprint: it touches {c}", g.x, g.y),
-            ));
-        }
+    if let Some(g) = scene.task.goal.position
+        && let Some(c) = set.footprint_collision(&g, fp)
+    {
+        return Err(SceneError::new(
+            path,
+            "task.goal.position",
+            format!("the goal ({:.3}, {:.3}) is not free for the footprint: it touches {c}", g.x, g.y),
+        ));
     }
     Ok(())
 }

@@ -153,11 +153,7 @@ impl CellRule {
     fn classify(&self, v: f64) -> CellState {
         match self.mode {
             MapMode::Trinary | MapMode::Scale => {
-                let p = if self.negate {
-                    v / 255.0
-                } else {
-                    (255.0 - v) / 255.0
-                };
+                let p = if self.negate { v / 255.0 } else { (255.0 - v) / 255.0 };
                 if p > self.occupied_thresh {
                     CellState::Occupied
                 } else if p < self.free_thresh {
@@ -200,11 +196,7 @@ pub fn load_ros_map(yaml_path: &Path) -> Result<OccupancyGrid, SceneError> {
         ));
     }
     let cells = classify_image(&img, &meta.rule).ok_or_else(|| {
-        SceneError::new(
-            &meta.image,
-            "image",
-            "the decoded pixel data is shorter than the image",
-        )
+        SceneError::new(&meta.image, "image", "the decoded pixel data is shorter than the image")
     })?;
     OccupancyGrid::new(width, height, meta.resolution, meta.origin, cells)
         .map_err(|e| SceneError::new(&meta.image, "image", format!("cannot build the grid: {e}")))
@@ -213,16 +205,13 @@ pub fn load_ros_map(yaml_path: &Path) -> Result<OccupancyGrid, SceneError> {
 /// Reads the YAML file as UTF-8 text, refusing huge files.
 fn read_yaml_text(path: &Path) -> Result<String, SceneError> {
     let err = |msg: String| SceneError::new(path, "", msg);
-    let file =
-        std::fs::File::open(path).map_err(|e| err(format!("cannot read the map yaml: {e}")))?;
+    let file = std::fs::File::open(path).map_err(|e| err(format!("cannot read the map yaml: {e}")))?;
     let mut bytes = Vec::new();
     file.take(MAX_YAML_BYTES + 1)
         .read_to_end(&mut bytes)
         .map_err(|e| err(format!("cannot read the map yaml: {e}")))?;
     if bytes.len() as u64 > MAX_YAML_BYTES {
-        return Err(err(format!(
-            "the map yaml is larger than {MAX_YAML_BYTES} bytes"
-        )));
+        return Err(err(format!("the map yaml is larger than {MAX_YAML_BYTES} bytes")));
     }
     String::from_utf8(bytes).map_err(|e| err(format!("the map yaml is not UTF-8 text: {e}")))
 }
@@ -235,9 +224,8 @@ fn parse_map_yaml(yaml_path: &Path, text: &str) -> Result<MapMeta, SceneError> {
     if let Err(e) = serde_yaml_ng::from_str::<de::IgnoredAny>(text) {
         return Err(located_error(yaml_path, &e));
     }
-    let raw: MapYaml =
-        serde_path_to_error::deserialize(serde_yaml_ng::Deserializer::from_str(text))
-            .map_err(|e| yaml_error(yaml_path, e))?;
+    let raw: MapYaml = serde_path_to_error::deserialize(serde_yaml_ng::Deserializer::from_str(text))
+        .map_err(|e| yaml_error(yaml_path, e))?;
     let err = |field: &str, msg: String| SceneError::new(yaml_path, field, msg);
     let missing = |field: &str| err(field, "missing required field".into());
 
@@ -262,81 +250,49 @@ fn parse_map_yaml(yaml_path: &Path, text: &str) -> Result<MapMeta, SceneError> {
         _ => {
             return Err(err(
                 "origin",
-                format!(
-                    "must be [x, y, yaw] (3 numbers), not {} numbers",
-                    origin.len()
-                ),
+                format!("must be [x, y, yaw] (3 numbers), not {} numbers", origin.len()),
             ));
         }
     };
     if !origin.is_finite() {
         return Err(err(
             "origin",
-            format!(
-                "must hold finite numbers, not [{}, {}, {}]",
-                origin.x, origin.y, origin.yaw
-            ),
+            format!("must hold finite numbers, not [{}, {}, {}]", origin.x, origin.y, origin.yaw),
         ));
     }
 
     let negate = raw.negate.ok_or_else(|| missing("negate"))?.0;
-    let occupied_thresh = raw
-        .occupied_thresh
-        .ok_or_else(|| missing("occupied_thresh"))?;
+    let occupied_thresh = raw.occupied_thresh.ok_or_else(|| missing("occupied_thresh"))?;
     let free_thresh = raw.free_thresh.ok_or_else(|| missing("free_thresh"))?;
-    for (field, t) in [
-        ("occupied_thresh", occupied_thresh),
-        ("free_thresh", free_thresh),
-    ] {
+    for (field, t) in [("occupied_thresh", occupied_thresh), ("free_thresh", free_thresh)] {
         if !(0.0..=1.0).contains(&t) {
             return Err(err(field, format!("must be between 0 and 1, not {t}")));
         }
     }
     if free_thresh > occupied_thresh {
-        return Err(err(
-            "free_thresh",
-            format!("{free_thresh} is above occupied_thresh {occupied_thresh}"),
-        ));
+        return Err(err("free_thresh", format!("{free_thresh} is above occupied_thresh {occupied_thresh}")));
     }
     let mode = raw.mode.unwrap_or_default();
 
-    Ok(MapMeta {
-        image,
-        resolution,
-        origin,
-        rule: CellRule {
-            mode,
-            negate,
-            occupied_thresh,
-            free_thresh,
-        },
-    })
+    Ok(MapMeta { image, resolution, origin, rule: CellRule { mode, negate, occupied_thresh, free_thresh } })
 }
 
 /// A YAML syntax or type error: the field path when there is one, else the
 /// line and column.
 fn yaml_error(yaml_path: &Path, e: serde_path_to_error::Error<serde_yaml_ng::Error>) -> SceneError {
     // A path with an unknown segment (`?`) comes from a syntax error.
-    let known = !e
-        .path()
-        .iter()
-        .any(|s| matches!(s, serde_path_to_error::Segment::Unknown));
+    let known = !e.path().iter().any(|s| matches!(s, serde_path_to_error::Segment::Unknown));
     let path = e.path().to_string();
     let inner = e.into_inner();
     let message = inner.to_string();
     if known && path != "." && !path.is_empty() {
         // serde_yaml_ng's message may start with the path too: say it once.
-        let message = message
-            .strip_prefix(&format!("{path}: "))
-            .unwrap_or(&message)
-            .to_string();
+        let message = message.strip_prefix(&format!("{path}: ")).unwrap_or(&message).to_string();
         return SceneError::new(yaml_path, path, message);
     }
     // serde reports a repeated key at the mapping, without a path: name it.
-    if let Some(key) = message
-        .strip_prefix("duplicate field `")
-        .and_then(|rest| rest.split_once('`'))
-        .map(|(key, _)| key)
+    if let Some(key) =
+        message.strip_prefix("duplicate field `").and_then(|rest| rest.split_once('`')).map(|(key, _)| key)
     {
         return SceneError::new(yaml_path, key, message.clone());
     }
@@ -361,11 +317,10 @@ fn located_error(yaml_path: &Path, e: &serde_yaml_ng::Error) -> SceneError {
 /// extension), within `MAX_IMAGE_BYTES`.
 fn decode_image(path: &Path) -> Result<DynamicImage, SceneError> {
     let err = |msg: String| SceneError::new(path, "image", msg);
-    let reader = image::ImageReader::open(path)
-        .map_err(|e| err(format!("cannot read the map image: {e}")))?;
-    let mut reader = reader
-        .with_guessed_format()
-        .map_err(|e| err(format!("cannot read the map image: {e}")))?;
+    let reader =
+        image::ImageReader::open(path).map_err(|e| err(format!("cannot read the map image: {e}")))?;
+    let mut reader =
+        reader.with_guessed_format().map_err(|e| err(format!("cannot read the map image: {e}")))?;
     if reader.format().is_none() {
         return Err(err("not a PGM or PNG image".into()));
     }
@@ -373,13 +328,12 @@ fn decode_image(path: &Path) -> Result<DynamicImage, SceneError> {
     limits.max_alloc = Some(MAX_IMAGE_BYTES);
     reader.limits(limits);
     reader.decode().map_err(|e| match e {
-        image::ImageError::Limits(_) => err(format!(
-            "the image is too large: decoding it needs more than {} MiB",
-            MAX_IMAGE_BYTES >> 20
-        )),
-        image::ImageError::IoError(io) if io.kind() == std::io::ErrorKind::UnexpectedEof => err(
-            format!("cannot decode the map image: the file is truncated ({io})"),
-        ),
+        image::ImageError::Limits(_) => {
+            err(format!("the image is too large: decoding it needs more than {} MiB", MAX_IMAGE_BYTES >> 20))
+        }
+        image::ImageError::IoError(io) if io.kind() == std::io::ErrorKind::UnexpectedEof => {
+            err(format!("cannot decode the map image: the file is truncated ({io})"))
+        }
         e => err(format!("cannot decode the map image: {e}")),
     })
 }
@@ -434,10 +388,8 @@ mod tests {
     fn temp_dir(tag: &str) -> PathBuf {
         static N: AtomicUsize = AtomicUsize::new(0);
         let n = N.fetch_add(1, Ordering::Relaxed);
-        let dir = std::env::temp_dir().join(format!(
-            "actgraph-ros-map-unit-{}-{tag}-{n}",
-            std::process::id()
-        ));
+        let dir =
+            std::env::temp_dir().join(format!("actgraph-ros-map-unit-{}-{tag}-{n}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
         dir
@@ -468,12 +420,8 @@ mod tests {
         r
     }
 
-    const TRINARY: CellRule = CellRule {
-        mode: MapMode::Trinary,
-        negate: false,
-        occupied_thresh: 0.65,
-        free_thresh: 0.196,
-    };
+    const TRINARY: CellRule =
+        CellRule { mode: MapMode::Trinary, negate: false, occupied_thresh: 0.65, free_thresh: 0.196 };
 
     #[test]
     fn trinary_thresholds_match_map_server() {
@@ -484,11 +432,7 @@ mod tests {
         // p = 50/255 = 0.19608 is just above 0.196: unknown (map_saver's grey).
         assert_eq!(r.classify(205.0), CellState::Unknown);
         // p = 0.65 exactly is not above occupied_thresh.
-        let half = CellRule {
-            occupied_thresh: 0.6,
-            free_thresh: 0.2,
-            ..r
-        };
+        let half = CellRule { occupied_thresh: 0.6, free_thresh: 0.2, ..r };
         assert_eq!(half.classify(102.0), CellState::Unknown); // p = 0.6
         assert_eq!(half.classify(204.0), CellState::Unknown); // p = 0.2
         assert_eq!(half.classify(205.0), CellState::Free);
@@ -497,11 +441,7 @@ mod tests {
 
     #[test]
     fn raw_mode_reads_ros_cell_values() {
-        let r = CellRule {
-            mode: MapMode::Raw,
-            negate: true,
-            ..TRINARY
-        };
+        let r = CellRule { mode: MapMode::Raw, negate: true, ..TRINARY };
         assert_eq!(r.classify(0.0), CellState::Free);
         assert_eq!(r.classify(19.0), CellState::Free);
         assert_eq!(r.classify(20.0), CellState::Unknown);
@@ -531,25 +471,17 @@ mod tests {
         assert_eq!(g.cell(1, 0), CellState::Occupied);
 
         let neg_bool = yaml("map.pgm", "").replace("negate: 0", "negate: true");
-        assert_eq!(
-            load("negate-bool", &neg_bool, &img).unwrap().cell(0, 1),
-            CellState::Free
-        );
+        assert_eq!(load("negate-bool", &neg_bool, &img).unwrap().cell(0, 1), CellState::Free);
     }
 
     #[test]
     fn origin_yaw_turns_the_grid() {
-        let text = yaml("map.pgm", "").replace(
-            "origin: [0.0, 0.0, 0.0]",
-            "origin: [1.0, 2.0, 1.5707963267948966]",
-        );
+        let text =
+            yaml("map.pgm", "").replace("origin: [0.0, 0.0, 0.0]", "origin: [1.0, 2.0, 1.5707963267948966]");
         // 3 wide, 2 high; only the bottom-right pixel is occupied.
         let img = pgm(3, 2, &[254, 254, 254, 254, 254, 0]);
         let g = load("yaw", &text, &img).unwrap();
-        assert_eq!(
-            g.origin(),
-            Pose2::new(1.0, 2.0, std::f64::consts::FRAC_PI_2)
-        );
+        assert_eq!(g.origin(), Pose2::new(1.0, 2.0, std::f64::consts::FRAC_PI_2));
         assert_eq!(g.cell(2, 0), CellState::Occupied);
         // Grid x runs along map +y, grid y along map -x.
         let c = g.cell_center(2, 0);
@@ -559,14 +491,8 @@ mod tests {
         assert!(g.is_blocked(2, 0));
         assert!(!g.is_blocked(0, 0));
         let e = g.extent();
-        assert!(
-            (e.min.x - 0.0).abs() < 1e-12 && (e.max.x - 1.0).abs() < 1e-12,
-            "{e:?}"
-        );
-        assert!(
-            (e.min.y - 2.0).abs() < 1e-12 && (e.max.y - 3.5).abs() < 1e-12,
-            "{e:?}"
-        );
+        assert!((e.min.x - 0.0).abs() < 1e-12 && (e.max.x - 1.0).abs() < 1e-12, "{e:?}");
+        assert!((e.min.y - 2.0).abs() < 1e-12 && (e.max.y - 3.5).abs() < 1e-12, "{e:?}");
     }
 
     #[test]
@@ -591,14 +517,7 @@ mod tests {
         // One RGBA row: (0,0,255) averages 85 -> p = 0.667 occupied;
         // (255,255,0) averages 170 -> p = 0.333 unknown; white transparent -> free.
         let px = [0u8, 0, 255, 255, 255, 255, 0, 255, 255, 255, 255, 0];
-        image::save_buffer(
-            dir.join("m.png"),
-            &px,
-            3,
-            1,
-            image::ExtendedColorType::Rgba8,
-        )
-        .unwrap();
+        image::save_buffer(dir.join("m.png"), &px, 3, 1, image::ExtendedColorType::Rgba8).unwrap();
         std::fs::write(dir.join("m.yaml"), yaml("m.png", "")).unwrap();
         let g = load_ros_map(&dir.join("m.yaml")).unwrap();
         assert_eq!(
@@ -614,67 +533,26 @@ mod tests {
         let field = |text: &str| parse_map_yaml(y, text).unwrap_err().field;
         let ok = yaml("map.pgm", "");
         assert!(parse_map_yaml(y, &ok).is_ok());
-        assert_eq!(
-            parse_map_yaml(y, &ok).unwrap().image,
-            Path::new("/maps/map.pgm")
-        );
+        assert_eq!(parse_map_yaml(y, &ok).unwrap().image, Path::new("/maps/map.pgm"));
         let abs = yaml("/elsewhere/map.pgm", "");
-        assert_eq!(
-            parse_map_yaml(y, &abs).unwrap().image,
-            Path::new("/elsewhere/map.pgm")
-        );
-        assert_eq!(
-            field(&ok.replace("resolution: 0.5", "resolution: abc")),
-            "resolution"
-        );
-        assert_eq!(
-            field(&ok.replace("resolution: 0.5", "resolution: .inf")),
-            "resolution"
-        );
-        assert_eq!(
-            field(&ok.replace("resolution: 0.5", "resolution: 0")),
-            "resolution"
-        );
-        assert_eq!(
-            field(&ok.replace("[0.0, 0.0, 0.0]", "[0.0, 0.0]")),
-            "origin"
-        );
-        assert_eq!(
-            field(&ok.replace("[0.0, 0.0, 0.0]", "[0.0, x, 0.0]")),
-            "origin[1]"
-        );
-        assert_eq!(
-            field(&ok.replace("[0.0, 0.0, 0.0]", "[0.0, 0.0, .inf]")),
-            "origin"
-        );
+        assert_eq!(parse_map_yaml(y, &abs).unwrap().image, Path::new("/elsewhere/map.pgm"));
+        assert_eq!(field(&ok.replace("resolution: 0.5", "resolution: abc")), "resolution");
+        assert_eq!(field(&ok.replace("resolution: 0.5", "resolution: .inf")), "resolution");
+        assert_eq!(field(&ok.replace("resolution: 0.5", "resolution: 0")), "resolution");
+        assert_eq!(field(&ok.replace("[0.0, 0.0, 0.0]", "[0.0, 0.0]")), "origin");
+        assert_eq!(field(&ok.replace("[0.0, 0.0, 0.0]", "[0.0, x, 0.0]")), "origin[1]");
+        assert_eq!(field(&ok.replace("[0.0, 0.0, 0.0]", "[0.0, 0.0, .inf]")), "origin");
         assert_eq!(field(&ok.replace("negate: 0", "negate: 2")), "negate");
         assert_eq!(field(&ok.replace("negate: 0", "negate: maybe")), "negate");
         assert_eq!(field(&ok.replace("negate: 0\n", "")), "negate");
-        assert_eq!(
-            field(&ok.replace("free_thresh: 0.196", "free_thresh: -0.1")),
-            "free_thresh"
-        );
-        assert_eq!(
-            field(&ok.replace("free_thresh: 0.196", "free_thresh: .nan")),
-            "free_thresh"
-        );
-        assert_eq!(
-            field(&ok.replace("free_thresh: 0.196", "free_thresh: 0.7")),
-            "free_thresh"
-        );
-        assert_eq!(
-            field(&ok.replace("occupied_thresh: 0.65", "occupied_thresh: 2")),
-            "occupied_thresh"
-        );
+        assert_eq!(field(&ok.replace("free_thresh: 0.196", "free_thresh: -0.1")), "free_thresh");
+        assert_eq!(field(&ok.replace("free_thresh: 0.196", "free_thresh: .nan")), "free_thresh");
+        assert_eq!(field(&ok.replace("free_thresh: 0.196", "free_thresh: 0.7")), "free_thresh");
+        assert_eq!(field(&ok.replace("occupied_thresh: 0.65", "occupied_thresh: 2")), "occupied_thresh");
         assert_eq!(field(&ok.replace("image: map.pgm", "image: ''")), "image");
         assert_eq!(field(&ok.replace("image: map.pgm", "image: ~")), "image");
         assert_eq!(field(""), "image");
-        assert!(
-            parse_map_yaml(y, "[1, 2]")
-                .unwrap_err()
-                .message
-                .contains("map_server keys")
-        );
+        assert!(parse_map_yaml(y, "[1, 2]").unwrap_err().message.contains("map_server keys"));
         assert_eq!(field("image: a\nimage: b\n"), "image");
         for bad in [
             "image: a\n b: c\n",
@@ -685,10 +563,7 @@ mod tests {
         ] {
             let e = parse_map_yaml(y, bad).unwrap_err();
             assert!(e.field.starts_with("line "), "{bad:?}: {e}");
-            assert!(
-                !e.message.contains(&format!(" at {}", e.field)),
-                "said once: {e}"
-            );
+            assert!(!e.message.contains(&format!(" at {}", e.field)), "said once: {e}");
         }
         // Extra keys, comments and integer numbers are fine.
         let extra = format!("{ok}# comment\nextra_key: [1, 2]\n").replace("0.5", "1");
@@ -726,10 +601,7 @@ mod tests {
         for (i, bytes) in cases.iter().enumerate() {
             std::fs::write(dir.join("map.pgm"), bytes).unwrap();
             match load_ros_map(&y) {
-                Ok(g) => assert_eq!(
-                    g.width() * g.height(),
-                    g.counts().0 + g.counts().1 + g.counts().2
-                ),
+                Ok(g) => assert_eq!(g.width() * g.height(), g.counts().0 + g.counts().1 + g.counts().2),
                 Err(e) => {
                     assert_eq!(e.file, dir.join("map.pgm"), "case {i}: {e}");
                     assert_eq!(e.field, "image", "case {i}: {e}");

@@ -72,7 +72,7 @@ impl fmt::Debug for SubsystemRegistration {
 impl SubsystemRegistry {
     /// Collects every linked registration; duplicate names are an error.
     pub fn from_inventory() -> Result<Self, RegistryError> {
-        Self::from_registrations(inventory::iter::<SubsystemRegistration>.into_iter())
+        Self::from_registrations(inventory::iter::<SubsystemRegistration>)
     }
 
     /// Builds a registry from explicit registrations (used by tests).
@@ -99,7 +99,11 @@ impl SubsystemRegistry {
             Some(r) => Ok((r.construct)()),
             None => Err(format!(
                 "unknown subsystem '{name}', known: {}",
-                if self.entries.is_empty() { "none (no subsystem plugin is linked)".to_string() } else { self.names().join(", ") }
+                if self.entries.is_empty() {
+                    "none (no subsystem plugin is linked)".to_string()
+                } else {
+                    self.names().join(", ")
+                }
             )),
         }
     }

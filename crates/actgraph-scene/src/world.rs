@@ -2,9 +2,7 @@
 //! obstacles for the base, the bounds wall, the map, and virtual bounds.
 
 use crate::Scene;
-use actgraph_geometry::{
-    Aabb, GridClearance, Obstacle, ObstacleKind, ObstacleSet, PlacedShape, Point,
-};
+use actgraph_geometry::{Aabb, GridClearance, Obstacle, ObstacleKind, ObstacleSet, PlacedShape, Point};
 use std::sync::Arc;
 
 /// Settings for turning a scene into obstacles.
@@ -51,10 +49,7 @@ impl WorldGeometry {
                 PlacedShape::Polygon { vertices: poly.clone() },
             ));
         }
-        let grid = scene
-            .occupancy
-            .as_ref()
-            .map(|(_, g)| Arc::new(GridClearance::new(g.as_ref().clone())));
+        let grid = scene.occupancy.as_ref().map(|(_, g)| Arc::new(GridClearance::new(g.as_ref().clone())));
         let mut bounds = scene.bounds;
         let mut virtual_bounds = false;
         if bounds.is_none() && grid.is_none() {

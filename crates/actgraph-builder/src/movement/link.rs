@@ -13,11 +13,8 @@ pub fn link_candidates(
     p: &Point,
     k: usize,
 ) -> Vec<(u32, f64)> {
-    let mut order: Vec<(f64, u32)> = points
-        .iter()
-        .enumerate()
-        .map(|(i, q)| ((q - p).norm_squared(), i as u32))
-        .collect();
+    let mut order: Vec<(f64, u32)> =
+        points.iter().enumerate().map(|(i, q)| ((q - p).norm_squared(), i as u32)).collect();
     order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     let mut out = Vec::new();
     let (mut lo, mut hi) = (0usize, k.max(1));

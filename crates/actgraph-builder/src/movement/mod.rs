@@ -72,7 +72,11 @@ pub struct MovementGraph {
 /// Builds `G^m` for `set` and `footprint`. Every node's clearance is at
 /// least the footprint's circumscribed radius and every edge is swept
 /// collision-free.
-pub fn build_movement_graph(set: &ObstacleSet, footprint: &Footprint, settings: &MovementSettings) -> MovementGraph {
+pub fn build_movement_graph(
+    set: &ObstacleSet,
+    footprint: &Footprint,
+    settings: &MovementSettings,
+) -> MovementGraph {
     let r = footprint.radius();
     let gvd = generalized_voronoi(set, r, settings);
     let simple = simplify(&gvd, set, footprint, settings);

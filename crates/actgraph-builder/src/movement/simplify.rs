@@ -72,7 +72,12 @@ fn prune(g: &Gvd, limit: f64, alive: &mut [bool]) {
 }
 
 /// Simplifies the GVD as described in the module docs.
-pub fn simplify(g: &Gvd, set: &ObstacleSet, footprint: &Footprint, settings: &MovementSettings) -> Simplified {
+pub fn simplify(
+    g: &Gvd,
+    set: &ObstacleSet,
+    footprint: &Footprint,
+    settings: &MovementSettings,
+) -> Simplified {
     let n = g.points.len();
     let mut alive = vec![true; g.edges.len()];
     if settings.prune_length > 0.0 {
@@ -92,7 +97,11 @@ pub fn simplify(g: &Gvd, set: &ObstacleSet, footprint: &Footprint, settings: &Mo
         out_index[v as usize]
     };
 
-    let walk = |start: u32, first_edge: u32, out: &mut Simplified, edge_done: &mut Vec<bool>, node: &mut dyn FnMut(u32, &mut Simplified) -> u32| {
+    let walk = |start: u32,
+                first_edge: u32,
+                out: &mut Simplified,
+                edge_done: &mut Vec<bool>,
+                node: &mut dyn FnMut(u32, &mut Simplified) -> u32| {
         let mut chain = vec![start];
         let (mut v, mut e) = (start, first_edge);
         loop {

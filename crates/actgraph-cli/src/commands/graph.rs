@@ -1,10 +1,10 @@
 //! `actgraph graph`: builds the graph, describes and/or draws it.
 
 use super::common::{pipeline_error, write_svg};
-use actgraph_builder::Method;
 use crate::context::load;
 use crate::exit::CliError;
 use crate::report::{GraphReport, Timing, ms};
+use actgraph_builder::Method;
 use actgraph_builder::MovementSettings;
 use actgraph_planner::{PlanSettings, best_strategy, build, plan_strategies};
 use std::path::Path;
@@ -14,7 +14,8 @@ pub(crate) fn run(path: &Path, method: Method, json: bool, svg: Option<&Path>) -
     let built = build(&scene, method, &MovementSettings::default()).map_err(|e| pipeline_error(&scene, e))?;
     if let Some(svg_path) = svg {
         let sets = [built.world.initial()];
-        let strategies = plan_strategies(&built.graph, &sets, &scene.robot.footprint, &PlanSettings::default());
+        let strategies =
+            plan_strategies(&built.graph, &sets, &scene.robot.footprint, &PlanSettings::default());
         let best = best_strategy(&strategies).and_then(|b| strategies.iter().find(|s| s.id == b));
         let fig = actgraph_render::graph_svg(&scene, &built.world, &built.graph, best, &Default::default());
         write_svg(svg_path, &fig)?;
@@ -28,7 +29,10 @@ pub(crate) fn run(path: &Path, method: Method, json: bool, svg: Option<&Path>) -
             built.world.has_virtual_bounds(),
             Timing { build: ms(built.build_time), plan: None },
         );
-        crate::output::emit(&format!("{}\n", serde_json::to_string_pretty(&report).expect("reports serialise")));
+        crate::output::emit(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&report).expect("reports serialise")
+        ));
     } else {
         use std::fmt::Write as _;
         let mut o = String::new();
@@ -46,7 +50,15 @@ pub(crate) fn run(path: &Path, method: Method, json: bool, svg: Option<&Path>) -
             let _ = writeln!(
                 o,
                 "  layer {}: {} sites, {} voronoi vertices, {} valid, {} gvd nodes, {} corner nodes, {} gvd edges, {} shortcuts (of {} delaunay edges tested)",
-                l.index, m.gvd.sites, m.gvd.voronoi_vertices, m.gvd.valid_vertices, m.gvd_nodes, m.corner_nodes, m.gvd_edges, m.shortcut_edges, m.delaunay_candidates
+                l.index,
+                m.gvd.sites,
+                m.gvd.voronoi_vertices,
+                m.gvd.valid_vertices,
+                m.gvd_nodes,
+                m.corner_nodes,
+                m.gvd_edges,
+                m.shortcut_edges,
+                m.delaunay_candidates
             );
         }
         crate::output::emit(&o);

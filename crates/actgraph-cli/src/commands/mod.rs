@@ -14,7 +14,9 @@ pub(crate) fn run(cli: &Cli) -> Result<i32, CliError> {
         Command::Plan { scene, method, json, svg, no_shorten } => {
             plan::run(scene, (*method).into(), *json, svg.as_deref(), !*no_shorten)
         }
-        Command::Graph { scene, method, json, svg } => graph::run(scene, (*method).into(), *json, svg.as_deref()),
+        Command::Graph { scene, method, json, svg } => {
+            graph::run(scene, (*method).into(), *json, svg.as_deref())
+        }
         Command::Plugins => plugins::run(),
     }
 }

@@ -1,15 +1,21 @@
 //! `actgraph plan`: builds the graph, plans every strategy, prints them.
 
 use super::common::{pipeline_error, write_svg};
-use actgraph_builder::Method;
 use crate::context::load;
 use crate::exit::CliError;
 use crate::report::{GraphCounts, PlanReport, Timing, ms};
+use actgraph_builder::Method;
 use actgraph_builder::MovementSettings;
 use actgraph_planner::{PlanSettings, Strategy, plan_scene};
 use std::path::Path;
 
-pub(crate) fn run(path: &Path, method: Method, json: bool, svg: Option<&Path>, shorten: bool) -> Result<i32, CliError> {
+pub(crate) fn run(
+    path: &Path,
+    method: Method,
+    json: bool,
+    svg: Option<&Path>,
+    shorten: bool,
+) -> Result<i32, CliError> {
     let scene = load(path)?;
     if scene.task.goal.position.is_none() {
         return Err(CliError::BadInput(format!(
@@ -20,10 +26,18 @@ pub(crate) fn run(path: &Path, method: Method, json: bool, svg: Option<&Path>, s
     let planning = PlanSettings { shorten, ..Default::default() };
     let planned = plan_scene(&scene, method, &MovementSettings::default(), &planning)
         .map_err(|e| pipeline_error(&scene, e))?;
-    let (built, strategies, best, plan_time) = (&planned.built, &planned.strategies, planned.best, planned.plan_time);
+    let (built, strategies, best, plan_time) =
+        (&planned.built, &planned.strategies, planned.best, planned.plan_time);
 
     if let Some(svg_path) = svg {
-        let fig = actgraph_render::plan_svg(&scene, &built.world, &built.graph, strategies, best, &Default::default());
+        let fig = actgraph_render::plan_svg(
+            &scene,
+            &built.world,
+            &built.graph,
+            strategies,
+            best,
+            &Default::default(),
+        );
         write_svg(svg_path, &fig)?;
     }
     let reason = best.is_none().then(|| "no strategy reaches the goal".to_string());
@@ -37,9 +51,21 @@ pub(crate) fn run(path: &Path, method: Method, json: bool, svg: Option<&Path>, s
             timing_ms: Timing { build: ms(built.build_time), plan: Some(ms(plan_time)) },
             reason: reason.clone(),
         };
-        crate::output::emit(&format!("{}\n", serde_json::to_string_pretty(&report).expect("reports serialise")));
+        crate::output::emit(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&report).expect("reports serialise")
+        ));
     } else {
-        crate::output::emit(&text_report(&scene.name, method, &built.graph, strategies, best, ms(built.build_time), ms(plan_time), &scene));
+        crate::output::emit(&text_report(
+            &scene.name,
+            method,
+            &built.graph,
+            strategies,
+            best,
+            ms(built.build_time),
+            ms(plan_time),
+            &scene,
+        ));
     }
     if best.is_none() {
         eprintln!("actgraph: {}: no path: no strategy reaches the goal", path.display());
@@ -61,7 +87,8 @@ fn text_report(
 ) -> String {
     use std::fmt::Write as _;
     let mut o = String::new();
-    let _ = writeln!(o, 
+    let _ = writeln!(
+        o,
         "scene {name}, method {}: {} layer(s), {} nodes, {} edges (build {build_ms:.1} ms, plan {plan_ms:.2} ms)",
         method.name(),
         g.layers.len(),
@@ -81,7 +108,11 @@ fn text_report(
                 for st in &s.steps {
                     match (&st.to, &st.at) {
                         (Some(to), _) => {
-                            let _ = writeln!(o, "  -> movement to ({:.2}, {:.2})  [{:.2}]", to[0], to[1], st.cost);
+                            let _ = writeln!(
+                                o,
+                                "  -> movement to ({:.2}, {:.2})  [{:.2}]",
+                                to[0], to[1], st.cost
+                            );
                         }
                         (None, Some(at)) => {
                             let _ = writeln!(

@@ -225,12 +225,7 @@ impl GridClearance {
 
 fn square_corners(cx: i64, cy: i64, res: f64) -> [Point; 4] {
     let (x0, y0) = (cx as f64 * res, cy as f64 * res);
-    [
-        Point::new(x0, y0),
-        Point::new(x0 + res, y0),
-        Point::new(x0 + res, y0 + res),
-        Point::new(x0, y0 + res),
-    ]
+    [Point::new(x0, y0), Point::new(x0 + res, y0), Point::new(x0 + res, y0 + res), Point::new(x0, y0 + res)]
 }
 
 fn segment_square_distance(a: &Point, b: &Point, cx: i64, cy: i64, res: f64) -> f64 {
@@ -252,7 +247,9 @@ fn convex_overlaps_square(hull: &[Point], cx: i64, cy: i64, res: f64) -> bool {
     }
     let n = hull.len();
     (0..n).any(|i| {
-        (0..4).any(|k| crate::distance::segments_intersect(&hull[i], &hull[(i + 1) % n], &c[k], &c[(k + 1) % 4]))
+        (0..4).any(|k| {
+            crate::distance::segments_intersect(&hull[i], &hull[(i + 1) % n], &c[k], &c[(k + 1) % 4])
+        })
     })
 }
 

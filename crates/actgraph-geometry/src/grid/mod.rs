@@ -125,13 +125,8 @@ impl OccupancyGrid {
     pub fn extent(&self) -> Aabb {
         let w = self.width as f64 * self.resolution;
         let h = self.height as f64 * self.resolution;
-        let corners = [
-            Point::new(0.0, 0.0),
-            Point::new(w, 0.0),
-            Point::new(w, h),
-            Point::new(0.0, h),
-        ]
-        .map(|c| self.origin.transform_point(&c));
+        let corners = [Point::new(0.0, 0.0), Point::new(w, 0.0), Point::new(w, h), Point::new(0.0, h)]
+            .map(|c| self.origin.transform_point(&c));
         Aabb::from_points(corners.iter()).expect("four corners")
     }
 
@@ -145,9 +140,8 @@ impl OccupancyGrid {
                 if !self.is_blocked(ix, iy) {
                     continue;
                 }
-                let touches_free = (-1..=1).any(|dy| {
-                    (-1..=1).any(|dx| (dx != 0 || dy != 0) && !self.is_blocked(ix + dx, iy + dy))
-                });
+                let touches_free = (-1..=1)
+                    .any(|dy| (-1..=1).any(|dx| (dx != 0 || dy != 0) && !self.is_blocked(ix + dx, iy + dy)));
                 if touches_free {
                     out.push(self.cell_center(ix, iy));
                 }

@@ -40,16 +40,7 @@ const ROOM: &str = r#"{
 
 fn load(text: &str, path: &Path) -> Scene {
     let registry = SubsystemRegistry::from_inventory().unwrap();
-    parse_scene_str(
-        text,
-        false,
-        path,
-        &LoadOptions {
-            subsystems: &registry,
-            check_positions: true,
-        },
-    )
-    .unwrap()
+    parse_scene_str(text, false, path, &LoadOptions { subsystems: &registry, check_positions: true }).unwrap()
 }
 
 /// Writes a figure to `$ACTGRAPH_RENDER_DUMP/name` when that is set.
@@ -61,11 +52,7 @@ fn dump(name: &str, svg: &str) {
 
 /// Checks that tags nest properly and the document is one `<svg>` element.
 fn assert_well_formed(svg: &str) {
-    assert!(
-        svg.starts_with("<svg"),
-        "starts with {:?}",
-        &svg[..svg.len().min(40)]
-    );
+    assert!(svg.starts_with("<svg"), "starts with {:?}", &svg[..svg.len().min(40)]);
     assert!(svg.trim_end().ends_with("</svg>"));
     assert_eq!(svg.matches("<svg").count(), 1);
     let mut stack: Vec<&str> = Vec::new();
@@ -91,9 +78,7 @@ fn assert_well_formed(svg: &str) {
     for (i, _) in svg.match_indices('&') {
         let ent = &svg[i..(i + 7).min(svg.len())];
         assert!(
-            ["&amp;", "&lt;", "&gt;", "&quot;", "&apos;"]
-                .iter()
-                .any(|e| ent.starts_with(e)),
+            ["&amp;", "&lt;", "&gt;", "&quot;", "&apos;"].iter().any(|e| ent.starts_with(e)),
             "raw & at {i}: {ent}"
         );
     }
@@ -119,25 +104,14 @@ fn geometric_graph_figures_are_well_formed() {
     dump("geometric-graph.svg", &svg);
     assert_well_formed(&svg);
     assert_eq!(svg.matches("<circle").count(), graph.nodes.len());
-    for id in [
-        "table1",
-        "bottle1",
-        "chair1",
-        "person1",
-        "desk1",
-        "lamp&lt;1&gt;",
-    ] {
+    for id in ["table1", "bottle1", "chair1", "person1", "desk1", "lamp&lt;1&gt;"] {
         assert!(svg.contains(&format!(">{id}</text>")), "object id {id}");
     }
     assert!(svg.contains("class=\"strategy\""));
     assert!(svg.contains("class=\"edge-gvd\""));
     assert!(svg.contains("class=\"legend\""));
     assert!(svg.contains(">1 m</text>"));
-    assert_eq!(
-        svg,
-        graph_svg(&scene, &world, &graph, highlight, &opts),
-        "deterministic"
-    );
+    assert_eq!(svg, graph_svg(&scene, &world, &graph, highlight, &opts), "deterministic");
 
     let svg = plan_svg(&scene, &world, &graph, &strategies, best, &opts);
     dump("geometric-plan.svg", &svg);
@@ -185,12 +159,7 @@ fn two_layer_graph(scene: &Scene, world: &WorldGeometry) -> ActionGraph {
         target: Some("person1".into()),
         undirected: false,
     });
-    g.layers.push(Layer {
-        index: 1,
-        removed: vec!["person1".into()],
-        goal: Some(g1),
-        movement: mg.stats,
-    });
+    g.layers.push(Layer { index: 1, removed: vec!["person1".into()], goal: Some(g1), movement: mg.stats });
     g
 }
 
@@ -203,15 +172,8 @@ fn layered_plan_figure_has_a_panel_per_layer() {
     let strategies = plan(&scene, &graph, &[world.initial(), &set1]);
     assert_eq!(strategies.len(), 2);
     let best = best_strategy(&strategies);
-    assert_eq!(
-        best,
-        Some(2),
-        "going through the person's gap is cheaper: {strategies:?}"
-    );
-    let opts = FigureOptions {
-        title: Some("Fig. 2.12 & co".into()),
-        ..Default::default()
-    };
+    assert_eq!(best, Some(2), "going through the person's gap is cheaper: {strategies:?}");
+    let opts = FigureOptions { title: Some("Fig. 2.12 & co".into()), ..Default::default() };
 
     let svg = plan_svg(&scene, &world, &graph, &strategies, best, &opts);
     dump("layered-plan.svg", &svg);
@@ -219,18 +181,11 @@ fn layered_plan_figure_has_a_panel_per_layer() {
     assert_eq!(svg.matches("<circle").count(), graph.nodes.len());
     assert_eq!(svg.matches("class=\"panel\"").count(), 2);
     assert!(svg.contains("layer 1 \u{2014} person1 removed"));
-    assert!(
-        svg.contains(">remove_object person1</text>"),
-        "the action step is labelled"
-    );
+    assert!(svg.contains(">remove_object person1</text>"), "the action step is labelled");
     assert!(svg.contains("Fig. 2.12 &amp; co"));
     assert!(svg.contains("class=\"execution-positions\""));
     assert!(svg.contains("action: remove_object"));
-    assert_eq!(
-        svg,
-        plan_svg(&scene, &world, &graph, &strategies, best, &opts),
-        "deterministic"
-    );
+    assert_eq!(svg, plan_svg(&scene, &world, &graph, &strategies, best, &opts), "deterministic");
 
     let highlight = strategies.iter().find(|s| Some(s.id) == best);
     let svg = graph_svg(&scene, &world, &graph, highlight, &opts);
@@ -258,10 +213,7 @@ fn occupancy_map_is_drawn_once_and_reused() {
     dump("turtlebot3-plan.svg", &svg);
     assert_well_formed(&svg);
     assert_eq!(svg.matches("class=\"occupancy\"").count(), 1);
-    assert_eq!(
-        svg.matches("<use xlink:href=\"#occupancy-map\"/>").count(),
-        1
-    );
+    assert_eq!(svg.matches("<use xlink:href=\"#occupancy-map\"/>").count(), 1);
     assert_eq!(svg.matches("<circle").count(), graph.nodes.len());
     assert!(svg.len() < 5_000_000, "{} bytes", svg.len());
     let svg = graph_svg(&scene, &world, &graph, None, &opts);

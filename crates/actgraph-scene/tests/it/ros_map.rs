@@ -8,9 +8,7 @@ use actgraph_geometry::{CellState, Point, Pose2};
 use actgraph_scene::ros_map::load_ros_map;
 
 fn fixture(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures/maps")
-        .join(rel)
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/maps").join(rel)
 }
 
 /// Loads a fixture and checks size, resolution, origin and
@@ -30,66 +28,36 @@ fn check_map(
     // The lower-left corner of the grid is the yaml origin (yaw 0 here).
     let e = grid.extent();
     let (w, h) = (size.0 as f64 * resolution, size.1 as f64 * resolution);
-    assert!(
-        (e.min.x - origin[0]).abs() < 1e-9 && (e.min.y - origin[1]).abs() < 1e-9,
-        "{rel}"
-    );
+    assert!((e.min.x - origin[0]).abs() < 1e-9 && (e.min.y - origin[1]).abs() < 1e-9, "{rel}");
     assert!((e.max.x - origin[0] - w).abs() < 1e-9 && (e.max.y - origin[1] - h).abs() < 1e-9);
 }
 
 #[test]
 fn aws_small_house() {
-    check_map(
-        "aws_small_house/map.yaml",
-        (500, 500),
-        0.05,
-        [-12.5, -12.5, 0.0],
-        (63021, 3442, 183537),
-    );
+    check_map("aws_small_house/map.yaml", (500, 500), 0.05, [-12.5, -12.5, 0.0], (63021, 3442, 183537));
 }
 
 #[test]
 fn turtlebot3_world() {
-    check_map(
-        "turtlebot3_world/map.yaml",
-        (384, 384),
-        0.05,
-        [-10.0, -10.0, 0.0],
-        (7939, 795, 138722),
-    );
+    check_map("turtlebot3_world/map.yaml", (384, 384), 0.05, [-10.0, -10.0, 0.0], (7939, 795, 138722));
     // The centre pillar stands at (0, 0): a blocked cell there, free space
     // around it inside the arena.
     let grid = load_ros_map(&fixture("turtlebot3_world/map.yaml")).unwrap();
     let (ix, iy) = grid.world_to_cell(&Point::new(0.0, 0.0));
     assert_eq!((ix, iy), (200, 200));
     let near = (-3..=3).flat_map(|dy| (-3..=3).map(move |dx| (ix + dx, iy + dy)));
-    assert!(
-        near.clone()
-            .any(|(x, y)| grid.cell(x as usize, y as usize) == CellState::Occupied)
-    );
+    assert!(near.clone().any(|(x, y)| grid.cell(x as usize, y as usize) == CellState::Occupied));
     assert!(!grid.is_blocked(ix + 10, iy));
 }
 
 #[test]
 fn pal_small_office() {
-    check_map(
-        "pal_small_office/map.yaml",
-        (204, 297),
-        0.05,
-        [-5.1, -12.825, 0.0],
-        (54689, 2613, 3286),
-    );
+    check_map("pal_small_office/map.yaml", (204, 297), 0.05, [-5.1, -12.825, 0.0], (54689, 2613, 3286));
 }
 
 #[test]
 fn aws_small_warehouse_rgb_png() {
-    check_map(
-        "aws_small_warehouse/map.yaml",
-        (286, 423),
-        0.05,
-        [-7.0, -10.5, 0.0],
-        (93698, 3673, 23607),
-    );
+    check_map("aws_small_warehouse/map.yaml", (286, 423), 0.05, [-7.0, -10.5, 0.0], (93698, 3673, 23607));
 }
 
 #[test]
@@ -119,11 +87,7 @@ fn image_rows_are_flipped() {
                 254 => CellState::Free,
                 _ => CellState::Unknown,
             };
-            assert_eq!(
-                grid.cell(col, cells_row),
-                expected,
-                "pixel ({col}, {row}) = {v}"
-            );
+            assert_eq!(grid.cell(col, cells_row), expected, "pixel ({col}, {row}) = {v}");
         }
     }
 }
@@ -134,10 +98,7 @@ fn image_rows_are_flipped() {
 fn temp_dir(tag: &str) -> PathBuf {
     static N: AtomicUsize = AtomicUsize::new(0);
     let n = N.fetch_add(1, Ordering::Relaxed);
-    let dir = std::env::temp_dir().join(format!(
-        "actgraph-ros-map-it-{}-{tag}-{n}",
-        std::process::id()
-    ));
+    let dir = std::env::temp_dir().join(format!("actgraph-ros-map-it-{}-{tag}-{n}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
@@ -196,65 +157,37 @@ fn malformed_yaml_names_the_line() {
     assert_eq!(e.file, dir.join("map.yaml"));
     assert!(e.field.starts_with("line 3 column "), "{e}");
     assert!(e.message.contains("not allowed"), "{e}");
-    let (e, _) = load_err(
-        "tabs",
-        "image: map.pgm\n\tresolution: 0.05\n",
-        Some(GOOD_PGM),
-    );
+    let (e, _) = load_err("tabs", "image: map.pgm\n\tresolution: 0.05\n", Some(GOOD_PGM));
     assert!(e.field.starts_with("line 2"), "{e}");
     // An unclosed list.
-    let (e, _) = load_err(
-        "unclosed",
-        &GOOD_YAML.replace("0.0]", "0.0"),
-        Some(GOOD_PGM),
-    );
+    let (e, _) = load_err("unclosed", &GOOD_YAML.replace("0.0]", "0.0"), Some(GOOD_PGM));
     assert!(e.field.starts_with("line "), "{e}");
 }
 
 #[test]
 fn missing_resolution() {
-    let (e, dir) = load_err(
-        "no-res",
-        &GOOD_YAML.replace("resolution: 0.05\n", ""),
-        Some(GOOD_PGM),
-    );
-    assert_eq!(
-        (&e.file, e.field.as_str()),
-        (&dir.join("map.yaml"), "resolution")
-    );
+    let (e, dir) = load_err("no-res", &GOOD_YAML.replace("resolution: 0.05\n", ""), Some(GOOD_PGM));
+    assert_eq!((&e.file, e.field.as_str()), (&dir.join("map.yaml"), "resolution"));
     assert!(e.message.contains("missing"), "{}", e.message);
 }
 
 #[test]
 fn wrong_type_names_the_field() {
     let (e, dir) = load_err("type", &GOOD_YAML.replace("0.05", "fine"), Some(GOOD_PGM));
-    assert_eq!(
-        (&e.file, e.field.as_str()),
-        (&dir.join("map.yaml"), "resolution")
-    );
+    assert_eq!((&e.file, e.field.as_str()), (&dir.join("map.yaml"), "resolution"));
 }
 
 #[test]
 fn negative_resolution() {
-    let (e, dir) = load_err(
-        "neg-res",
-        &GOOD_YAML.replace("0.05", "-0.05"),
-        Some(GOOD_PGM),
-    );
-    assert_eq!(
-        (&e.file, e.field.as_str()),
-        (&dir.join("map.yaml"), "resolution")
-    );
+    let (e, dir) = load_err("neg-res", &GOOD_YAML.replace("0.05", "-0.05"), Some(GOOD_PGM));
+    assert_eq!((&e.file, e.field.as_str()), (&dir.join("map.yaml"), "resolution"));
 }
 
 #[test]
 fn nan_origin() {
     let text = GOOD_YAML.replace("[1.0, 2.0, 0.0]", "[.nan, 2.0, 0.0]");
     let (e, dir) = load_err("nan-origin", &text, Some(GOOD_PGM));
-    assert_eq!(
-        (&e.file, e.field.as_str()),
-        (&dir.join("map.yaml"), "origin")
-    );
+    assert_eq!((&e.file, e.field.as_str()), (&dir.join("map.yaml"), "origin"));
     let text = GOOD_YAML.replace("[1.0, 2.0, 0.0]", "[1.0, 2.0]");
     let (e, _) = load_err("short-origin", &text, Some(GOOD_PGM));
     assert_eq!(e.field, "origin");
@@ -269,22 +202,14 @@ fn missing_image_file() {
 
 #[test]
 fn truncated_image() {
-    let (e, dir) = load_err(
-        "truncated",
-        GOOD_YAML,
-        Some(&GOOD_PGM[..GOOD_PGM.len() - 1]),
-    );
+    let (e, dir) = load_err("truncated", GOOD_YAML, Some(&GOOD_PGM[..GOOD_PGM.len() - 1]));
     assert_eq!((&e.file, e.field.as_str()), (&dir.join("map.pgm"), "image"));
     assert!(e.message.contains("truncated"), "{e}");
     // A real map cut in half.
     let real = std::fs::read(fixture("aws_small_warehouse/map_rotated.png")).unwrap();
     let dir = temp_dir("truncated-png");
     std::fs::write(dir.join("map.png"), &real[..real.len() / 2]).unwrap();
-    std::fs::write(
-        dir.join("map.yaml"),
-        GOOD_YAML.replace("map.pgm", "map.png"),
-    )
-    .unwrap();
+    std::fs::write(dir.join("map.yaml"), GOOD_YAML.replace("map.pgm", "map.png")).unwrap();
     let e = load_ros_map(&dir.join("map.yaml")).unwrap_err();
     assert_eq!((&e.file, e.field.as_str()), (&dir.join("map.png"), "image"));
     let _ = std::fs::remove_dir_all(&dir);
@@ -304,26 +229,14 @@ fn garbage_image() {
 #[test]
 fn thresholds_out_of_range() {
     for (from, to, field) in [
-        (
-            "occupied_thresh: 0.65",
-            "occupied_thresh: 1.5",
-            "occupied_thresh",
-        ),
-        (
-            "occupied_thresh: 0.65",
-            "occupied_thresh: -0.1",
-            "occupied_thresh",
-        ),
+        ("occupied_thresh: 0.65", "occupied_thresh: 1.5", "occupied_thresh"),
+        ("occupied_thresh: 0.65", "occupied_thresh: -0.1", "occupied_thresh"),
         ("free_thresh: 0.196", "free_thresh: 1.01", "free_thresh"),
         ("free_thresh: 0.196", "free_thresh: .nan", "free_thresh"),
         ("free_thresh: 0.196", "free_thresh: 0.8", "free_thresh"),
     ] {
         let (e, dir) = load_err("thresh", &GOOD_YAML.replace(from, to), Some(GOOD_PGM));
-        assert_eq!(
-            (&e.file, e.field.as_str()),
-            (&dir.join("map.yaml"), field),
-            "{to}"
-        );
+        assert_eq!((&e.file, e.field.as_str()), (&dir.join("map.yaml"), field), "{to}");
     }
 }
 
