@@ -1,15 +1,472 @@
-//! `cargo xtask peer`: side-by-side timings with the Python peer.
+//! `cargo xtask peer`: side-by-side timings with the Python peer
+//! (`../shared/peers/python`, scipy Voronoi + shapely + networkx).
+//!
+//! For every scene, one after the other in the same run, the peer's
+//! `baseline.py plan SCENE --json` is run `--repeat` times (its in-process
+//! `timing_ms.build`, the minimum is kept) and so is our
+//! `actgraph_planner::build` with `Method::Geometric` (in this process, the
+//! same span: from the parsed scene, map decoded, to the finished graph;
+//! the minimum is kept). The table gives the counts and costs of both, the
+//! build times and their ratio against the target of 20x, and the planning
+//! time of `plan_strategies` on our graph. The run fails (exit 1) when a
+//! ratio is below the target.
+//!
+//! The peer runs in a virtual environment (default `target/peer-venv`),
+//! created with `python3 -m venv` and `pip install -r requirements.txt`
+//! when it is missing. The peer's `field` command is not compared: the
+//! workspace has no potential field of its own to set beside it yet (see
+//! `docs/performance.md`).
+//!
+//! Timings need optimised code: a debug build of the xtask (what the
+//! `cargo xtask` alias runs) starts the release build of itself and
+//! hands the job to it.
 
-use std::path::Path;
+use actgraph_builder::{Method, MovementSettings};
+use actgraph_planner::{PlanSettings, best_strategy, build, plan_strategies};
+use actgraph_scene::{LoadOptions, Scene, SubsystemRegistry, load_scene, parse_scene_str};
+use anyhow::{Context, bail};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+/// The build-time target: the peer's `timing_ms.build` over ours.
+const TARGET_RATIO: f64 = 20.0;
 
 /// Arguments of `cargo xtask peer`.
 #[derive(Debug, clap::Args)]
 pub(crate) struct PeerArgs {
-    /// Folder of scenes (default: the peer's generated scaling scenes).
+    /// Folder of scenes (`*.json`, `*.yaml`). Default: the peer's scaling
+    /// scenes, its occupancy examples and `fixtures/scenes/small-house.json`.
     #[arg(long)]
-    pub(crate) scenes: Option<std::path::PathBuf>,
+    pub(crate) scenes: Option<PathBuf>,
+    /// Runs per scene and side; the minimum time is kept.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..))]
+    pub(crate) repeat: u32,
+    /// Also write the results to this JSON file.
+    #[arg(long)]
+    pub(crate) json: Option<PathBuf>,
+    /// The peer's Python virtual environment (created when missing).
+    /// Default: `target/peer-venv`.
+    #[arg(long)]
+    pub(crate) venv: Option<PathBuf>,
 }
 
-pub(crate) fn run(_root: &Path, _args: &PeerArgs) -> anyhow::Result<bool> {
-    anyhow::bail!("the peer comparison is being written")
+/// What the peer reported (minimum times over the runs).
+#[derive(Debug, Clone, Serialize)]
+struct PeerResult {
+    exit: i32,
+    sites: Option<u64>,
+    nodes: u64,
+    edges: u64,
+    cost: Option<f64>,
+    build_ms: f64,
+    plan_ms: f64,
+}
+
+/// What we measured (minimum times over the runs).
+#[derive(Debug, Clone, Serialize)]
+struct OurResult {
+    sites: usize,
+    nodes: usize,
+    edges: usize,
+    cost: Option<f64>,
+    build_ms: f64,
+    plan_ms: f64,
+}
+
+/// One compared scene.
+#[derive(Debug, Clone, Serialize)]
+struct Row {
+    scene: String,
+    path: PathBuf,
+    peer: PeerResult,
+    ours: OurResult,
+    /// Peer build over ours.
+    ratio: f64,
+    pass: bool,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    notes: Vec<String>,
+}
+
+/// A scene left out, and why.
+#[derive(Debug, Clone, Serialize)]
+struct Skipped {
+    scene: PathBuf,
+    reason: String,
+}
+
+/// The whole run, as written by `--json`.
+#[derive(Debug, Serialize)]
+struct Report {
+    unix_time: u64,
+    repeat: u32,
+    target_ratio: f64,
+    load_before: Option<[f64; 3]>,
+    load_after: Option<[f64; 3]>,
+    rows: Vec<Row>,
+    skipped: Vec<Skipped>,
+    field: &'static str,
+}
+
+pub(crate) fn run(root: &Path, args: &PeerArgs) -> anyhow::Result<bool> {
+    if cfg!(debug_assertions) {
+        return rerun_release(root);
+    }
+    let peer = root.join("../shared/peers/python");
+    if !peer.join("baseline.py").is_file() {
+        bail!("the Python peer is not there: {} has no baseline.py", peer.display());
+    }
+    let venv = args.venv.clone().unwrap_or_else(|| root.join("target/peer-venv"));
+    let python = ensure_venv(&peer, &venv)?;
+    let scenes = scene_list(root, &peer, args.scenes.as_deref())?;
+    if scenes.is_empty() {
+        bail!("no scenes to compare");
+    }
+    let reg = SubsystemRegistry::from_inventory().context("the subsystem registry")?;
+    let repeat = args.repeat;
+    let load_before = load_average();
+    if let Some(l) = load_before {
+        println!("load average before: {:.2} {:.2} {:.2}", l[0], l[1], l[2]);
+    }
+
+    let bar = ProgressBar::new(scenes.len() as u64 * u64::from(repeat));
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} runs  {elapsed_precise}  {msg}")
+            .expect("a valid template"),
+    );
+    let mut rows = Vec::new();
+    let mut skipped = Vec::new();
+    for path in &scenes {
+        let name = path.file_stem().unwrap_or_default().to_string_lossy().into_owned();
+        match compare(&python, &peer, path, &name, repeat, &reg, &bar) {
+            Ok(row) => rows.push(row),
+            Err(reason) => {
+                bar.println(format!("note: skipping {name}: {reason}"));
+                bar.inc(u64::from(repeat) - bar.position() % u64::from(repeat));
+                skipped.push(Skipped { scene: path.clone(), reason });
+            }
+        }
+    }
+    bar.finish_and_clear();
+    let load_after = load_average();
+
+    print_tables(&rows, &skipped, repeat);
+    if let Some(l) = load_after {
+        println!("load average after: {:.2} {:.2} {:.2}", l[0], l[1], l[2]);
+    }
+    let busy = load_before.into_iter().chain(load_after).any(|l| l[0] > 1.0);
+    if busy {
+        println!("the machine was busy (1-minute load above 1.0): these numbers are preliminary");
+    }
+    let passed = rows.iter().filter(|r| r.pass).count();
+    println!("{passed} of {} scenes reach the {TARGET_RATIO}x build target", rows.len());
+
+    if let Some(file) = &args.json {
+        let report = Report {
+            unix_time: std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map(|d| d.as_secs())
+                .unwrap_or(0),
+            repeat,
+            target_ratio: TARGET_RATIO,
+            load_before,
+            load_after,
+            rows: rows.clone(),
+            skipped,
+            field: "not compared: the workspace has no potential field yet",
+        };
+        let text = serde_json::to_string_pretty(&report)?;
+        std::fs::write(file, text + "\n").with_context(|| format!("writing {}", file.display()))?;
+        println!("wrote {}", file.display());
+    }
+    Ok(passed == rows.len())
+}
+
+/// Runs the job again in the release build of the xtask (timings of a
+/// debug build mean little) and returns its verdict.
+fn rerun_release(root: &Path) -> anyhow::Result<bool> {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let rest: Vec<String> = std::env::args().skip(1).collect();
+    println!("peer: timings need optimised code; running `cargo run --release -q -p xtask -- {}`", rest.join(" "));
+    let status = Command::new(cargo)
+        .args(["run", "--release", "-q", "-p", "xtask", "--"])
+        .args(&rest)
+        .current_dir(root)
+        .status()
+        .context("cannot start cargo for the release build")?;
+    match status.code() {
+        Some(0) => Ok(true),
+        Some(1) => Ok(false),
+        _ => bail!("the release run failed ({status})"),
+    }
+}
+
+/// The 1-, 5- and 15-minute load averages (Linux).
+fn load_average() -> Option<[f64; 3]> {
+    let text = std::fs::read_to_string("/proc/loadavg").ok()?;
+    let mut it = text.split_whitespace().map(|s| s.parse::<f64>().ok());
+    Some([it.next()??, it.next()??, it.next()??])
+}
+
+/// Whether the peer's imports work with `python`.
+fn imports_ok(python: &Path) -> bool {
+    Command::new(python)
+        .args(["-c", "import numpy, scipy, shapely, networkx"])
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+/// Finds the peer's virtual environment, or creates it; returns its python.
+fn ensure_venv(peer: &Path, venv: &Path) -> anyhow::Result<PathBuf> {
+    let python = venv.join("bin/python");
+    if python.exists() && imports_ok(&python) {
+        println!("peer: using the virtual environment {}", venv.display());
+        return Ok(python);
+    }
+    if !python.exists() {
+        println!("peer: creating a virtual environment: python3 -m venv {}", venv.display());
+        let status = Command::new("python3")
+            .args(["-m", "venv"])
+            .arg(venv)
+            .status()
+            .context("cannot run python3: the peer needs Python 3 with the venv module")?;
+        if !status.success() {
+            bail!(
+                "`python3 -m venv {}` failed ({status}); install Python's venv module (Debian: python3-venv)",
+                venv.display()
+            );
+        }
+    }
+    let req = peer.join("requirements.txt");
+    println!("peer: installing its requirements: {} -m pip install -r {}", python.display(), req.display());
+    let status = Command::new(&python)
+        .args(["-m", "pip", "install", "-r"])
+        .arg(&req)
+        .status()
+        .context("cannot run pip in the virtual environment")?;
+    if !status.success() {
+        bail!(
+            "pip could not install the peer's requirements ({status}; see pip's output above). \
+             Install them by hand with `{} -m pip install -r {}`, or pass --venv with an environment \
+             that has numpy, scipy, shapely and networkx",
+            python.display(),
+            req.display()
+        );
+    }
+    if !imports_ok(&python) {
+        bail!("{} still cannot import numpy, scipy, shapely and networkx after pip install", python.display());
+    }
+    Ok(python)
+}
+
+/// Sort key `(L, N, name)` of `room-L{L}-n{N}`; other names sort after the rooms.
+fn room_key(p: &Path) -> (u32, u32, String) {
+    let stem = p.file_stem().unwrap_or_default().to_string_lossy().into_owned();
+    let num = |tag: &str| {
+        stem.split('-')
+            .find_map(|part| part.strip_prefix(tag).and_then(|n| n.parse().ok()))
+            .unwrap_or(u32::MAX)
+    };
+    (num("L"), num("n"), stem.clone())
+}
+
+/// Scene files of a folder, rooms by size first.
+fn scenes_in(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("reading {}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json" || x == "yaml" || x == "yml"))
+        .collect();
+    v.sort_by_key(|p| room_key(p));
+    Ok(v)
+}
+
+/// The scenes to compare.
+fn scene_list(root: &Path, peer: &Path, dir: Option<&Path>) -> anyhow::Result<Vec<PathBuf>> {
+    if let Some(dir) = dir {
+        return scenes_in(dir);
+    }
+    let mut v = scenes_in(&peer.join("scenes"))?;
+    // the occupancy folder also holds the maps' YAML files: only the scenes
+    v.extend(scenes_in(&peer.join("examples/occupancy"))?.into_iter().filter(|p| {
+        p.extension().is_some_and(|x| x == "json")
+    }));
+    v.push(root.join("fixtures/scenes/small-house.json"));
+    Ok(v)
+}
+
+/// Loads a scene for us. A JSON scene whose knowledge cannot be read is
+/// loaded without it (the geometric build never reads knowledge, and the
+/// peer ignores it too); the note says so.
+fn load_ours(path: &Path, reg: &SubsystemRegistry) -> Result<(Scene, Option<String>), String> {
+    let opts = LoadOptions { subsystems: reg, check_positions: true };
+    match load_scene(path, &opts) {
+        Ok(s) => Ok((s, None)),
+        Err(e) if e.field.starts_with("knowledge") && path.extension().is_some_and(|x| x == "json") => {
+            let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
+            let mut v: serde_json::Value = serde_json::from_str(&text).map_err(|e| e.to_string())?;
+            if let Some(o) = v.as_object_mut() {
+                o.remove("knowledge");
+            }
+            let scene = parse_scene_str(&v.to_string(), false, path, &opts).map_err(|e| format!("ours: {e}"))?;
+            Ok((scene, Some(format!("ours without its knowledge ({})", e.message))))
+        }
+        Err(e) => Err(format!("ours: {e}")),
+    }
+}
+
+/// One run of the peer's `plan --json`.
+fn run_peer(python: &Path, peer: &Path, scene: &Path) -> Result<PeerResult, String> {
+    let out = Command::new(python)
+        .arg(peer.join("baseline.py"))
+        .args(["plan"])
+        .arg(scene)
+        .arg("--json")
+        .current_dir(peer)
+        // these slow a current numpy down (see the machine notes); for this run only
+        .env_remove("OPENBLAS_CORETYPE")
+        .env_remove("OPENBLAS_L2_SIZE")
+        .output()
+        .map_err(|e| format!("cannot run the peer: {e}"))?;
+    let code = out.status.code().unwrap_or(-1);
+    if code != 0 && code != 3 {
+        let err = String::from_utf8_lossy(&out.stderr);
+        let first = err.lines().rev().find(|l| !l.trim().is_empty()).unwrap_or("no message");
+        return Err(format!("the peer exits {code}: {first}"));
+    }
+    let v: serde_json::Value =
+        serde_json::from_slice(&out.stdout).map_err(|e| format!("the peer's JSON does not parse: {e}"))?;
+    let num = |p: &str| v.pointer(p).and_then(serde_json::Value::as_f64);
+    let build_ms = num("/timing_ms/build").ok_or("the peer gave no timing_ms.build")?;
+    Ok(PeerResult {
+        exit: code,
+        sites: v.pointer("/stats/sites").and_then(serde_json::Value::as_u64),
+        nodes: v.pointer("/graph/nodes").and_then(serde_json::Value::as_u64).unwrap_or(0),
+        edges: v.pointer("/graph/edges").and_then(serde_json::Value::as_u64).unwrap_or(0),
+        cost: num("/strategies/0/cost"),
+        build_ms,
+        plan_ms: num("/timing_ms/plan").unwrap_or(f64::NAN),
+    })
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+/// Both sides on one scene, `repeat` times each, interleaved.
+fn compare(
+    python: &Path,
+    peer: &Path,
+    path: &Path,
+    name: &str,
+    repeat: u32,
+    reg: &SubsystemRegistry,
+    bar: &ProgressBar,
+) -> Result<Row, String> {
+    let (scene, note) = load_ours(path, reg)?;
+    let movement = MovementSettings::default();
+    let planning = PlanSettings::default();
+    let mut best_peer: Option<PeerResult> = None;
+    let mut best_build = f64::INFINITY;
+    let mut best_plan = f64::INFINITY;
+    let mut ours = None;
+    for r in 0..repeat {
+        bar.set_message(format!("{name}: peer {}/{repeat}", r + 1));
+        let p = run_peer(python, peer, path)?;
+        best_peer = Some(match best_peer {
+            Some(b) if b.build_ms <= p.build_ms => PeerResult { plan_ms: b.plan_ms.min(p.plan_ms), ..b },
+            Some(b) => PeerResult { plan_ms: b.plan_ms.min(p.plan_ms), ..p },
+            None => p,
+        });
+        bar.set_message(format!("{name}: ours {}/{repeat}", r + 1));
+        let built = build(&scene, Method::Geometric, &movement).map_err(|e| format!("ours: {e}"))?;
+        best_build = best_build.min(ms(built.build_time));
+        let t0 = Instant::now();
+        let strategies = plan_strategies(&built.graph, &[built.world.initial()], &scene.robot.footprint, &planning);
+        best_plan = best_plan.min(ms(t0.elapsed()));
+        let cost = best_strategy(&strategies).and_then(|i| strategies[i].cost);
+        let g = &built.graph;
+        ours = Some(OurResult {
+            sites: g.layers.first().map_or(0, |l| l.movement.gvd.sites),
+            nodes: g.nodes.len(),
+            edges: g.edges.len(),
+            cost,
+            build_ms: 0.0,
+            plan_ms: 0.0,
+        });
+        bar.inc(1);
+    }
+    let peer_r = best_peer.expect("at least one run");
+    let ours = OurResult { build_ms: best_build, plan_ms: best_plan, ..ours.expect("at least one run") };
+    let ratio = peer_r.build_ms / ours.build_ms;
+    Ok(Row {
+        scene: name.to_string(),
+        path: path.to_path_buf(),
+        pass: ratio >= TARGET_RATIO,
+        ratio,
+        peer: peer_r,
+        ours,
+        notes: note.into_iter().collect(),
+    })
+}
+
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or_else(|| "none".to_string(), |v| format!("{v:.digits$}"))
+}
+
+fn print_tables(rows: &[Row], skipped: &[Skipped], repeat: u32) {
+    println!();
+    println!("Graph build, minimum of {repeat} runs each (peer: its timing_ms.build; ours: actgraph_planner::build)");
+    println!();
+    println!(
+        "| scene | sites peer / ours | peer nodes / edges | ours nodes / edges | peer build ms | ours build ms | ratio | target | result |"
+    );
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|---|");
+    for r in rows {
+        println!(
+            "| {} | {} / {} | {} / {} | {} / {} | {:.1} | {:.3} | {:.1}x | >= {TARGET_RATIO}x | {} |",
+            r.scene,
+            r.peer.sites.map_or("?".to_string(), |s| s.to_string()),
+            r.ours.sites,
+            r.peer.nodes,
+            r.peer.edges,
+            r.ours.nodes,
+            r.ours.edges,
+            r.peer.build_ms,
+            r.ours.build_ms,
+            r.ratio,
+            if r.pass { "pass" } else { "FAIL" }
+        );
+    }
+    println!();
+    println!("Path cost (metres) and planning time (minimum of {repeat} runs)");
+    println!();
+    println!("| scene | peer cost | ours cost | ours vs peer | peer plan ms | ours plan ms |");
+    println!("|---|---:|---:|---:|---:|---:|");
+    for r in rows {
+        let rel = match (r.peer.cost, r.ours.cost) {
+            (Some(p), Some(o)) => format!("{:+.1} %", (o / p - 1.0) * 100.0),
+            _ => "-".to_string(),
+        };
+        println!(
+            "| {} | {} | {} | {rel} | {:.1} | {:.3} |",
+            r.scene,
+            opt(r.peer.cost, 3),
+            opt(r.ours.cost, 3),
+            r.peer.plan_ms,
+            r.ours.plan_ms
+        );
+    }
+    println!();
+    for r in rows {
+        for n in &r.notes {
+            println!("note: {}: {n}", r.scene);
+        }
+    }
+    for s in skipped {
+        println!("skipped: {}: {}", s.scene.display(), s.reason);
+    }
+    println!("field: not compared (the workspace has no potential field of its own yet)");
 }

@@ -212,8 +212,9 @@ impl ObstacleSet {
         self.disc_collision(p, footprint.radius())
     }
 
-    /// Whether the capsule of radius `r` around `ab` is free (endpoints
-    /// included; touching an obstacle counts as a collision).
+    /// Whether the capsule of radius `r` around `ab` is free: every point
+    /// of the segment keeps a distance of at least `r` from every obstacle
+    /// (touching at exactly `r` counts as free).
     pub fn capsule_free(&self, a: &Point, b: &Point, r: f64) -> bool {
         if self.bounds_clearance(a) < r || self.bounds_clearance(b) < r {
             return false;
@@ -261,13 +262,13 @@ impl ObstacleSet {
 fn capsule_hits_shape(a: &Point, b: &Point, r: f64, shape: &PlacedShape) -> bool {
     use crate::distance::{distance_point_segment, distance_segment_segment, point_in_polygon};
     match shape {
-        PlacedShape::Circle { center, radius } => distance_point_segment(center, a, b) <= r + radius,
+        PlacedShape::Circle { center, radius } => distance_point_segment(center, a, b) < r + radius,
         PlacedShape::Polygon { vertices } => {
             if point_in_polygon(a, vertices) {
                 return true;
             }
             let n = vertices.len();
-            (0..n).any(|i| distance_segment_segment(a, b, &vertices[i], &vertices[(i + 1) % n]) <= r)
+            (0..n).any(|i| distance_segment_segment(a, b, &vertices[i], &vertices[(i + 1) % n]) < r)
         }
     }
 }

@@ -22,7 +22,7 @@ fn main() {
                 continue;
             }
         };
-        let reps = 5;
+        let reps: usize = std::env::var("PROBE_REPS").ok().and_then(|v| v.parse().ok()).unwrap_or(5);
         let mut best_build = f64::INFINITY;
         let mut graph = None;
         let mut world = None;

@@ -8,6 +8,17 @@ use petgraph::visit::EdgeRef;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
+/// A CSR graph of `n` nodes from arcs sorted by (tail, head): linear time
+/// (`Csr::add_edge` inserts into a sorted array and is quadratic overall).
+fn csr_from_sorted(arcs: &[(u32, u32, Arc)], n: usize) -> Csr<(), Arc, petgraph::Directed, u32> {
+    let mut csr: Csr<(), Arc, petgraph::Directed, u32> =
+        Csr::from_sorted_edges(arcs).expect("arcs are sorted by tail");
+    while csr.node_count() < n {
+        csr.add_node(());
+    }
+    csr
+}
+
 /// Edge weight in the search graph: the cost and the action-graph edge it came from.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Arc {
@@ -35,16 +46,12 @@ impl SearchGraph {
                 arcs.push((e.to, e.from, a));
             }
         }
+        let n = g.nodes.len();
         arcs.sort_by_key(|a| (a.0, a.1, a.2.edge));
-        let mut csr = Csr::with_nodes(g.nodes.len());
-        for &(a, b, w) in &arcs {
-            csr.add_edge(a, b, w);
-        }
-        arcs.sort_by_key(|a| (a.1, a.0, a.2.edge));
-        let mut reverse = Csr::with_nodes(g.nodes.len());
-        for &(a, b, w) in &arcs {
-            reverse.add_edge(b, a, w);
-        }
+        let csr = csr_from_sorted(&arcs, n);
+        let mut rev: Vec<(u32, u32, Arc)> = arcs.iter().map(|&(a, b, w)| (b, a, w)).collect();
+        rev.sort_by_key(|a| (a.0, a.1, a.2.edge));
+        let reverse = csr_from_sorted(&rev, n);
         Self { csr, reverse }
     }
 

@@ -6,6 +6,7 @@ use crate::world::{WorldGeometry, WorldGeometryOptions};
 use crate::{SceneError, SubsystemRegistry};
 use actgraph_geometry::shape::validate_polygon;
 use actgraph_geometry::{Aabb, Footprint, PlacedShape, Point, Pose2, Shape};
+use serde::de::IgnoredAny;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -48,31 +49,86 @@ pub fn parse_scene_str(
 }
 
 fn parse_json(text: &str, path: &Path) -> Result<RawScene, SceneError> {
+    // Syntax first: serde reads lazily, so a type error early in the file
+    // would hide a later syntax error, and text after the top-level value
+    // would go unnoticed.
+    if let Err(e) = serde_json::from_str::<IgnoredAny>(text) {
+        let at = format!("line {} column {}", e.line(), e.column());
+        return Err(SceneError::new(path, at, strip_position(&e.to_string())));
+    }
     let de = &mut serde_json::Deserializer::from_str(text);
     serde_path_to_error::deserialize(de).map_err(|e| {
         let field = e.path().to_string();
         let inner = e.into_inner();
-        let field = if field == "." || inner.is_syntax() || inner.is_eof() {
-            format!("line {} column {}", inner.line(), inner.column())
-        } else {
-            field
-        };
-        SceneError::new(path, field, strip_position(&inner.to_string()))
+        let at = format!("line {} column {}", inner.line(), inner.column());
+        let msg = strip_position(&inner.to_string());
+        // The syntax is fine, so "trailing characters" means an array with
+        // more elements than the field takes (`"pose": [1, 2, 3, 4]`).
+        let msg = if msg == "trailing characters" { "too many elements".to_string() } else { msg };
+        data_error(path, &field, msg, Some(at))
     })
 }
 
 fn parse_yaml(text: &str, path: &Path) -> Result<RawScene, SceneError> {
+    // Syntax first (see `parse_json`): `pose: [0, 0, 0` followed by a badly
+    // indented line would otherwise read as the string "0 footprint".
+    if let Err(e) = serde_yaml_ng::from_str::<IgnoredAny>(text) {
+        return Err(yaml_located(path, &e));
+    }
     let de = serde_yaml_ng::Deserializer::from_str(text);
     serde_path_to_error::deserialize(de).map_err(|e| {
         let field = e.path().to_string();
         let inner = e.into_inner();
-        let loc = inner.location().map(|l| format!("line {} column {}", l.line(), l.column()));
-        let field = if field == "." { loc.unwrap_or_default() } else { field };
+        let at = inner.location().map(|l| format!("line {} column {}", l.line(), l.column()));
         let msg = strip_position(&inner.to_string());
         // serde_yaml_ng starts its messages with the path too
         let msg = msg.strip_prefix(&format!("{field}: ")).map(str::to_string).unwrap_or(msg);
-        SceneError::new(path, field, msg)
+        data_error(path, &field, msg, at)
     })
+}
+
+/// A YAML syntax error at its line and column.
+fn yaml_located(path: &Path, e: &serde_yaml_ng::Error) -> SceneError {
+    let msg = e.to_string();
+    match e.location() {
+        Some(l) => {
+            let at = format!("line {} column {}", l.line(), l.column());
+            // The message usually repeats the place: say it once, in the field.
+            let msg = msg.replacen(&format!(" at {at}"), "", 1);
+            SceneError::new(path, at, msg)
+        }
+        None => SceneError::new(path, "", msg),
+    }
+}
+
+/// A type error of syntactically valid text at `field` (serde_path_to_error's
+/// path, `.` for the top level), made to name the field concerned: a missing
+/// or repeated field by its own path, an unknown shape key by the shape's
+/// field. Falls back to the line and column `at` for the top level.
+fn data_error(path: &Path, field: &str, msg: String, at: Option<String>) -> SceneError {
+    let top = field.is_empty() || field == ".";
+    let join = |key: &str| if top { key.to_string() } else { format!("{field}.{key}") };
+    let quoted = |prefix: &str| {
+        msg.strip_prefix(prefix).and_then(|rest| rest.split_once('`')).map(|(key, _)| key.to_string())
+    };
+    if let Some(key) = quoted("missing field `") {
+        return SceneError::new(path, join(&key), "missing required field");
+    }
+    if let Some(key) = quoted("duplicate field `") {
+        return SceneError::new(path, join(&key), "the field is given twice");
+    }
+    if let Some(key) = quoted("unknown field `")
+        && let Some(parent) = field.strip_suffix(&format!(".{key}"))
+        && (parent.ends_with(".shape") || parent == "robot.footprint")
+    {
+        let msg = msg.replacen("unknown field", "unknown shape", 1);
+        return SceneError::new(path, parent, msg);
+    }
+    match (top, at) {
+        (true, Some(at)) => SceneError::new(path, at, msg),
+        (true, None) => SceneError::new(path, "", msg),
+        (false, _) => SceneError::new(path, field, msg),
+    }
 }
 
 /// serde's messages end in " at line L column C"; the field already says where.
@@ -86,6 +142,38 @@ fn strip_position(msg: &str) -> String {
 fn finite(path: &Path, field: &str, v: &[f64]) -> Result<(), SceneError> {
     if let Some(x) = v.iter().find(|x| !x.is_finite()) {
         return Err(SceneError::new(path, field, format!("must be a finite number, got {x}")));
+    }
+    Ok(())
+}
+
+/// The largest magnitude of a coordinate or size in a scene, metres. A
+/// service robot's world is a building; far larger numbers are typos
+/// (`1e30`) and would make the graph builder sample a boundary of
+/// astronomical length.
+pub const MAX_COORDINATE: f64 = 1.0e4;
+
+/// Finite coordinates within [`MAX_COORDINATE`].
+fn coordinates(path: &Path, field: &str, v: &[f64]) -> Result<(), SceneError> {
+    finite(path, field, v)?;
+    if let Some(x) = v.iter().find(|x| x.abs() > MAX_COORDINATE) {
+        return Err(SceneError::new(
+            path,
+            field,
+            format!("{x} is out of range: coordinates are limited to +-{MAX_COORDINATE} m"),
+        ));
+    }
+    Ok(())
+}
+
+/// A validated shape no larger than [`MAX_COORDINATE`].
+fn shape_size(path: &Path, field: &str, shape: &Shape) -> Result<(), SceneError> {
+    let r = shape.circumradius();
+    if r.is_nan() || r > MAX_COORDINATE {
+        return Err(SceneError::new(
+            path,
+            field,
+            format!("the shape is too large ({r} m from its origin; the limit is {MAX_COORDINATE} m)"),
+        ));
     }
     Ok(())
 }
@@ -104,8 +192,8 @@ fn validate(raw: RawScene, path: &Path, options: &LoadOptions<'_>) -> Result<Sce
     let bounds = match &raw.bounds {
         None => None,
         Some(b) => {
-            finite(path, "bounds.min", &b.min)?;
-            finite(path, "bounds.max", &b.max)?;
+            coordinates(path, "bounds.min", &b.min)?;
+            coordinates(path, "bounds.max", &b.max)?;
             if b.min[0] >= b.max[0] || b.min[1] >= b.max[1] {
                 return Err(SceneError::new(path, "bounds", "min must be below max in x and y"));
             }
@@ -133,6 +221,9 @@ fn validate(raw: RawScene, path: &Path, options: &LoadOptions<'_>) -> Result<Sce
     for (i, o) in raw.obstacles.iter().enumerate() {
         let field = format!("obstacles[{i}].polygon");
         validate_polygon(&o.polygon).map_err(|e| SceneError::new(path, &field, e.to_string()))?;
+        for (k, v) in o.polygon.iter().enumerate() {
+            coordinates(path, &format!("{field}[{k}]"), v)?;
+        }
         match Shape::Polygon(o.polygon.clone()).placed(&Pose2::identity()) {
             PlacedShape::Polygon { vertices } => obstacles.push(vertices),
             PlacedShape::Circle { .. } => unreachable!("a polygon stays a polygon"),
@@ -155,10 +246,12 @@ fn validate(raw: RawScene, path: &Path, options: &LoadOptions<'_>) -> Result<Sce
         if o.label.trim().is_empty() {
             return Err(SceneError::new(path, format!("objects[{i}].label"), "must not be empty"));
         }
-        finite(path, &format!("objects[{i}].pose"), &[o.pose.x, o.pose.y, o.pose.yaw])?;
-        o.shape
-            .validate()
-            .map_err(|e| SceneError::new(path, format!("objects[{i}].shape"), e.to_string()))?;
+        let pose_field = format!("objects[{i}].pose");
+        finite(path, &pose_field, &[o.pose.x, o.pose.y, o.pose.yaw])?;
+        coordinates(path, &pose_field, &[o.pose.x, o.pose.y])?;
+        let shape_field = format!("objects[{i}].shape");
+        o.shape.validate().map_err(|e| SceneError::new(path, &shape_field, e.to_string()))?;
+        shape_size(path, &shape_field, &o.shape)?;
         objects.push(Object {
             id: o.id.clone(),
             label: o.label.clone(),
@@ -170,8 +263,10 @@ fn validate(raw: RawScene, path: &Path, options: &LoadOptions<'_>) -> Result<Sce
     // robot
     let r = &raw.robot;
     finite(path, "robot.pose", &[r.pose.x, r.pose.y, r.pose.yaw])?;
+    coordinates(path, "robot.pose", &[r.pose.x, r.pose.y])?;
     let footprint = Footprint::new(r.footprint.clone())
         .map_err(|e| SceneError::new(path, "robot.footprint", e.to_string()))?;
+    shape_size(path, "robot.footprint", &r.footprint)?;
     let mut subsystems = Vec::new();
     for (i, s) in r.subsystems.iter().enumerate() {
         options
@@ -246,7 +341,7 @@ fn validate(raw: RawScene, path: &Path, options: &LoadOptions<'_>) -> Result<Sce
             let position = match t.goal.position {
                 None => None,
                 Some(p) => {
-                    finite(path, "task.goal.position", &p)?;
+                    coordinates(path, "task.goal.position", &p)?;
                     Some(Point::new(p[0], p[1]))
                 }
             };
@@ -325,25 +420,34 @@ fn check_positions(scene: &Scene, path: &Path) -> Result<(), SceneError> {
     let world = WorldGeometry::new(scene, &WorldGeometryOptions::default());
     let set = world.initial();
     let fp = &scene.robot.footprint;
-    let start = scene.robot.pose.position();
-    if let Some(c) = set.footprint_collision(&start, fp) {
-        return Err(SceneError::new(
-            path,
-            "robot.pose",
-            format!(
-                "the start ({:.3}, {:.3}) is not free for the footprint: it touches {c}",
-                start.x, start.y
-            ),
-        ));
-    }
-    if let Some(g) = scene.task.goal.position
-        && let Some(c) = set.footprint_collision(&g, fp)
-    {
-        return Err(SceneError::new(
-            path,
-            "task.goal.position",
-            format!("the goal ({:.3}, {:.3}) is not free for the footprint: it touches {c}", g.x, g.y),
-        ));
+    let check = |field: &str, what: &str, p: Point| -> Result<(), SceneError> {
+        let at = format!("the {what} ({:.3}, {:.3})", p.x, p.y);
+        let area = |b: &Aabb| {
+            format!("x {:.3} to {:.3}, y {:.3} to {:.3}", b.min.x, b.max.x, b.min.y, b.max.y)
+        };
+        if let Some(b) = &scene.bounds
+            && !b.contains(&p)
+        {
+            return Err(SceneError::new(path, field, format!("{at} is outside the bounds ({})", area(b))));
+        }
+        if let Some((_, grid)) = &scene.occupancy
+            && !grid.extent().contains(&p)
+        {
+            let e = grid.extent();
+            return Err(SceneError::new(path, field, format!("{at} is outside the map ({})", area(&e))));
+        }
+        if let Some(c) = set.footprint_collision(&p, fp) {
+            return Err(SceneError::new(
+                path,
+                field,
+                format!("{at} is not free for the footprint: it touches {c}"),
+            ));
+        }
+        Ok(())
+    };
+    check("robot.pose", "start", scene.robot.pose.position())?;
+    if let Some(g) = scene.task.goal.position {
+        check("task.goal.position", "goal", g)?;
     }
     Ok(())
 }

@@ -1,0 +1,627 @@
+//! The multimodal potential field (eqs. 4.5-4.11) on a grid.
+//!
+//! Speed comes from the structure (see `docs/hri.md`): the obstacle
+//! potential is computed once per map ([`ObstaclePotential`]) and reused by
+//! every replan; the sensor models are sampled once into radial look-up
+//! tables ([`FieldKernel`]) so a cell costs a square root, two table
+//! look-ups and, for the image term, a branch-free `atan2` of a dot and a
+//! cross product, all in `f32` over contiguous rows.
+
+use crate::ReliabilityModel;
+use crate::settings::ObstacleSettings;
+use actgraph_geometry::{Aabb, ObstacleSet, PlacedShape, Point};
+
+/// The grid of candidate robot positions: cell centres
+/// `x_i = min.x + (i + 0.5) res`, rows = y (row-major from the bottom row).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FieldGrid {
+    /// Lower-left corner of the grid area.
+    pub min: [f64; 2],
+    /// Cell side (m).
+    pub resolution: f64,
+    /// Number of columns.
+    pub width: usize,
+    /// Number of rows.
+    pub height: usize,
+}
+
+impl FieldGrid {
+    /// The grid over an area: `floor(size / res)` cells per axis (at least 1).
+    pub fn over(area: &Aabb, resolution: f64) -> Self {
+        let n = |len: f64| ((len / resolution + 1e-9).floor() as usize).max(1);
+        Self {
+            min: [area.min.x, area.min.y],
+            resolution,
+            width: n(area.width()),
+            height: n(area.height()),
+        }
+    }
+
+    /// Number of cells.
+    pub fn len(&self) -> usize {
+        self.width * self.height
+    }
+
+    /// Whether the grid has no cells (never, by construction).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The centre of cell `(ix, iy)`.
+    pub fn center(&self, ix: usize, iy: usize) -> Point {
+        Point::new(
+            self.min[0] + (ix as f64 + 0.5) * self.resolution,
+            self.min[1] + (iy as f64 + 0.5) * self.resolution,
+        )
+    }
+
+    /// The centre of the cell with row-major index `k`.
+    pub fn center_of(&self, k: usize) -> Point {
+        self.center(k % self.width, k / self.width)
+    }
+
+    /// The cell holding `p`, clamped into the grid.
+    pub fn cell_of(&self, p: &Point) -> (usize, usize) {
+        let f = |v: f64, m: f64, n: usize| (((v - m) / self.resolution).floor().max(0.0) as usize).min(n - 1);
+        (f(p.x, self.min[0], self.width), f(p.y, self.min[1], self.height))
+    }
+
+    /// Length of the grid's diagonal (m).
+    pub fn diagonal(&self) -> f64 {
+        self.resolution * ((self.width * self.width + self.height * self.height) as f64).sqrt()
+    }
+}
+
+/// The obstacle shape potential `P^O` and the clearance of every cell
+/// centre (distance to the nearest obstacle, wall or blocked map cell, 0
+/// inside, capped at the cutoff). Computed once per map and world state.
+#[derive(Debug, Clone)]
+pub struct ObstaclePotential {
+    grid: FieldGrid,
+    clearance: Vec<f32>,
+    potential: Vec<f32>,
+}
+
+/// Unsigned distance from `(x, y)` to a polygon and whether it is inside
+/// (even-odd), in `f32`.
+fn polygon_distance(x: f32, y: f32, v: &[[f32; 2]]) -> (f32, bool) {
+    let mut d2 = f32::INFINITY;
+    let mut inside = false;
+    let n = v.len();
+    for k in 0..n {
+        let [ax, ay] = v[k];
+        let [bx, by] = v[(k + 1) % n];
+        let (ex, ey) = (bx - ax, by - ay);
+        let l2 = ex * ex + ey * ey;
+        let t = if l2 > 0.0 { (((x - ax) * ex + (y - ay) * ey) / l2).clamp(0.0, 1.0) } else { 0.0 };
+        let (dx, dy) = (x - (ax + t * ex), y - (ay + t * ey));
+        d2 = d2.min(dx * dx + dy * dy);
+        if (ay > y) != (by > y) && x < ax + (y - ay) * ex / ey {
+            inside = !inside;
+        }
+    }
+    (d2.sqrt(), inside)
+}
+
+impl ObstaclePotential {
+    /// Computes clearance and `P^O` over `grid`. `walls` says whether the
+    /// set's bounds are a real wall (virtual bounds add no wall term).
+    pub fn compute(set: &ObstacleSet, walls: bool, grid: &FieldGrid, s: &ObstacleSettings) -> Self {
+        let cutoff = s.cutoff as f32;
+        let mut clr = vec![cutoff; grid.len()];
+        let (w, res) = (grid.width, grid.resolution);
+        let xs: Vec<f32> = (0..w).map(|i| (grid.min[0] + (i as f64 + 0.5) * res) as f32).collect();
+        let ys: Vec<f32> = (0..grid.height).map(|j| (grid.min[1] + (j as f64 + 0.5) * res) as f32).collect();
+        if walls && let Some(b) = set.bounds() {
+            let (x0, x1, y0, y1) = (b.min.x as f32, b.max.x as f32, b.min.y as f32, b.max.y as f32);
+            for (j, &y) in ys.iter().enumerate() {
+                let wy = (y - y0).min(y1 - y);
+                for (c, &x) in clr[j * w..(j + 1) * w].iter_mut().zip(&xs) {
+                    *c = c.min((x - x0).min(x1 - x).min(wy).max(0.0));
+                }
+            }
+        }
+        // The cells within `cutoff` of an obstacle's box.
+        let window = |a: &Aabb| {
+            let lo = |v: f64, m: f64, n: usize| (((v - m) / res).floor().max(0.0) as usize).min(n);
+            let hi = |v: f64, m: f64, n: usize| (((v - m) / res).ceil().max(0.0) as usize).min(n);
+            let c = s.cutoff;
+            (
+                lo(a.min.x - c, grid.min[0], w),
+                hi(a.max.x + c, grid.min[0], w),
+                lo(a.min.y - c, grid.min[1], grid.height),
+                hi(a.max.y + c, grid.min[1], grid.height),
+            )
+        };
+        let mut verts: Vec<[f32; 2]> = Vec::new();
+        for o in set.obstacles() {
+            let (i0, i1, j0, j1) = window(&o.aabb);
+            match &o.shape {
+                PlacedShape::Circle { center, radius } => {
+                    let (cx, cy, r) = (center.x as f32, center.y as f32, *radius as f32);
+                    for j in j0..j1 {
+                        let dy = ys[j] - cy;
+                        let row = &mut clr[j * w + i0..j * w + i1];
+                        for (c, &x) in row.iter_mut().zip(&xs[i0..i1]) {
+                            let dx = x - cx;
+                            *c = c.min(((dx * dx + dy * dy).sqrt() - r).max(0.0));
+                        }
+                    }
+                }
+                PlacedShape::Polygon { vertices } => {
+                    verts.clear();
+                    verts.extend(vertices.iter().map(|p| [p.x as f32, p.y as f32]));
+                    for j in j0..j1 {
+                        let y = ys[j];
+                        let row = &mut clr[j * w + i0..j * w + i1];
+                        for (c, &x) in row.iter_mut().zip(&xs[i0..i1]) {
+                            let (d, inside) = polygon_distance(x, y, &verts);
+                            *c = c.min(if inside { 0.0 } else { d });
+                        }
+                    }
+                }
+            }
+        }
+        if let Some(g) = set.grid() {
+            for (k, c) in clr.iter_mut().enumerate() {
+                if *c > 0.0 {
+                    *c = g.clearance(&grid.center_of(k), f64::from(*c)) as f32;
+                }
+            }
+        }
+        let inv = (1.0 / s.decay) as f32;
+        let potential = clr.iter().map(|&d| if d >= cutoff { 0.0 } else { (-d * inv).exp() }).collect();
+        Self { grid: *grid, clearance: clr, potential }
+    }
+
+    /// The grid.
+    pub fn grid(&self) -> &FieldGrid {
+        &self.grid
+    }
+
+    /// Clearance of each cell centre (m, capped at the cutoff).
+    pub fn clearance(&self) -> &[f32] {
+        &self.clearance
+    }
+
+    /// `P^O` of each cell (1 inside an obstacle).
+    pub fn potential(&self) -> &[f32] {
+        &self.potential
+    }
+}
+
+/// A model sampled into tables: `r(d, phi) ~ R(d) A(phi)` when the model is
+/// separable (checked on a sample grid), else a bilinear 2-D table.
+#[derive(Debug, Clone)]
+pub struct ModelTable {
+    inv_step: f32,
+    radial: Vec<f32>,
+    /// `A(phi)` on `[0, pi]`, or empty when the model ignores the angle.
+    angular: Vec<f32>,
+    inv_angle_step: f32,
+    /// Non-separable fallback: rows over `d`, columns over `phi`.
+    table2d: Option<(Vec<f32>, usize)>,
+}
+
+const ANGLE_BINS: usize = 360;
+const RADIAL_STEP: f64 = 0.005;
+const TABLE2D_STEP: f64 = 0.01;
+
+impl ModelTable {
+    /// Samples `model` for distances up to `d_max`.
+    pub fn new(model: &dyn ReliabilityModel, d_max: f64) -> Self {
+        let d_max = d_max.max(1.0) + 0.1;
+        let angle_step = std::f64::consts::PI / ANGLE_BINS as f64;
+        let n = (d_max / RADIAL_STEP).ceil() as usize + 2;
+        if !model.uses_angle() {
+            let radial = (0..n).map(|i| model.evaluate(i as f64 * RADIAL_STEP, 0.0) as f32).collect();
+            return Self {
+                inv_step: (1.0 / RADIAL_STEP) as f32,
+                radial,
+                angular: Vec::new(),
+                inv_angle_step: 0.0,
+                table2d: None,
+            };
+        }
+        // Separability: r(d, phi) r(d*, 0) == r(d, 0) r(d*, phi) with d* the radial peak.
+        let radial64: Vec<f64> = (0..n).map(|i| model.evaluate(i as f64 * RADIAL_STEP, 0.0)).collect();
+        let (ipk, &peak) = radial64
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .expect("tables have entries");
+        let d_peak = ipk as f64 * RADIAL_STEP;
+        let angular64: Vec<f64> = (0..=ANGLE_BINS + 1)
+            .map(|k| if peak > 0.0 { model.evaluate(d_peak, (k as f64 * angle_step).min(std::f64::consts::PI)) / peak } else { 0.0 })
+            .collect();
+        let separable = peak > 0.0
+            && (0..n).step_by(7).all(|i| {
+                (0..=ANGLE_BINS).step_by(9).all(|k| {
+                    let (d, phi) = (i as f64 * RADIAL_STEP, k as f64 * angle_step);
+                    (model.evaluate(d, phi) - radial64[i] * angular64[k]).abs() <= 1e-6
+                })
+            });
+        if separable {
+            return Self {
+                inv_step: (1.0 / RADIAL_STEP) as f32,
+                radial: radial64.iter().map(|&v| v as f32).collect(),
+                angular: angular64.iter().map(|&v| v as f32).collect(),
+                inv_angle_step: (1.0 / angle_step) as f32,
+                table2d: None,
+            };
+        }
+        let nd = (d_max / TABLE2D_STEP).ceil() as usize + 2;
+        let na = ANGLE_BINS / 4 + 2;
+        let astep = std::f64::consts::PI / (na - 2) as f64;
+        let mut t = Vec::with_capacity(nd * na);
+        for i in 0..nd {
+            for k in 0..na {
+                t.push(model.evaluate(i as f64 * TABLE2D_STEP, (k as f64 * astep).min(std::f64::consts::PI)) as f32);
+            }
+        }
+        Self {
+            inv_step: (1.0 / TABLE2D_STEP) as f32,
+            radial: Vec::new(),
+            angular: Vec::new(),
+            inv_angle_step: (1.0 / astep) as f32,
+            table2d: Some((t, na)),
+        }
+    }
+
+    /// Whether the table went separable (1-D look-ups).
+    pub fn is_separable(&self) -> bool {
+        self.table2d.is_none()
+    }
+
+    #[inline(always)]
+    fn radial_at(&self, d: f32) -> f32 {
+        let t = d * self.inv_step;
+        let i = (t as usize).min(self.radial.len() - 2);
+        let f = (t - i as f32).min(1.0);
+        self.radial[i] + f * (self.radial[i + 1] - self.radial[i])
+    }
+
+    #[inline(always)]
+    fn angular_at(&self, phi: f32) -> f32 {
+        let t = phi * self.inv_angle_step;
+        let i = (t as usize).min(self.angular.len() - 2);
+        let f = (t - i as f32).min(1.0);
+        self.angular[i] + f * (self.angular[i + 1] - self.angular[i])
+    }
+
+    /// The tabulated value at `d`, `phi` (rad in `[0, pi]`).
+    #[inline(always)]
+    pub fn at(&self, d: f32, phi: f32) -> f32 {
+        match &self.table2d {
+            None if self.angular.is_empty() => self.radial_at(d),
+            None => self.radial_at(d) * self.angular_at(phi),
+            Some((t, na)) => {
+                let na = *na;
+                let nd = t.len() / na;
+                let (u, v) = (d * self.inv_step, phi * self.inv_angle_step);
+                let i = (u as usize).min(nd - 2);
+                let k = (v as usize).min(na - 2);
+                let (fu, fv) = ((u - i as f32).min(1.0), (v - k as f32).min(1.0));
+                let a = t[i * na + k] + fv * (t[i * na + k + 1] - t[i * na + k]);
+                let b = t[(i + 1) * na + k] + fv * (t[(i + 1) * na + k + 1] - t[(i + 1) * na + k]);
+                a + fu * (b - a)
+            }
+        }
+    }
+}
+
+/// `atan2(y, x)` for `y >= 0` in `[0, pi]`, branch-free, error below 1e-5 rad.
+#[inline(always)]
+pub fn fast_atan2_pos(y: f32, x: f32) -> f32 {
+    let ax = x.abs();
+    let (mn, mx) = (y.min(ax), y.max(ax));
+    let a = mn / mx.max(1e-30);
+    let s = a * a;
+    // Minimax polynomial for atan on [0, 1].
+    let r = ((((0.0208351 * s - 0.085133) * s + 0.180141) * s - 0.3302995) * s + 0.999866) * a;
+    let r = if y > ax { std::f32::consts::FRAC_PI_2 - r } else { r };
+    if x < 0.0 { std::f32::consts::PI - r } else { r }
+}
+
+/// The sensor models as tables, for one grid size.
+#[derive(Debug, Clone)]
+pub struct FieldKernel {
+    /// `r^I(d, phi)`.
+    pub image: ModelTable,
+    /// `r^v(d)`.
+    pub voice: ModelTable,
+}
+
+impl FieldKernel {
+    /// Tables covering every distance inside `grid` (plus people outside it).
+    pub fn new(image: &dyn ReliabilityModel, voice: &dyn ReliabilityModel, d_max: f64) -> Self {
+        Self { image: ModelTable::new(image, d_max), voice: ModelTable::new(voice, d_max) }
+    }
+}
+
+/// A person as the field sees them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FieldPerson {
+    /// Object id.
+    pub id: String,
+    /// Planar position.
+    pub position: Point,
+    /// Facing (yaw, rad).
+    pub facing: f64,
+    /// Held reliability `r_held,i` in `[0, 1]`.
+    pub held: f64,
+}
+
+/// One evaluated field.
+#[derive(Debug, Clone)]
+pub struct Field {
+    /// The grid.
+    pub grid: FieldGrid,
+    /// `P` per cell, row-major, rows = y.
+    pub values: Vec<f32>,
+    /// Row-major index of the first minimum.
+    pub min_index: usize,
+}
+
+impl Field {
+    /// The value of the first minimum.
+    pub fn min_value(&self) -> f32 {
+        self.values[self.min_index]
+    }
+
+    /// The centre of the minimum cell.
+    pub fn min_position(&self) -> Point {
+        self.grid.center_of(self.min_index)
+    }
+
+    /// The first minimum among cells whose clearance is at least `r`.
+    pub fn min_where_clear(&self, obstacles: &ObstaclePotential, r: f64) -> Option<usize> {
+        let r = r as f32;
+        let mut best: Option<(usize, f32)> = None;
+        for (k, (&v, &c)) in self.values.iter().zip(obstacles.clearance()).enumerate() {
+            if c >= r && best.is_none_or(|(_, b)| v < b) {
+                best = Some((k, v));
+            }
+        }
+        best.map(|(k, _)| k)
+    }
+}
+
+/// The weights of eq. 4.11 for one person: `P_i = -img * r^I - voice * r^v`.
+fn weights(people: &[FieldPerson], w_s: f64) -> (f64, Vec<f32>) {
+    let r_ave = if people.is_empty() { 0.0 } else { people.iter().map(|p| p.held).sum::<f64>() / people.len() as f64 };
+    let img: Vec<f32> = people.iter().map(|p| ((1.0 - r_ave * w_s) * (1.0 - p.held)) as f32).collect();
+    (r_ave * w_s, img)
+}
+
+/// Evaluates eq. 4.11 over the grid into `out` (reused between calls):
+/// `P = sum_i [(1 - r_ave w_s) P^I_i + r_ave w_s P^V_i] + P^O`, with
+/// `P^I_i = -(1 - r_held,i) r^I(d_i, phi_i)` and `P^V_i = -r^v(d_i)`.
+pub fn evaluate_into(
+    obstacles: &ObstaclePotential,
+    kernel: &FieldKernel,
+    people: &[FieldPerson],
+    w_s: f64,
+    mut out: Vec<f32>,
+) -> Field {
+    let grid = *obstacles.grid();
+    let (wv, wi) = weights(people, w_s);
+    let wv = wv as f32;
+    let (w, res) = (grid.width, grid.resolution);
+    out.clear();
+    out.extend_from_slice(obstacles.potential());
+    let xs: Vec<f32> = (0..w).map(|i| (grid.min[0] + (i as f64 + 0.5) * res) as f32).collect();
+    // Person-relative coordinates and facing vectors in f32.
+    let ps: Vec<(f32, f32, f32, f32)> = people
+        .iter()
+        .map(|p| (p.position.x as f32, p.position.y as f32, p.facing.cos() as f32, p.facing.sin() as f32))
+        .collect();
+    let mut best = (0usize, f32::INFINITY);
+    for j in 0..grid.height {
+        let y = (grid.min[1] + (j as f64 + 0.5) * res) as f32;
+        let row = &mut out[j * w..(j + 1) * w];
+        for (&(px, py, fx, fy), &wimg) in ps.iter().zip(&wi) {
+            let dy = y - py;
+            for (v, &x) in row.iter_mut().zip(&xs) {
+                let dx = x - px;
+                let d = (dx * dx + dy * dy).sqrt();
+                let dot = dx * fx + dy * fy;
+                let cross = (dx * fy - dy * fx).abs();
+                let phi = fast_atan2_pos(cross, dot);
+                *v -= wimg * kernel.image.at(d, phi) + wv * kernel.voice.at(d, 0.0);
+            }
+        }
+        for (i, &v) in row.iter().enumerate() {
+            if v < best.1 {
+                best = (j * w + i, v);
+            }
+        }
+    }
+    Field { grid, values: out, min_index: best.0 }
+}
+
+/// [`evaluate_into`] with a fresh buffer.
+pub fn evaluate(obstacles: &ObstaclePotential, kernel: &FieldKernel, people: &[FieldPerson], w_s: f64) -> Field {
+    evaluate_into(obstacles, kernel, people, w_s, Vec::new())
+}
+
+/// Distance and angle `phi` (rad) from a person to a robot position.
+pub fn distance_and_angle(person: &FieldPerson, at: &Point) -> (f64, f64) {
+    let v = at - person.position;
+    let d = v.norm();
+    let (c, s) = (person.facing.cos(), person.facing.sin());
+    let phi = (v.x * s - v.y * c).abs().atan2(v.x * c + v.y * s);
+    (d, phi)
+}
+
+/// The exact (untabulated) eq. 4.11 at one position, for checks.
+pub fn evaluate_exact(
+    image: &dyn ReliabilityModel,
+    voice: &dyn ReliabilityModel,
+    people: &[FieldPerson],
+    w_s: f64,
+    obstacle_potential: f64,
+    at: &Point,
+) -> f64 {
+    let (wv, wi) = weights(people, w_s);
+    let mut p = obstacle_potential;
+    for (person, &wimg) in people.iter().zip(&wi) {
+        let (d, phi) = distance_and_angle(person, at);
+        p -= f64::from(wimg) * image.evaluate(d, phi) + wv * voice.evaluate(d, phi);
+    }
+    p
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::testing::{PeerImage, PeerVoice};
+    use actgraph_geometry::{Obstacle, ObstacleKind};
+
+    fn person(id: &str, x: f64, y: f64, yaw: f64, held: f64) -> FieldPerson {
+        FieldPerson { id: id.into(), position: Point::new(x, y), facing: yaw, held }
+    }
+
+    #[test]
+    fn fast_atan2_matches_std() {
+        let mut worst = 0.0f32;
+        for k in 0..2000 {
+            let a = k as f32 / 2000.0 * std::f32::consts::PI;
+            for r in [0.01f32, 1.0, 30.0] {
+                let (y, x) = (r * a.sin().abs(), r * a.cos());
+                worst = worst.max((fast_atan2_pos(y, x) - y.atan2(x)).abs());
+            }
+        }
+        assert!(worst < 2e-5, "{worst}");
+        assert_eq!(fast_atan2_pos(0.0, 0.0), 0.0);
+    }
+
+    #[test]
+    fn grid_matches_the_peer_convention() {
+        let g = FieldGrid::over(&Aabb::new(Point::new(0.0, 0.0), Point::new(10.0, 6.0)), 0.05);
+        assert_eq!((g.width, g.height), (200, 120));
+        assert!((g.center(0, 0) - Point::new(0.025, 0.025)).norm() < 1e-12);
+        assert_eq!(g.cell_of(&Point::new(9.99, 0.01)), (199, 0));
+        assert_eq!(g.cell_of(&Point::new(-3.0, 100.0)), (0, 119));
+    }
+
+    #[test]
+    fn separable_model_tables_are_accurate() {
+        let t = ModelTable::new(&PeerImage, 15.0);
+        assert!(t.is_separable());
+        for &d in &[0.0, 0.3, 1.1, 2.7, 9.9] {
+            for &phi in &[0.0f64, 0.4, 1.5, 3.1] {
+                let e = PeerImage.evaluate(d, phi);
+                assert!((f64::from(t.at(d as f32, phi as f32)) - e).abs() < 1e-4, "{d} {phi}");
+            }
+        }
+    }
+
+    #[derive(Debug)]
+    struct Coupled;
+    impl ReliabilityModel for Coupled {
+        fn name(&self) -> &str {
+            "coupled"
+        }
+        fn evaluate(&self, d: f64, phi: f64) -> f64 {
+            (-(d - 1.0 - phi).powi(2)).exp()
+        }
+        fn parameters(&self) -> Vec<crate::Parameter> {
+            Vec::new()
+        }
+        fn with_parameters(&self, _: &[f64]) -> Result<Box<dyn ReliabilityModel>, crate::ModelError> {
+            Ok(Box::new(Coupled))
+        }
+    }
+
+    #[test]
+    fn non_separable_models_use_a_2d_table() {
+        let t = ModelTable::new(&Coupled, 6.0);
+        assert!(!t.is_separable());
+        for &(d, phi) in &[(0.5f64, 0.2f64), (2.0, 1.0), (3.3, 2.9)] {
+            assert!((f64::from(t.at(d as f32, phi as f32)) - Coupled.evaluate(d, phi)).abs() < 2e-3);
+        }
+    }
+
+    fn room() -> (ObstacleSet, FieldGrid) {
+        let b = Aabb::new(Point::new(0.0, 0.0), Point::new(6.0, 5.0));
+        let obs = vec![
+            Obstacle::new(
+                "person1",
+                ObstacleKind::Object,
+                PlacedShape::Circle { center: Point::new(3.0, 3.0), radius: 0.3 },
+            ),
+            Obstacle::new(
+                "table",
+                ObstacleKind::Polygon,
+                PlacedShape::Polygon {
+                    vertices: vec![
+                        Point::new(1.0, 1.0),
+                        Point::new(2.0, 1.0),
+                        Point::new(2.0, 1.5),
+                        Point::new(1.0, 1.5),
+                    ],
+                },
+            ),
+        ];
+        (ObstacleSet::new(obs, Some(b), None, 1.0), FieldGrid::over(&b, 0.05))
+    }
+
+    #[test]
+    fn obstacle_clearance_is_exact_at_cell_centres() {
+        let (set, grid) = room();
+        let po = ObstaclePotential::compute(&set, true, &grid, &ObstacleSettings::default());
+        for k in (0..grid.len()).step_by(97) {
+            let p = grid.center_of(k);
+            let exact = set.clearance(&p, 1.5);
+            assert!((f64::from(po.clearance()[k]) - exact).abs() < 1e-4, "{p} {exact}");
+            let pot = if exact >= 1.5 { 0.0 } else { (-exact / 0.1).exp() };
+            assert!((f64::from(po.potential()[k]) - pot).abs() < 1e-4);
+        }
+        let (ix, iy) = grid.cell_of(&Point::new(1.5, 1.25));
+        assert_eq!(po.potential()[iy * grid.width + ix], 1.0);
+    }
+
+    #[test]
+    fn field_matches_the_exact_formula_and_finds_the_peak_distance() {
+        let (set, grid) = room();
+        let po = ObstaclePotential::compute(&set, true, &grid, &ObstacleSettings::default());
+        let kernel = FieldKernel::new(&PeerImage, &PeerVoice, grid.diagonal());
+        let people = [person("person1", 3.0, 3.0, -std::f64::consts::FRAC_PI_2, 0.0)];
+        let f = evaluate(&po, &kernel, &people, 0.1);
+        for k in (0..grid.len()).step_by(101) {
+            let p = grid.center_of(k);
+            let e = evaluate_exact(&PeerImage, &PeerVoice, &people, 0.1, f64::from(po.potential()[k]), &p);
+            assert!((f64::from(f.values[k]) - e).abs() < 2e-4, "{p}: {} vs {e}", f.values[k]);
+        }
+        // Nobody observed yet: image only, the peak 1.1 m in front of the person.
+        let m = f.min_position();
+        assert!((m.x - 3.0).abs() < 0.06 && (m.y - 1.9).abs() < 0.06, "{m}");
+        assert!((f64::from(f.min_value()) + 0.46).abs() < 0.005, "{}", f.min_value());
+    }
+
+    #[test]
+    fn voice_weight_pulls_taking_orders_closer() {
+        let (set, grid) = room();
+        let po = ObstaclePotential::compute(&set, true, &grid, &ObstacleSettings::default());
+        let kernel = FieldKernel::new(&PeerImage, &PeerVoice, grid.diagonal());
+        let people = [person("person1", 3.0, 3.0, -std::f64::consts::FRAC_PI_2, 0.45)];
+        let d = |w_s: f64| {
+            let f = evaluate(&po, &kernel, &people, w_s);
+            (f.min_position() - people[0].position).norm()
+        };
+        assert!(d(0.9) + 0.1 < d(0.1), "{} {}", d(0.9), d(0.1));
+    }
+
+    #[test]
+    fn clear_minimum_respects_the_footprint() {
+        let (set, grid) = room();
+        let po = ObstaclePotential::compute(&set, true, &grid, &ObstacleSettings::default());
+        let kernel = FieldKernel::new(&PeerImage, &PeerVoice, grid.diagonal());
+        let people = [person("person1", 3.0, 3.0, 0.0, 0.9)];
+        let f = evaluate(&po, &kernel, &people, 0.9);
+        let k = f.min_where_clear(&po, 0.3).unwrap();
+        assert!(po.clearance()[k] >= 0.3);
+        assert!(f.values[k] >= f.min_value());
+    }
+}
