@@ -7,6 +7,7 @@
 //!   side by side on the same scenes and prints the timing ratio table.
 
 mod peer;
+mod tidy;
 mod verify;
 
 use clap::{Parser, Subcommand};

@@ -20,6 +20,8 @@ pub struct MovementSettings {
     pub max_chain_segment: f64,
     /// Dead-end GVD branches shorter than this are pruned, metres.
     pub prune_length: f64,
+    /// On maps, dead ends shorter than this many cells are pruned too.
+    pub map_prune_cells: f64,
     /// Add nodes around obstacle corners and discs at the footprint radius
     /// plus this margin (metres); a negative value disables them.
     pub corner_margin: f64,
@@ -39,6 +41,7 @@ impl Default for MovementSettings {
             chain_tolerance: 0.05,
             max_chain_segment: 1.0,
             prune_length: 0.25,
+            map_prune_cells: 10.0,
             corner_margin: 0.02,
             corner_spacing: 0.35,
             link_k: 10,

@@ -43,6 +43,23 @@ impl UniformGrid {
         )
     }
 
+    /// Calls `f` for every item in the cells overlapping `region` until it
+    /// returns false; an item spanning several cells is seen once per cell.
+    /// Returns false when `f` stopped the walk.
+    pub fn visit(&self, region: &Aabb, mut f: impl FnMut(u32) -> bool) -> bool {
+        let (x0, y0, x1, y1) = self.range(region);
+        for iy in y0..=y1 {
+            for ix in x0..=x1 {
+                for &i in &self.buckets[iy * self.nx + ix] {
+                    if !f(i) {
+                        return false;
+                    }
+                }
+            }
+        }
+        true
+    }
+
     /// The items whose cells overlap `region`, sorted, without repeats.
     /// Items may be returned whose boxes do not overlap `region`; callers test them.
     pub fn query(&self, region: &Aabb, out: &mut Vec<u32>) {

@@ -1,20 +1,12 @@
-//! Delaunay triangulations (through spade) and their Voronoi duals.
+//! Delaunay triangulations and their Voronoi duals.
+//!
+//! Both are computed with `delaunator` (robust predicates). spade was the
+//! first choice of the design card; on the inputs here (thousands of
+//! regularly sampled wall points, rings of nodes) its bulk load measured
+//! 2-4x slower and was the largest part of graph building, so it is not
+//! used (see `docs/dependencies.md`).
 
 use crate::Point;
-use spade::{DelaunayTriangulation, HasPosition, Point2, Triangulation as _};
-
-#[derive(Clone, Copy)]
-struct Site {
-    pos: Point2<f64>,
-    index: u32,
-}
-
-impl HasPosition for Site {
-    type Scalar = f64;
-    fn position(&self) -> Point2<f64> {
-        self.pos
-    }
-}
 
 /// A Delaunay triangulation over input points, by input index.
 #[derive(Debug, Clone, Default)]
@@ -47,53 +39,49 @@ pub struct Voronoi {
     pub edges: Vec<VoronoiEdge>,
 }
 
-fn build(points: &[Point]) -> Option<DelaunayTriangulation<Site>> {
-    let sites: Vec<Site> = points
-        .iter()
-        .enumerate()
-        .filter(|(_, p)| p.x.is_finite() && p.y.is_finite())
-        .map(|(i, p)| Site { pos: Point2::new(p.x, p.y), index: i as u32 })
+/// Delaunator's triangulation of the finite points, with the map from its
+/// point indices back to the input's.
+fn delaunator_of(points: &[Point]) -> (delaunator::Triangulation, Vec<u32>) {
+    let finite: Vec<u32> = (0..points.len() as u32)
+        .filter(|&i| points[i as usize].x.is_finite() && points[i as usize].y.is_finite())
         .collect();
-    DelaunayTriangulation::<Site>::bulk_load(sites).ok()
+    let pts: Vec<delaunator::Point> =
+        finite.iter().map(|&i| delaunator::Point { x: points[i as usize].x, y: points[i as usize].y }).collect();
+    (delaunator::triangulate(&pts), finite)
 }
 
-/// The Delaunay triangulation of `points`. Duplicate points are merged (the
-/// later copies get no edges); non-finite points are skipped.
+/// The Delaunay triangulation of `points`. Duplicate points get no edges
+/// of their own; non-finite points are skipped.
 pub fn triangulate(points: &[Point]) -> Triangulation {
-    let Some(t) = build(points) else {
-        return Triangulation::default();
-    };
-    let edges = t
-        .undirected_edges()
-        .map(|e| {
-            let [a, b] = e.vertices();
-            let (i, j) = (a.data().index, b.data().index);
-            [i.min(j), i.max(j)]
-        })
+    let (t, finite) = delaunator_of(points);
+    let triangles: Vec<[u32; 3]> = t
+        .triangles
+        .chunks_exact(3)
+        .map(|c| [finite[c[0]], finite[c[1]], finite[c[2]]])
         .collect();
-    let triangles = t
-        .inner_faces()
-        .map(|f| {
-            let [a, b, c] = f.vertices();
-            [a.data().index, b.data().index, c.data().index]
-        })
-        .collect();
+    let mut edges = Vec::with_capacity(t.halfedges.len() / 2 + t.hull.len());
+    for e in 0..t.halfedges.len() {
+        let o = t.halfedges[e];
+        if o != delaunator::EMPTY && o < e {
+            continue;
+        }
+        let next = if e % 3 == 2 { e - 2 } else { e + 1 };
+        let (i, j) = (finite[t.triangles[e]], finite[t.triangles[next]]);
+        edges.push([i.min(j), i.max(j)]);
+    }
+    edges.sort_unstable();
+    edges.dedup();
     Triangulation { edges, triangles }
 }
 
 /// The Voronoi diagram of `sites` through their Delaunay triangulation:
 /// vertices are circumcentres, edges join the circumcentres of the two
 /// triangles beside each inner Delaunay edge.
-///
-/// This is the hot path of graph building (thousands of boundary samples
-/// per scene), so it uses `delaunator`, measured 2-4x faster than spade's
-/// bulk load on sampled room boundaries; spade triangulates graph nodes.
+
 pub fn voronoi(sites: &[Point]) -> Voronoi {
-    let finite: Vec<u32> =
-        (0..sites.len() as u32).filter(|&i| sites[i as usize].x.is_finite() && sites[i as usize].y.is_finite()).collect();
+    let (t, finite) = delaunator_of(sites);
     let pts: Vec<delaunator::Point> =
         finite.iter().map(|&i| delaunator::Point { x: sites[i as usize].x, y: sites[i as usize].y }).collect();
-    let t = delaunator::triangulate(&pts);
     let ntri = t.triangles.len() / 3;
     let mut vertices = Vec::with_capacity(ntri);
     let mut radii = Vec::with_capacity(ntri);

@@ -7,7 +7,7 @@
 //! Collision queries go through parry2d (the `f64` build, 0.25 line, which
 //! uses the same nalgebra 0.34 types, so no conversion of points is needed);
 //! the only module that builds parry shapes is [`parry_bridge`].
-//! Delaunay triangulations go through spade, in [`delaunay`].
+//! Delaunay triangulations go through delaunator, in [`delaunay`].
 //!
 //! This crate must not depend on any other actgraph crate and knows nothing of
 //! scene files, labels, knowledge or actions.

@@ -171,19 +171,14 @@ impl ObstacleSet {
                 return 0.0;
             }
         }
-        let mut cands = Vec::new();
         let region = Aabb::new(Point::new(p.x - best, p.y - best), Point::new(p.x + best, p.y + best));
-        self.candidates(&region, &mut cands);
-        for &i in &cands {
+        self.broad.visit(&region, |i| {
             let o = &self.obstacles[i as usize];
-            if o.aabb.distance_to_point(p) >= best {
-                continue;
+            if self.enabled[i as usize] && o.aabb.distance_to_point(p) < best {
+                best = best.min(o.shape.distance_to_point(p));
             }
-            best = best.min(o.shape.distance_to_point(p));
-            if best <= 0.0 {
-                return 0.0;
-            }
-        }
+            best > 0.0
+        });
         best
     }
 
@@ -224,11 +219,11 @@ impl ObstacleSet {
         {
             return false;
         }
-        let mut region = Aabb::from_points([a, b]).expect("two points");
-        region = region.inflated(r);
-        let mut cands = Vec::new();
-        self.candidates(&region, &mut cands);
-        cands.iter().all(|&i| !capsule_hits_shape(a, b, r, &self.obstacles[i as usize].shape))
+        let region = Aabb::from_points([a, b]).expect("two points").inflated(r);
+        self.broad.visit(&region, |i| {
+            let o = &self.obstacles[i as usize];
+            !(self.enabled[i as usize] && o.aabb.intersects(&region) && capsule_hits_shape(a, b, r, &o.shape))
+        })
     }
 
     /// Whether the footprint can translate from `a` to `b` facing the

@@ -8,11 +8,29 @@ use petgraph::visit::EdgeRef;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
-/// A CSR graph of `n` nodes from arcs sorted by (tail, head): linear time
-/// (`Csr::add_edge` inserts into a sorted array and is quadratic overall).
-fn csr_from_sorted(arcs: &[(u32, u32, Arc)], n: usize) -> Csr<(), Arc, petgraph::Directed, u32> {
+/// A CSR graph of `n` nodes: arcs bucketed by tail (counting sort, linear),
+/// each node's few arcs sorted by head. `Csr::add_edge` inserts into a
+/// sorted array and is quadratic overall; a global sort is n log n.
+fn csr_from_arcs(arcs: &[(u32, u32, Arc)], n: usize) -> Csr<(), Arc, petgraph::Directed, u32> {
+    let mut start = vec![0usize; n + 1];
+    for a in arcs {
+        start[a.0 as usize + 1] += 1;
+    }
+    for i in 0..n {
+        start[i + 1] += start[i];
+    }
+    let mut fill = start.clone();
+    let mut sorted = vec![(0u32, 0u32, Arc::default()); arcs.len()];
+    for &a in arcs {
+        let slot = &mut fill[a.0 as usize];
+        sorted[*slot] = a;
+        *slot += 1;
+    }
+    for i in 0..n {
+        sorted[start[i]..start[i + 1]].sort_unstable_by_key(|a| (a.1, a.2.edge));
+    }
     let mut csr: Csr<(), Arc, petgraph::Directed, u32> =
-        Csr::from_sorted_edges(arcs).expect("arcs are sorted by tail");
+        Csr::from_sorted_edges(&sorted).expect("arcs are sorted by tail and head");
     while csr.node_count() < n {
         csr.add_node(());
     }
@@ -47,11 +65,9 @@ impl SearchGraph {
             }
         }
         let n = g.nodes.len();
-        arcs.sort_by_key(|a| (a.0, a.1, a.2.edge));
-        let csr = csr_from_sorted(&arcs, n);
-        let mut rev: Vec<(u32, u32, Arc)> = arcs.iter().map(|&(a, b, w)| (b, a, w)).collect();
-        rev.sort_by_key(|a| (a.0, a.1, a.2.edge));
-        let reverse = csr_from_sorted(&rev, n);
+        let csr = csr_from_arcs(&arcs, n);
+        let rev: Vec<(u32, u32, Arc)> = arcs.iter().map(|&(a, b, w)| (b, a, w)).collect();
+        let reverse = csr_from_arcs(&rev, n);
         Self { csr, reverse }
     }
 

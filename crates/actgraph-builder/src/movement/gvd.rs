@@ -8,7 +8,10 @@
 //! straight towards that boundary and are dropped. Because the samples lie
 //! on obstacle boundaries, a vertex's circumradius bounds its true clearance
 //! from above, so vertices with a circumradius below the footprint radius
-//! are rejected without a query; the others get an exact clearance query.
+//! are rejected without a query; and every boundary point lies within half
+//! a sample spacing of a sample, so the circumradius minus that bounds the
+//! clearance from below: vertices far from obstacles are accepted without a
+//! query too. Only the ones in between get an exact clearance query.
 
 use super::MovementSettings;
 use actgraph_geometry::delaunay::voronoi;
@@ -34,7 +37,8 @@ pub struct GvdStats {
 pub struct Gvd {
     /// Vertex positions.
     pub points: Vec<Point>,
-    /// Exact clearance of each vertex.
+    /// A lower bound of each vertex's clearance (exact when the vertex is
+    /// within a sample spacing of the footprint radius), always >= the radius.
     pub clearance: Vec<f64>,
     /// Undirected edges.
     pub edges: Vec<[u32; 2]>,
@@ -51,6 +55,12 @@ pub fn generalized_voronoi(set: &ObstacleSet, radius: f64, settings: &MovementSe
         spacing = spacing.max(1.5 * g.grid().resolution());
     }
     let separation = (settings.gvd_site_separation * spacing).min(1.2 * radius);
+    // every boundary point lies within `slack` of a sample, so a vertex's
+    // clearance is at least its circumradius minus `slack`
+    let slack = match set.grid() {
+        Some(g) => (0.5 * settings.sample_spacing).max(g.grid().resolution() * std::f64::consts::FRAC_1_SQRT_2),
+        None => 0.5 * settings.sample_spacing,
+    };
     let sep2 = separation * separation;
     let extent = set.extent();
 
@@ -62,6 +72,8 @@ pub fn generalized_voronoi(set: &ObstacleSet, radius: f64, settings: &MovementSe
             let rho = vor.radii[v];
             clearance[v] = if rho < radius || !extent.contains(&p) {
                 -1.0
+            } else if rho - slack >= radius {
+                rho - slack
             } else {
                 let c = set.clearance(&p, rho + 1e-9);
                 if c >= radius { c } else { -1.0 }

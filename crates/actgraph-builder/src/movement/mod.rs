@@ -59,7 +59,8 @@ pub struct MovementStats {
 pub struct MovementGraph {
     /// Node positions.
     pub points: Vec<Point>,
-    /// Node clearances (distance to the nearest obstacle).
+    /// Lower bounds of the node clearances (distance to the nearest
+    /// obstacle), each at least the footprint radius.
     pub clearance: Vec<f64>,
     /// Node origins.
     pub kinds: Vec<MoveNodeKind>,
@@ -104,6 +105,14 @@ pub fn build_movement_graph(
     g
 }
 
+/// Whether the segment between two nodes is free from their clearances
+/// alone: a point at distance t from `a` keeps at least `ca - t` and
+/// `cb - (len - t)`, so the whole segment keeps `(ca + cb - len) / 2`. The
+/// footprint's circumscribed disc sweeps a superset of any footprint's sweep.
+pub fn free_by_clearance(ca: f64, cb: f64, len: f64, radius: f64) -> bool {
+    0.5 * (ca + cb - len) >= radius
+}
+
 fn add_shortcuts(g: &mut MovementGraph, set: &ObstacleSet, footprint: &Footprint) {
     let existing: BTreeSet<(u32, u32)> = g.edges.iter().map(|e| (e.0, e.1)).collect();
     let tri = triangulate(&g.points);
@@ -114,7 +123,9 @@ fn add_shortcuts(g: &mut MovementGraph, set: &ObstacleSet, footprint: &Footprint
             continue;
         }
         tested += 1;
-        if set.sweep_free(&g.points[a as usize], &g.points[b as usize], footprint) {
+        let (pa, pb) = (g.points[a as usize], g.points[b as usize]);
+        let (ca, cb) = (g.clearance[a as usize], g.clearance[b as usize]);
+        if free_by_clearance(ca, cb, (pb - pa).norm(), footprint.radius()) || set.sweep_free(&pa, &pb, footprint) {
             g.edges.push((a, b, MoveEdgeKind::Shortcut));
             added += 1;
         }

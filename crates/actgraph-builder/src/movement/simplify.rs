@@ -80,8 +80,15 @@ pub fn simplify(
 ) -> Simplified {
     let n = g.points.len();
     let mut alive = vec![true; g.edges.len()];
-    if settings.prune_length > 0.0 {
-        prune(g, settings.prune_length, &mut alive);
+    // raster walls grow combs of short spurs: prune at least a few cells
+    let limit = match set.grid() {
+        Some(grid) => settings.prune_length.max(settings.map_prune_cells * grid.grid().resolution()),
+        None => settings.prune_length,
+    };
+    if limit > 0.0 {
+        // twice: removing a spur can turn a junction into a chain ending in another spur
+        prune(g, limit, &mut alive);
+        prune(g, limit, &mut alive);
     }
     let adj = adjacency(n, &g.edges, &alive);
     let key: Vec<bool> = adj.iter().map(|a| a.len() != 2).collect();
@@ -121,8 +128,10 @@ pub fn simplify(
             }
         }
         let pts: Vec<Point> = chain.iter().map(|&v| g.points[v as usize]).collect();
+        let clr: Vec<f64> = chain.iter().map(|&v| g.clearance[v as usize]).collect();
         let mut keep = Vec::new();
-        douglas_peucker(&pts, 0, pts.len() - 1, set, footprint, settings, &mut keep);
+        let chain_ref = Chain { pts: &pts, clearance: &clr };
+        douglas_peucker(&chain_ref, 0, pts.len() - 1, set, footprint, settings, &mut keep);
         for (i, j) in keep {
             let (a, b) = (node(chain[i], out), node(chain[j], out));
             if a != b {
@@ -154,9 +163,23 @@ pub fn simplify(
     out
 }
 
+/// A chain's vertices with their clearance lower bounds.
+struct Chain<'a> {
+    pts: &'a [Point],
+    clearance: &'a [f64],
+}
+
+impl Chain<'_> {
+    fn free(&self, i: usize, j: usize, set: &ObstacleSet, footprint: &Footprint) -> bool {
+        let (a, b) = (self.pts[i], self.pts[j]);
+        super::free_by_clearance(self.clearance[i], self.clearance[j], (b - a).norm(), footprint.radius())
+            || set.sweep_free(&a, &b, footprint)
+    }
+}
+
 /// Keeps pieces `(i, j)` of the chain `pts[lo..=hi]`.
 fn douglas_peucker(
-    pts: &[Point],
+    chain: &Chain<'_>,
     lo: usize,
     hi: usize,
     set: &ObstacleSet,
@@ -164,8 +187,9 @@ fn douglas_peucker(
     settings: &MovementSettings,
     keep: &mut Vec<(usize, usize)>,
 ) {
+    let pts = chain.pts;
     if hi == lo + 1 {
-        if set.sweep_free(&pts[lo], &pts[hi], footprint) {
+        if chain.free(lo, hi, set, footprint) {
             keep.push((lo, hi));
         }
         return;
@@ -181,12 +205,12 @@ fn douglas_peucker(
     let length = (b - a).norm();
     if worst.0 <= settings.chain_tolerance
         && length <= settings.max_chain_segment
-        && set.sweep_free(&a, &b, footprint)
+        && chain.free(lo, hi, set, footprint)
     {
         keep.push((lo, hi));
         return;
     }
     let split = if worst.0 > settings.chain_tolerance { worst.1 } else { (lo + hi) / 2 };
-    douglas_peucker(pts, lo, split, set, footprint, settings, keep);
-    douglas_peucker(pts, split, hi, set, footprint, settings, keep);
+    douglas_peucker(chain, lo, split, set, footprint, settings, keep);
+    douglas_peucker(chain, split, hi, set, footprint, settings, keep);
 }
