@@ -6,9 +6,6 @@
 //!   with the graph-only search (`any_angle: false`), and the peer's ten
 //!   generated rooms (`../shared/peers/python/scenes`, skipped with a note
 //!   when the folder is absent).
-//! * `pipeline_build/*`: `actgraph_planner::build` itself on the smallest and
-//!   the largest scene, to cross-check the builder's `movement_graph` bench,
-//!   which times the same two calls.
 //! * `grid100/*`: one search from a corner of a 100 x 100 grid graph with
 //!   diagonals (10 000 nodes, 39 402 undirected edges, built in code as an
 //!   `ActionGraph`): `SearchGraph::dijkstra` (every node settled; target
@@ -24,7 +21,6 @@ use actgraph_planner::{Built, PlanSettings, SearchGraph, build, plan_strategies}
 use actgraph_scene::{LoadOptions, Scene, SubsystemRegistry, load_scene};
 use criterion::{Criterion, criterion_group, criterion_main};
 use petgraph::graph::{NodeIndex, UnGraph};
-use petgraph::visit::EdgeRef;
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -116,21 +112,6 @@ fn bench_plan(c: &mut Criterion) {
     group.finish();
 }
 
-fn bench_pipeline_build(c: &mut Criterion) {
-    let reg = SubsystemRegistry::from_inventory().expect("the subsystem plugins are linked");
-    let mut group = c.benchmark_group("pipeline_build");
-    group.sample_size(10).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2));
-    let mut scenes = vec![workspace().join("fixtures/scenes/default.json")];
-    scenes.extend(rooms().into_iter().filter(|p| stem(p) == "room-L40-n320"));
-    for path in scenes {
-        let Some(scene) = load(&path, &reg) else { continue };
-        group.bench_function(stem(&path), |bch| {
-            bch.iter(|| build(black_box(&scene), Method::Geometric, &MovementSettings::default()))
-        });
-    }
-    group.finish();
-}
-
 /// Node index of grid cell `(i, j)`.
 fn cell(i: usize, j: usize) -> usize {
     j * GRID + i
@@ -145,7 +126,7 @@ fn grid_action_graph() -> ActionGraph {
             g.add_node(Point::new(i as f64 * STEP, j as f64 * STEP), 0, NodeKind::Gvd);
         }
     }
-    let mut edge = |g: &mut ActionGraph, a: usize, b: usize| {
+    let edge = |g: &mut ActionGraph, a: usize, b: usize| {
         let cost = (g.nodes[b].position - g.nodes[a].position).norm();
         g.edges.push(Edge {
             from: a as u32,
@@ -239,5 +220,5 @@ fn bench_grid(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_grid, bench_plan, bench_pipeline_build);
+criterion_group!(benches, bench_grid, bench_plan);
 criterion_main!(benches);

@@ -9,7 +9,8 @@ use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 /// A CSR graph of `n` nodes: arcs bucketed by tail (counting sort, linear),
-/// each node's few arcs sorted by head. `Csr::add_edge` inserts into a
+/// each node's few arcs sorted by head; of parallel arcs the cheapest is
+/// kept, self-loops are dropped. `Csr::add_edge` inserts into a
 /// sorted array and is quadratic overall; a global sort is n log n.
 fn csr_from_arcs(arcs: &[(u32, u32, Arc)], n: usize) -> Csr<(), Arc, petgraph::Directed, u32> {
     let mut start = vec![0usize; n + 1];
@@ -27,10 +28,14 @@ fn csr_from_arcs(arcs: &[(u32, u32, Arc)], n: usize) -> Csr<(), Arc, petgraph::D
         *slot += 1;
     }
     for i in 0..n {
-        sorted[start[i]..start[i + 1]].sort_unstable_by_key(|a| (a.1, a.2.edge));
+        sorted[start[i]..start[i + 1]]
+            .sort_unstable_by(|a, b| a.1.cmp(&b.1).then(a.2.cost.total_cmp(&b.2.cost)).then(a.2.edge.cmp(&b.2.edge)));
     }
+    // parallel arcs: only the cheapest can be on a shortest path; self-loops never are
+    sorted.dedup_by(|later, kept| later.0 == kept.0 && later.1 == kept.1);
+    sorted.retain(|a| a.0 != a.1);
     let mut csr: Csr<(), Arc, petgraph::Directed, u32> =
-        Csr::from_sorted_edges(&sorted).expect("arcs are sorted by tail and head");
+        Csr::from_sorted_edges(&sorted).expect("arcs are sorted by tail and head, without repeats");
     while csr.node_count() < n {
         csr.add_node(());
     }

@@ -137,3 +137,39 @@ pub fn shorten_run(run: &[NodeId], ctx: &ShortenContext<'_>, rounds: usize) -> V
     }
     path
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use actgraph_builder::NodeKind;
+    use actgraph_geometry::{Aabb, Obstacle, ObstacleKind, PlacedShape};
+
+    #[test]
+    fn pulls_a_zigzag_straight_and_keeps_the_bend_around_an_obstacle() {
+        let mut g = ActionGraph::default();
+        for (x, y) in [(0.5, 0.5), (1.0, 0.9), (1.5, 0.5), (2.0, 0.9), (2.5, 0.5)] {
+            g.add_node(Point::new(x, y), 0, NodeKind::Gvd);
+        }
+        let bounds = Some(Aabb::new(Point::new(0.0, 0.0), Point::new(3.0, 3.0)));
+        let empty = ObstacleSet::new(vec![], bounds, None, 1.0);
+        let fp = Footprint::circle(0.2).unwrap();
+        let buckets = NodeBuckets::new(&g, 0);
+        let ctx = ShortenContext { graph: &g, obstacles: &empty, footprint: &fp, buckets: &buckets };
+        assert_eq!(shorten_run(&[0, 1, 2, 3, 4], &ctx, 2), vec![0, 4]);
+        // a disc between the ends forces a bend
+        let disc = Obstacle::new(
+            "d",
+            ObstacleKind::Object,
+            PlacedShape::Circle { center: Point::new(1.5, 0.45), radius: 0.1 },
+        );
+        let blocked = ObstacleSet::new(vec![disc], bounds, None, 1.0);
+        let ctx = ShortenContext { graph: &g, obstacles: &blocked, footprint: &fp, buckets: &buckets };
+        let run = shorten_run(&[0, 1, 3, 4], &ctx, 2);
+        assert_eq!(run.first(), Some(&0));
+        assert_eq!(run.last(), Some(&4));
+        assert!(run.len() >= 3);
+        for w in run.windows(2) {
+            assert!(blocked.sweep_free(&g.nodes[w[0] as usize].position, &g.nodes[w[1] as usize].position, &fp));
+        }
+    }
+}
