@@ -6,6 +6,7 @@
 //! * `cargo xtask peer [--scenes DIR]`: runs the Python peer and actgraph
 //!   side by side on the same scenes and prints the timing ratio table.
 
+mod hri_verify;
 mod peer;
 mod tidy;
 mod verify;
@@ -13,9 +14,12 @@ mod verify;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 
+use actgraph_plugin_expression_reliability as _;
+use actgraph_plugin_image_reliability as _;
 use actgraph_plugin_manipulator as _;
 use actgraph_plugin_mobile_base as _;
 use actgraph_plugin_speaker as _;
+use actgraph_plugin_voice_reliability as _;
 
 #[derive(Debug, Parser)]
 #[command(name = "xtask", about = "actgraph's long jobs")]

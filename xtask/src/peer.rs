@@ -9,19 +9,26 @@
 //! the minimum is kept). The table gives the counts and costs of both, the
 //! build times and their ratio against the target of 20x, and the planning
 //! time of `plan_strategies` on our graph. The run fails (exit 1) when a
-//! ratio is below the target.
+//! build ratio is below the target.
+//!
+//! The multimodal potential field is compared the same way: the peer's
+//! `baseline.py field SCENE --json` (`timing_ms.field`) against ours from
+//! the parsed scene to the minima (`HriSetup::new`, the model tables, the
+//! obstacle potential, `evaluate`, the plain and the footprint-free
+//! minimum). Its target (issue 5: at least 10x) is shown but does not
+//! decide the exit code; `--no-field` leaves it out.
 //!
 //! The peer runs in a virtual environment (default `target/peer-venv`),
 //! created with `python3 -m venv` and `pip install -r requirements.txt`
-//! when it is missing. The peer's `field` command is not compared: the
-//! workspace has no potential field of its own to set beside it yet (see
-//! `docs/performance.md`).
+//! when it is missing.
 //!
 //! Timings need optimised code: a debug build of the xtask (what the
 //! `cargo xtask` alias runs) starts the release build of itself and
 //! hands the job to it.
 
 use actgraph_builder::{Method, MovementSettings};
+use actgraph_hri::field::evaluate;
+use actgraph_hri::{HriSetup, ModelRegistry};
 use actgraph_planner::{PlanSettings, best_strategy, build, plan_strategies};
 use actgraph_scene::{LoadOptions, Scene, SubsystemRegistry, load_scene, parse_scene_str};
 use anyhow::{Context, bail};
@@ -31,8 +38,14 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
+use actgraph_plugin_expression_reliability as _;
+use actgraph_plugin_image_reliability as _;
+use actgraph_plugin_voice_reliability as _;
+
 /// The build-time target: the peer's `timing_ms.build` over ours.
 const TARGET_RATIO: f64 = 20.0;
+/// The field target of issue 5 (shown, not gating).
+const FIELD_TARGET_RATIO: f64 = 10.0;
 
 /// Arguments of `cargo xtask peer`.
 #[derive(Debug, clap::Args)]
@@ -51,6 +64,29 @@ pub(crate) struct PeerArgs {
     /// Default: `target/peer-venv`.
     #[arg(long)]
     pub(crate) venv: Option<PathBuf>,
+    /// Leave out the potential-field comparison.
+    #[arg(long)]
+    pub(crate) no_field: bool,
+}
+
+/// Both sides of the field comparison on one scene.
+#[derive(Debug, Clone, Serialize)]
+struct FieldRow {
+    /// Grid `[width, height]` (ours; the peer's shape is `[ny, nx]`).
+    cells: [usize; 2],
+    peer_ms: f64,
+    ours_ms: f64,
+    /// Of `ours_ms` (the same run): `HriSetup::new` (models, people, the
+    /// world geometry with a map's distance transform), the model tables,
+    /// the obstacle potential, the evaluation with the minima.
+    ours_parts_ms: [f64; 4],
+    /// Peer over ours.
+    ratio: f64,
+    pass: bool,
+    /// Distance between the two minima (m).
+    minimum_offset: Option<f64>,
+    peer_minimum: Option<[f64; 2]>,
+    ours_minimum: [f64; 2],
 }
 
 /// What the peer reported (minimum times over the runs).
@@ -86,6 +122,8 @@ struct Row {
     /// Peer build over ours.
     ratio: f64,
     pass: bool,
+    /// The field comparison, when both sides computed it.
+    field: Option<FieldRow>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     notes: Vec<String>,
 }
@@ -107,14 +145,20 @@ struct Report {
     load_after: Option<[f64; 3]>,
     rows: Vec<Row>,
     skipped: Vec<Skipped>,
-    field: &'static str,
+    field_target_ratio: f64,
 }
 
 pub(crate) fn run(root: &Path, args: &PeerArgs) -> anyhow::Result<bool> {
     if cfg!(debug_assertions) {
         return rerun_release(root);
     }
+    let _ = (
+        actgraph_plugin_image_reliability::NAME,
+        actgraph_plugin_voice_reliability::NAME,
+        actgraph_plugin_expression_reliability::NAME,
+    );
     let peer = root.join("../shared/peers/python");
+    let peer = std::fs::canonicalize(&peer).unwrap_or(peer);
     if !peer.join("baseline.py").is_file() {
         bail!("the Python peer is not there: {} has no baseline.py", peer.display());
     }
@@ -125,13 +169,19 @@ pub(crate) fn run(root: &Path, args: &PeerArgs) -> anyhow::Result<bool> {
         bail!("no scenes to compare");
     }
     let reg = SubsystemRegistry::from_inventory().context("the subsystem registry")?;
+    let models = if args.no_field {
+        None
+    } else {
+        Some(ModelRegistry::from_inventory().map_err(|e| anyhow::anyhow!("the model registry: {e}"))?)
+    };
     let repeat = args.repeat;
+    let per_scene = u64::from(repeat) * if models.is_some() { 2 } else { 1 };
     let load_before = load_average();
     if let Some(l) = load_before {
         println!("load average before: {:.2} {:.2} {:.2}", l[0], l[1], l[2]);
     }
 
-    let bar = ProgressBar::new(scenes.len() as u64 * u64::from(repeat));
+    let bar = ProgressBar::new(scenes.len() as u64 * per_scene);
     bar.set_style(
         ProgressStyle::with_template("{bar:30} {pos}/{len} runs  {elapsed_precise}  {msg}")
             .expect("a valid template"),
@@ -140,11 +190,16 @@ pub(crate) fn run(root: &Path, args: &PeerArgs) -> anyhow::Result<bool> {
     let mut skipped = Vec::new();
     for path in &scenes {
         let name = path.file_stem().unwrap_or_default().to_string_lossy().into_owned();
-        match compare(&python, &peer, path, &name, repeat, &reg, &bar) {
-            Ok(row) => rows.push(row),
+        let side = Sides { python: &python, peer: &peer, repeat, bar: &bar };
+        let done = bar.position();
+        match compare(&side, path, &name, &reg, models.as_ref()) {
+            Ok(row) => {
+                bar.set_position(done + per_scene);
+                rows.push(row);
+            }
             Err(reason) => {
                 bar.println(format!("note: skipping {name}: {reason}"));
-                bar.inc(u64::from(repeat) - bar.position() % u64::from(repeat));
+                bar.set_position(done + per_scene);
                 skipped.push(Skipped { scene: path.clone(), reason });
             }
         }
@@ -152,7 +207,7 @@ pub(crate) fn run(root: &Path, args: &PeerArgs) -> anyhow::Result<bool> {
     bar.finish_and_clear();
     let load_after = load_average();
 
-    print_tables(&rows, &skipped, repeat);
+    print_tables(&rows, &skipped, repeat, models.is_some());
     if let Some(l) = load_after {
         println!("load average after: {:.2} {:.2} {:.2}", l[0], l[1], l[2]);
     }
@@ -175,7 +230,7 @@ pub(crate) fn run(root: &Path, args: &PeerArgs) -> anyhow::Result<bool> {
             load_after,
             rows: rows.clone(),
             skipped,
-            field: "not compared: the workspace has no potential field yet",
+            field_target_ratio: FIELD_TARGET_RATIO,
         };
         let text = serde_json::to_string_pretty(&report)?;
         std::fs::write(file, text + "\n").with_context(|| format!("writing {}", file.display()))?;
@@ -189,7 +244,10 @@ pub(crate) fn run(root: &Path, args: &PeerArgs) -> anyhow::Result<bool> {
 fn rerun_release(root: &Path) -> anyhow::Result<bool> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let rest: Vec<String> = std::env::args().skip(1).collect();
-    println!("peer: timings need optimised code; running `cargo run --release -q -p xtask -- {}`", rest.join(" "));
+    println!(
+        "peer: timings need optimised code; running `cargo run --release -q -p xtask -- {}`",
+        rest.join(" ")
+    );
     let status = Command::new(cargo)
         .args(["run", "--release", "-q", "-p", "xtask", "--"])
         .args(&rest)
@@ -256,7 +314,10 @@ fn ensure_venv(peer: &Path, venv: &Path) -> anyhow::Result<PathBuf> {
         );
     }
     if !imports_ok(&python) {
-        bail!("{} still cannot import numpy, scipy, shapely and networkx after pip install", python.display());
+        bail!(
+            "{} still cannot import numpy, scipy, shapely and networkx after pip install",
+            python.display()
+        );
     }
     Ok(python)
 }
@@ -290,9 +351,11 @@ fn scene_list(root: &Path, peer: &Path, dir: Option<&Path>) -> anyhow::Result<Ve
     }
     let mut v = scenes_in(&peer.join("scenes"))?;
     // the occupancy folder also holds the maps' YAML files: only the scenes
-    v.extend(scenes_in(&peer.join("examples/occupancy"))?.into_iter().filter(|p| {
-        p.extension().is_some_and(|x| x == "json")
-    }));
+    v.extend(
+        scenes_in(&peer.join("examples/occupancy"))?
+            .into_iter()
+            .filter(|p| p.extension().is_some_and(|x| x == "json")),
+    );
     v.push(root.join("fixtures/scenes/small-house.json"));
     Ok(v)
 }
@@ -310,44 +373,64 @@ fn load_ours(path: &Path, reg: &SubsystemRegistry) -> Result<(Scene, Option<Stri
             if let Some(o) = v.as_object_mut() {
                 o.remove("knowledge");
             }
-            let scene = parse_scene_str(&v.to_string(), false, path, &opts).map_err(|e| format!("ours: {e}"))?;
+            let scene =
+                parse_scene_str(&v.to_string(), false, path, &opts).map_err(|e| format!("ours: {e}"))?;
             Ok((scene, Some(format!("ours without its knowledge ({})", e.message))))
         }
         Err(e) => Err(format!("ours: {e}")),
     }
 }
 
-/// One run of the peer's `plan --json`.
-fn run_peer(python: &Path, peer: &Path, scene: &Path) -> Result<PeerResult, String> {
-    let out = Command::new(python)
-        .arg(peer.join("baseline.py"))
-        .args(["plan"])
+/// The peer's interpreter and folder, the repeat count and the progress bar.
+struct Sides<'a> {
+    python: &'a Path,
+    peer: &'a Path,
+    repeat: u32,
+    bar: &'a ProgressBar,
+}
+
+/// One run of a peer command (`plan` or `field`) with `--json`; exit 0 and
+/// (for `plan`) exit 3, no path, give a report.
+fn run_peer(side: &Sides<'_>, command: &str, scene: &Path) -> Result<serde_json::Value, String> {
+    let out = Command::new(side.python)
+        .arg(side.peer.join("baseline.py"))
+        .arg(command)
         .arg(scene)
         .arg("--json")
-        .current_dir(peer)
+        .current_dir(side.peer)
         // these slow a current numpy down (see the machine notes); for this run only
         .env_remove("OPENBLAS_CORETYPE")
         .env_remove("OPENBLAS_L2_SIZE")
         .output()
         .map_err(|e| format!("cannot run the peer: {e}"))?;
     let code = out.status.code().unwrap_or(-1);
-    if code != 0 && code != 3 {
+    if code != 0 && !(code == 3 && command == "plan") {
         let err = String::from_utf8_lossy(&out.stderr);
-        let first = err.lines().rev().find(|l| !l.trim().is_empty()).unwrap_or("no message");
-        return Err(format!("the peer exits {code}: {first}"));
+        let last = err.lines().rev().find(|l| !l.trim().is_empty()).unwrap_or("no message");
+        return Err(format!("the peer's {command} exits {code}: {last}"));
     }
-    let v: serde_json::Value =
-        serde_json::from_slice(&out.stdout).map_err(|e| format!("the peer's JSON does not parse: {e}"))?;
-    let num = |p: &str| v.pointer(p).and_then(serde_json::Value::as_f64);
-    let build_ms = num("/timing_ms/build").ok_or("the peer gave no timing_ms.build")?;
+    let mut v: serde_json::Value = serde_json::from_slice(&out.stdout)
+        .map_err(|e| format!("the peer's {command} JSON does not parse: {e}"))?;
+    if let Some(o) = v.as_object_mut() {
+        o.insert("exit".into(), code.into());
+    }
+    Ok(v)
+}
+
+fn num(v: &serde_json::Value, pointer: &str) -> Option<f64> {
+    v.pointer(pointer).and_then(serde_json::Value::as_f64)
+}
+
+fn peer_plan(v: &serde_json::Value) -> Result<PeerResult, String> {
+    let count = |p: &str| v.pointer(p).and_then(serde_json::Value::as_u64);
     Ok(PeerResult {
-        exit: code,
-        sites: v.pointer("/stats/sites").and_then(serde_json::Value::as_u64),
-        nodes: v.pointer("/graph/nodes").and_then(serde_json::Value::as_u64).unwrap_or(0),
-        edges: v.pointer("/graph/edges").and_then(serde_json::Value::as_u64).unwrap_or(0),
-        cost: num("/strategies/0/cost"),
-        build_ms,
-        plan_ms: num("/timing_ms/plan").unwrap_or(f64::NAN),
+        exit: count("/exit").unwrap_or(0) as i32,
+        sites: count("/stats/sites"),
+        nodes: count("/graph/nodes").unwrap_or(0),
+        edges: count("/graph/edges").unwrap_or(0),
+        cost: num(v, "/strategies/0/cost"),
+        build_ms: num(v, "/timing_ms/build").ok_or("the peer gave no timing_ms.build")?,
+        plan_ms: num(v, "/timing_ms/plan").unwrap_or(f64::NAN),
     })
 }
 
@@ -357,15 +440,15 @@ fn ms(d: Duration) -> f64 {
 
 /// Both sides on one scene, `repeat` times each, interleaved.
 fn compare(
-    python: &Path,
-    peer: &Path,
+    side: &Sides<'_>,
     path: &Path,
     name: &str,
-    repeat: u32,
     reg: &SubsystemRegistry,
-    bar: &ProgressBar,
+    models: Option<&ModelRegistry>,
 ) -> Result<Row, String> {
     let (scene, note) = load_ours(path, reg)?;
+    let mut notes: Vec<String> = note.into_iter().collect();
+    let (repeat, bar) = (side.repeat, side.bar);
     let movement = MovementSettings::default();
     let planning = PlanSettings::default();
     let mut best_peer: Option<PeerResult> = None;
@@ -373,20 +456,21 @@ fn compare(
     let mut best_plan = f64::INFINITY;
     let mut ours = None;
     for r in 0..repeat {
-        bar.set_message(format!("{name}: peer {}/{repeat}", r + 1));
-        let p = run_peer(python, peer, path)?;
+        bar.set_message(format!("{name}: peer plan {}/{repeat}", r + 1));
+        let p = peer_plan(&run_peer(side, "plan", path)?)?;
         best_peer = Some(match best_peer {
             Some(b) if b.build_ms <= p.build_ms => PeerResult { plan_ms: b.plan_ms.min(p.plan_ms), ..b },
             Some(b) => PeerResult { plan_ms: b.plan_ms.min(p.plan_ms), ..p },
             None => p,
         });
-        bar.set_message(format!("{name}: ours {}/{repeat}", r + 1));
+        bar.set_message(format!("{name}: ours build {}/{repeat}", r + 1));
         let built = build(&scene, Method::Geometric, &movement).map_err(|e| format!("ours: {e}"))?;
         best_build = best_build.min(ms(built.build_time));
         let t0 = Instant::now();
-        let strategies = plan_strategies(&built.graph, &[built.world.initial()], &scene.robot.footprint, &planning);
+        let strategies =
+            plan_strategies(&built.graph, &[built.world.initial()], &scene.robot.footprint, &planning);
         best_plan = best_plan.min(ms(t0.elapsed()));
-        let cost = best_strategy(&strategies).and_then(|i| strategies[i].cost);
+        let cost = best_strategy(&strategies).and_then(|id| strategies.iter().find(|s| s.id == id)?.cost);
         let g = &built.graph;
         ours = Some(OurResult {
             sites: g.layers.first().map_or(0, |l| l.movement.gvd.sites),
@@ -401,6 +485,16 @@ fn compare(
     let peer_r = best_peer.expect("at least one run");
     let ours = OurResult { build_ms: best_build, plan_ms: best_plan, ..ours.expect("at least one run") };
     let ratio = peer_r.build_ms / ours.build_ms;
+    let field = match models {
+        None => None,
+        Some(m) => match compare_field(side, path, name, &scene, m) {
+            Ok(f) => Some(f),
+            Err(e) => {
+                notes.push(format!("field not compared: {e}"));
+                None
+            }
+        },
+    };
     Ok(Row {
         scene: name.to_string(),
         path: path.to_path_buf(),
@@ -408,7 +502,84 @@ fn compare(
         ratio,
         peer: peer_r,
         ours,
-        notes: note.into_iter().collect(),
+        field,
+        notes,
+    })
+}
+
+/// One run of our field.
+struct OurField {
+    total_ms: f64,
+    parts_ms: [f64; 4],
+    cells: [usize; 2],
+    minimum: [f64; 2],
+}
+
+/// Our field from the parsed scene to the minima.
+fn field_ours(scene: &Scene, models: &ModelRegistry) -> Result<OurField, String> {
+    let t0 = Instant::now();
+    let setup = HriSetup::new(scene, models).map_err(|e| format!("ours: {e}"))?;
+    let t1 = Instant::now();
+    let kernel = setup.kernel();
+    let t2 = Instant::now();
+    let po = setup.obstacle_potential();
+    let t3 = Instant::now();
+    let field = evaluate(&po, &kernel, &setup.people, setup.w_s);
+    let m = field.min_position();
+    let free = field.min_where_clear(&po, setup.footprint_radius);
+    let t4 = Instant::now();
+    std::hint::black_box(free);
+    let parts = [ms(t1 - t0), ms(t2 - t1), ms(t3 - t2), ms(t4 - t3)];
+    Ok(OurField {
+        total_ms: ms(t4 - t0),
+        parts_ms: parts,
+        cells: [setup.grid.width, setup.grid.height],
+        minimum: [m.x, m.y],
+    })
+}
+
+/// The field on one scene, `repeat` times each side, interleaved.
+fn compare_field(
+    side: &Sides<'_>,
+    path: &Path,
+    name: &str,
+    scene: &Scene,
+    models: &ModelRegistry,
+) -> Result<FieldRow, String> {
+    let (repeat, bar) = (side.repeat, side.bar);
+    let mut peer_ms = f64::INFINITY;
+    let mut ours_ms = f64::INFINITY;
+    let mut ours_parts_ms = [f64::NAN; 4];
+    let mut peer_min = None;
+    let mut ours_min = [f64::NAN; 2];
+    let mut cells = [0; 2];
+    for r in 0..repeat {
+        bar.set_message(format!("{name}: peer field {}/{repeat}", r + 1));
+        let v = run_peer(side, "field", path)?;
+        peer_ms = peer_ms.min(num(&v, "/timing_ms/field").ok_or("the peer gave no timing_ms.field")?);
+        peer_min = match (num(&v, "/minimum/position/0"), num(&v, "/minimum/position/1")) {
+            (Some(x), Some(y)) => Some([x, y]),
+            _ => None,
+        };
+        bar.set_message(format!("{name}: ours field {}/{repeat}", r + 1));
+        let f = field_ours(scene, models)?;
+        if f.total_ms < ours_ms {
+            (ours_ms, ours_parts_ms) = (f.total_ms, f.parts_ms);
+        }
+        (cells, ours_min) = (f.cells, f.minimum);
+        bar.inc(1);
+    }
+    let ratio = peer_ms / ours_ms;
+    Ok(FieldRow {
+        cells,
+        peer_ms,
+        ours_ms,
+        ours_parts_ms,
+        ratio,
+        pass: ratio >= FIELD_TARGET_RATIO,
+        minimum_offset: peer_min.map(|p| (p[0] - ours_min[0]).hypot(p[1] - ours_min[1])),
+        peer_minimum: peer_min,
+        ours_minimum: ours_min,
     })
 }
 
@@ -416,9 +587,11 @@ fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or_else(|| "none".to_string(), |v| format!("{v:.digits$}"))
 }
 
-fn print_tables(rows: &[Row], skipped: &[Skipped], repeat: u32) {
+fn print_tables(rows: &[Row], skipped: &[Skipped], repeat: u32, with_field: bool) {
     println!();
-    println!("Graph build, minimum of {repeat} runs each (peer: its timing_ms.build; ours: actgraph_planner::build)");
+    println!(
+        "Graph build, minimum of {repeat} runs each (peer: its timing_ms.build; ours: actgraph_planner::build)"
+    );
     println!();
     println!(
         "| scene | sites peer / ours | peer nodes / edges | ours nodes / edges | peer build ms | ours build ms | ratio | target | result |"
@@ -459,6 +632,35 @@ fn print_tables(rows: &[Row], skipped: &[Skipped], repeat: u32) {
             r.ours.plan_ms
         );
     }
+    if with_field {
+        println!();
+        println!(
+            "Potential field, minimum of {repeat} runs (peer: timing_ms.field; ours: parsed scene to the minima)"
+        );
+        println!();
+        println!(
+            "| scene | grid | peer field ms | ours field ms | ours: setup / tables / obstacles / potential ms | ratio | target | result | minima apart (m) |"
+        );
+        println!("|---|---:|---:|---:|---:|---:|---:|---|---:|");
+        for r in rows {
+            let Some(f) = &r.field else { continue };
+            println!(
+                "| {} | {}x{} | {:.1} | {:.3} | {:.2} / {:.2} / {:.2} / {:.2} | {:.1}x | >= {FIELD_TARGET_RATIO}x | {} | {} |",
+                r.scene,
+                f.cells[0],
+                f.cells[1],
+                f.peer_ms,
+                f.ours_ms,
+                f.ours_parts_ms[0],
+                f.ours_parts_ms[1],
+                f.ours_parts_ms[2],
+                f.ours_parts_ms[3],
+                f.ratio,
+                if f.pass { "pass" } else { "FAIL" },
+                opt(f.minimum_offset, 3)
+            );
+        }
+    }
     println!();
     for r in rows {
         for n in &r.notes {
@@ -468,5 +670,7 @@ fn print_tables(rows: &[Row], skipped: &[Skipped], repeat: u32) {
     for s in skipped {
         println!("skipped: {}: {}", s.scene.display(), s.reason);
     }
-    println!("field: not compared (the workspace has no potential field of its own yet)");
+    if !with_field {
+        println!("field: not compared (--no-field)");
+    }
 }

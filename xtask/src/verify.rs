@@ -150,13 +150,21 @@ pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
         bail!("no expectation files under fixtures/expect matched");
     }
     let mut jobs: Vec<(PathBuf, Expectation)> = Vec::new();
+    let mut hri_files = Vec::new();
     for f in &files {
         let text = std::fs::read_to_string(f).with_context(|| format!("reading {}", f.display()))?;
-        let exp: Expectation =
+        let value: serde_json::Value =
             serde_json::from_str(&text).with_context(|| format!("parsing {}", f.display()))?;
+        // approaching-people expectations name a command (docs/hri.md)
+        if value.get("command").is_some() {
+            hri_files.push(f.clone());
+            continue;
+        }
+        let exp: Expectation =
+            serde_json::from_value(value).with_context(|| format!("parsing {}", f.display()))?;
         jobs.push((f.clone(), exp));
     }
-    let total: usize = jobs.iter().map(|(_, e)| e.runs.len()).sum();
+    let total: usize = jobs.iter().map(|(_, e)| e.runs.len()).sum::<usize>() + hri_files.len();
     let bar = ProgressBar::new(total as u64);
     bar.set_style(
         ProgressStyle::with_template("{prefix:>8} [{bar:30}] {pos}/{len} {msg}")
@@ -181,6 +189,7 @@ pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
         }
         let _ = &exp.description;
     }
+    let hri_rows = crate::hri_verify::run(&hri_files, &registry, &bar)?;
     bar.finish_and_clear();
 
     println!(
@@ -210,10 +219,12 @@ pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
             status
         );
     }
+    let hri_broken = crate::hri_verify::print(&hri_rows);
     for e in &errors {
         println!("ERROR: {e}");
     }
-    let ok = broken == 0 && errors.is_empty();
-    println!("{} passed, {} failed", rows.len() - broken, broken + errors.len());
+    let ok = broken == 0 && hri_broken == 0 && errors.is_empty();
+    let total_rows = rows.len() + hri_rows.len();
+    println!("{} passed, {} failed", total_rows - broken - hri_broken, broken + hri_broken + errors.len());
     Ok(ok)
 }

@@ -1,13 +1,10 @@
 //! Criterion benchmarks of the movement-graph build (`--method geometric`).
 //!
-//! Each benchmark times the span of `actgraph_planner::build` with
-//! `Method::Geometric`, which is also the span of the Python peer's
-//! `timing_ms.build`: from the parsed scene (map decoded) to the finished
-//! graph, that is `WorldGeometry::new` followed by `build_geometric`. The
-//! builder cannot depend on the planner (the layer rule), so the two calls
-//! are made here directly; `actgraph_planner::build` does exactly these two
-//! calls and nothing else (the planner's `search` bench cross-checks it on
-//! two scenes).
+//! Each benchmark times `actgraph_planner::build` with `Method::Geometric`
+//! (the planner is a dev-dependency only; the library keeps the layer
+//! rule). Its span is the one of the Python peer's `timing_ms.build`: from
+//! the parsed scene (map decoded) to the finished graph, that is
+//! `WorldGeometry::new` followed by `build_geometric`.
 //!
 //! Scenes: the fixtures (`default.json`, `narrow-door.yaml`, the real ROS
 //! maps `small-house.json` and `turtlebot3-world.json`), the peer's ten
@@ -19,25 +16,27 @@
 //!
 //! `cargo bench -p actgraph-builder` (add a filter such as `-- L40` to run a few).
 
-use actgraph_builder::{MovementSettings, build_geometric};
-use actgraph_scene::{
-    LoadOptions, Scene, SubsystemRegistry, WorldGeometry, WorldGeometryOptions, load_scene, parse_scene_str,
-};
+use actgraph_builder::{Method, MovementSettings};
+use actgraph_scene::{LoadOptions, Scene, SubsystemRegistry, load_scene, parse_scene_str};
 use criterion::{Criterion, SamplingMode, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
+use actgraph_plugin_manipulator as _;
 use actgraph_plugin_mobile_base as _;
+use actgraph_plugin_speaker as _;
 
 /// The workspace root (two folders above this crate).
 fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    std::fs::canonicalize(&p).unwrap_or(p)
 }
 
 /// The Python peer's folder beside the project.
 fn peer_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/peers/python")
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/peers/python");
+    std::fs::canonicalize(&p).unwrap_or(p)
 }
 
 /// Loads a scene. A scene whose `knowledge` file cannot be found (the
@@ -112,14 +111,17 @@ fn room_key(p: &Path) -> (u32, u32, String) {
     (num("L"), num("n"), stem.clone())
 }
 
-/// The span of `actgraph_planner::build` for `Method::Geometric`.
-fn build(scene: &Scene, settings: &MovementSettings) -> actgraph_builder::ActionGraph {
-    let world = WorldGeometry::new(scene, &WorldGeometryOptions::default());
-    build_geometric(scene, &world, settings)
+/// `actgraph_planner::build` for `Method::Geometric`.
+fn build(scene: &Scene, settings: &MovementSettings) -> actgraph_planner::Built {
+    actgraph_planner::build(scene, Method::Geometric, settings).expect("geometric builds every scene")
 }
 
 fn bench_build(c: &mut Criterion) {
-    let _ = actgraph_plugin_mobile_base::CAPABILITIES;
+    let _ = (
+        actgraph_plugin_mobile_base::CAPABILITIES,
+        actgraph_plugin_speaker::CAPABILITIES,
+        actgraph_plugin_manipulator::CAPABILITIES,
+    );
     let reg = SubsystemRegistry::from_inventory().expect("the subsystem plugins are linked");
     let settings = MovementSettings::default();
     let mut group = c.benchmark_group("build");
@@ -130,7 +132,8 @@ fn bench_build(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(2));
     for (name, path) in scene_paths() {
         let Some(scene) = load(&path, &reg) else { continue };
-        let g = build(&scene, &settings);
+        let built = build(&scene, &settings);
+        let g = &built.graph;
         let m = &g.layers[0].movement;
         eprintln!(
             "{name}: {} sites, {} nodes, {} edges (gvd {}, corner {}, shortcuts {})",

@@ -27,6 +27,8 @@ pub struct MovementSettings {
     pub corner_margin: f64,
     /// Spacing of the nodes around discs, metres.
     pub corner_spacing: f64,
+    /// Largest angle (radians) one piece of a grown polygon corner covers.
+    pub corner_arc_step: f64,
     /// Start and goal are linked to every visible node among this many nearest.
     pub link_k: usize,
     /// Add Delaunay shortcut edges between nodes.
@@ -44,6 +46,7 @@ impl Default for MovementSettings {
             map_prune_cells: 10.0,
             corner_margin: 0.02,
             corner_spacing: 0.35,
+            corner_arc_step: std::f64::consts::PI / 8.0,
             link_k: 10,
             delaunay_shortcuts: true,
         }

@@ -47,6 +47,51 @@ pub(crate) enum Command {
     },
     /// List the linked plugins.
     Plugins,
+    /// Compute the multimodal potential field (eq. 4.11); print its minimum.
+    Field {
+        /// The scene file (JSON or YAML).
+        scene: PathBuf,
+        /// Print the contract's JSON report instead of text.
+        #[arg(long)]
+        json: bool,
+        /// Draw the field as a PNG heat map (obstacles, people, minimum).
+        #[arg(long, value_name = "FILE")]
+        png: Option<PathBuf>,
+    },
+    /// Run the approaching-people loop in simulation; print the trajectory summary.
+    Approach {
+        /// The scene file (JSON or YAML).
+        scene: PathBuf,
+        /// Print the contract's JSON report instead of text.
+        #[arg(long)]
+        json: bool,
+        /// Draw the trajectory and the reliability over time as SVG.
+        #[arg(long, value_name = "FILE")]
+        svg: Option<PathBuf>,
+        /// Draw the trajectory and the reliability over time as PNG.
+        #[arg(long, value_name = "FILE")]
+        png: Option<PathBuf>,
+        /// Seed of the simulated perception noise (default: the HRI knowledge's).
+        #[arg(long)]
+        seed: Option<u64>,
+    },
+    /// Fit a reliability model's constants to measured rows d,phi_deg,reliability.
+    FitModel {
+        /// The measurements (CSV: d, phi in degrees, reliability; a header line is allowed).
+        measurements: PathBuf,
+        /// The registered model to fit (image, voice, expression).
+        #[arg(long)]
+        model: String,
+        /// The model's starting parameters as a JSON object (the knowledge's `params`).
+        #[arg(long, value_name = "JSON")]
+        params: Option<String>,
+        /// Print the result as JSON.
+        #[arg(long)]
+        json: bool,
+        /// Plot data and fit as PNG.
+        #[arg(long, value_name = "FILE")]
+        png: Option<PathBuf>,
+    },
 }
 
 /// Planning methods (`--method`), mirrored from [`actgraph_builder::Method`].

@@ -2,9 +2,12 @@
 //! references is dropped by the linker and registers nothing, so each one
 //! is named here.
 
+use actgraph_plugin_expression_reliability as _;
+use actgraph_plugin_image_reliability as _;
 use actgraph_plugin_manipulator as _;
 use actgraph_plugin_mobile_base as _;
 use actgraph_plugin_speaker as _;
+use actgraph_plugin_voice_reliability as _;
 
 /// Makes sure the plugin crates above are linked (their registrations are
 /// reached through one public item each).
@@ -13,5 +16,8 @@ pub(crate) fn link_builtin_plugins() {
         actgraph_plugin_mobile_base::CAPABILITIES,
         actgraph_plugin_speaker::CAPABILITIES,
         actgraph_plugin_manipulator::CAPABILITIES,
+        actgraph_plugin_image_reliability::NAME,
+        actgraph_plugin_voice_reliability::NAME,
+        actgraph_plugin_expression_reliability::NAME,
     );
 }

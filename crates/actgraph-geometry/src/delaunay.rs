@@ -45,8 +45,10 @@ fn delaunator_of(points: &[Point]) -> (delaunator::Triangulation, Vec<u32>) {
     let finite: Vec<u32> = (0..points.len() as u32)
         .filter(|&i| points[i as usize].x.is_finite() && points[i as usize].y.is_finite())
         .collect();
-    let pts: Vec<delaunator::Point> =
-        finite.iter().map(|&i| delaunator::Point { x: points[i as usize].x, y: points[i as usize].y }).collect();
+    let pts: Vec<delaunator::Point> = finite
+        .iter()
+        .map(|&i| delaunator::Point { x: points[i as usize].x, y: points[i as usize].y })
+        .collect();
     (delaunator::triangulate(&pts), finite)
 }
 
@@ -54,11 +56,8 @@ fn delaunator_of(points: &[Point]) -> (delaunator::Triangulation, Vec<u32>) {
 /// of their own; non-finite points are skipped.
 pub fn triangulate(points: &[Point]) -> Triangulation {
     let (t, finite) = delaunator_of(points);
-    let triangles: Vec<[u32; 3]> = t
-        .triangles
-        .chunks_exact(3)
-        .map(|c| [finite[c[0]], finite[c[1]], finite[c[2]]])
-        .collect();
+    let triangles: Vec<[u32; 3]> =
+        t.triangles.chunks_exact(3).map(|c| [finite[c[0]], finite[c[1]], finite[c[2]]]).collect();
     let mut edges = Vec::with_capacity(t.halfedges.len() / 2 + t.hull.len());
     for e in 0..t.halfedges.len() {
         let o = t.halfedges[e];
@@ -77,11 +76,12 @@ pub fn triangulate(points: &[Point]) -> Triangulation {
 /// The Voronoi diagram of `sites` through their Delaunay triangulation:
 /// vertices are circumcentres, edges join the circumcentres of the two
 /// triangles beside each inner Delaunay edge.
-
 pub fn voronoi(sites: &[Point]) -> Voronoi {
     let (t, finite) = delaunator_of(sites);
-    let pts: Vec<delaunator::Point> =
-        finite.iter().map(|&i| delaunator::Point { x: sites[i as usize].x, y: sites[i as usize].y }).collect();
+    let pts: Vec<delaunator::Point> = finite
+        .iter()
+        .map(|&i| delaunator::Point { x: sites[i as usize].x, y: sites[i as usize].y })
+        .collect();
     let ntri = t.triangles.len() / 3;
     let mut vertices = Vec::with_capacity(ntri);
     let mut radii = Vec::with_capacity(ntri);

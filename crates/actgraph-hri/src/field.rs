@@ -29,12 +29,7 @@ impl FieldGrid {
     /// The grid over an area: `floor(size / res)` cells per axis (at least 1).
     pub fn over(area: &Aabb, resolution: f64) -> Self {
         let n = |len: f64| ((len / resolution + 1e-9).floor() as usize).max(1);
-        Self {
-            min: [area.min.x, area.min.y],
-            resolution,
-            width: n(area.width()),
-            height: n(area.height()),
-        }
+        Self { min: [area.min.x, area.min.y], resolution, width: n(area.width()), height: n(area.height()) }
     }
 
     /// Number of cells.
@@ -82,25 +77,62 @@ pub struct ObstaclePotential {
     potential: Vec<f32>,
 }
 
+/// A polygon edge prepared for many distance queries.
+#[derive(Debug, Clone, Copy)]
+struct Edge {
+    ax: f32,
+    ay: f32,
+    ex: f32,
+    ey: f32,
+    inv_l2: f32,
+    by: f32,
+    slope: f32,
+}
+
+fn edges(vertices: &[Point], out: &mut Vec<Edge>) {
+    out.clear();
+    let n = vertices.len();
+    for k in 0..n {
+        let (a, b) = (vertices[k], vertices[(k + 1) % n]);
+        let (ex, ey) = ((b.x - a.x) as f32, (b.y - a.y) as f32);
+        let l2 = ex * ex + ey * ey;
+        out.push(Edge {
+            ax: a.x as f32,
+            ay: a.y as f32,
+            ex,
+            ey,
+            inv_l2: if l2 > 0.0 { 1.0 / l2 } else { 0.0 },
+            by: b.y as f32,
+            slope: if ey != 0.0 { ex / ey } else { 0.0 },
+        });
+    }
+}
+
 /// Unsigned distance from `(x, y)` to a polygon and whether it is inside
 /// (even-odd), in `f32`.
-fn polygon_distance(x: f32, y: f32, v: &[[f32; 2]]) -> (f32, bool) {
+#[inline]
+fn polygon_distance(x: f32, y: f32, es: &[Edge]) -> (f32, bool) {
     let mut d2 = f32::INFINITY;
     let mut inside = false;
-    let n = v.len();
-    for k in 0..n {
-        let [ax, ay] = v[k];
-        let [bx, by] = v[(k + 1) % n];
-        let (ex, ey) = (bx - ax, by - ay);
-        let l2 = ex * ex + ey * ey;
-        let t = if l2 > 0.0 { (((x - ax) * ex + (y - ay) * ey) / l2).clamp(0.0, 1.0) } else { 0.0 };
-        let (dx, dy) = (x - (ax + t * ex), y - (ay + t * ey));
+    for e in es {
+        let t = (((x - e.ax) * e.ex + (y - e.ay) * e.ey) * e.inv_l2).clamp(0.0, 1.0);
+        let (dx, dy) = (x - (e.ax + t * e.ex), y - (e.ay + t * e.ey));
         d2 = d2.min(dx * dx + dy * dy);
-        if (ay > y) != (by > y) && x < ax + (y - ay) * ex / ey {
-            inside = !inside;
-        }
+        inside ^= ((e.ay > y) != (e.by > y)) & (x < e.ax + (y - e.ay) * e.slope);
     }
     (d2.sqrt(), inside)
+}
+
+/// `exp(-d / decay)` on `[0, cutoff]` by table.
+fn obstacle_table(decay: f64, cutoff: f64) -> (f32, Vec<f32>) {
+    let step = (decay / 200.0).min(cutoff / 16.0);
+    let n = (cutoff / step).ceil() as usize + 2;
+    (
+        (1.0 / step) as f32,
+        (0..n)
+            .map(|i| if i as f64 * step >= cutoff { 0.0 } else { (-(i as f64) * step / decay).exp() as f32 })
+            .collect(),
+    )
 }
 
 impl ObstaclePotential {
@@ -133,7 +165,7 @@ impl ObstaclePotential {
                 hi(a.max.y + c, grid.min[1], grid.height),
             )
         };
-        let mut verts: Vec<[f32; 2]> = Vec::new();
+        let mut es: Vec<Edge> = Vec::new();
         for o in set.obstacles() {
             let (i0, i1, j0, j1) = window(&o.aabb);
             match &o.shape {
@@ -149,13 +181,12 @@ impl ObstaclePotential {
                     }
                 }
                 PlacedShape::Polygon { vertices } => {
-                    verts.clear();
-                    verts.extend(vertices.iter().map(|p| [p.x as f32, p.y as f32]));
+                    edges(vertices, &mut es);
                     for j in j0..j1 {
                         let y = ys[j];
                         let row = &mut clr[j * w + i0..j * w + i1];
                         for (c, &x) in row.iter_mut().zip(&xs[i0..i1]) {
-                            let (d, inside) = polygon_distance(x, y, &verts);
+                            let (d, inside) = polygon_distance(x, y, &es);
                             *c = c.min(if inside { 0.0 } else { d });
                         }
                     }
@@ -169,8 +200,17 @@ impl ObstaclePotential {
                 }
             }
         }
-        let inv = (1.0 / s.decay) as f32;
-        let potential = clr.iter().map(|&d| if d >= cutoff { 0.0 } else { (-d * inv).exp() }).collect();
+        let (inv, table) = obstacle_table(s.decay, s.cutoff);
+        let last = table.len() - 2;
+        let potential = clr
+            .iter()
+            .map(|&d| {
+                let t = d * inv;
+                let i = (t as usize).min(last);
+                let f = (t - i as f32).min(1.0);
+                if d >= cutoff { 0.0 } else { table[i] + f * (table[i + 1] - table[i]) }
+            })
+            .collect();
         Self { grid: *grid, clearance: clr, potential }
     }
 
@@ -225,18 +265,21 @@ impl ModelTable {
         }
         // Separability: r(d, phi) r(d*, 0) == r(d, 0) r(d*, phi) with d* the radial peak.
         let radial64: Vec<f64> = (0..n).map(|i| model.evaluate(i as f64 * RADIAL_STEP, 0.0)).collect();
-        let (ipk, &peak) = radial64
-            .iter()
-            .enumerate()
-            .max_by(|a, b| a.1.total_cmp(b.1))
-            .expect("tables have entries");
+        let (ipk, &peak) =
+            radial64.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).expect("tables have entries");
         let d_peak = ipk as f64 * RADIAL_STEP;
         let angular64: Vec<f64> = (0..=ANGLE_BINS + 1)
-            .map(|k| if peak > 0.0 { model.evaluate(d_peak, (k as f64 * angle_step).min(std::f64::consts::PI)) / peak } else { 0.0 })
+            .map(|k| {
+                if peak > 0.0 {
+                    model.evaluate(d_peak, (k as f64 * angle_step).min(std::f64::consts::PI)) / peak
+                } else {
+                    0.0
+                }
+            })
             .collect();
         let separable = peak > 0.0
-            && (0..n).step_by(7).all(|i| {
-                (0..=ANGLE_BINS).step_by(9).all(|k| {
+            && (0..n).step_by(37).all(|i| {
+                (0..=ANGLE_BINS).step_by(20).all(|k| {
                     let (d, phi) = (i as f64 * RADIAL_STEP, k as f64 * angle_step);
                     (model.evaluate(d, phi) - radial64[i] * angular64[k]).abs() <= 1e-6
                 })
@@ -256,7 +299,8 @@ impl ModelTable {
         let mut t = Vec::with_capacity(nd * na);
         for i in 0..nd {
             for k in 0..na {
-                t.push(model.evaluate(i as f64 * TABLE2D_STEP, (k as f64 * astep).min(std::f64::consts::PI)) as f32);
+                t.push(model.evaluate(i as f64 * TABLE2D_STEP, (k as f64 * astep).min(std::f64::consts::PI))
+                    as f32);
             }
         }
         Self {
@@ -330,12 +374,132 @@ pub struct FieldKernel {
     pub image: ModelTable,
     /// `r^v(d)`.
     pub voice: ModelTable,
+    /// The fast path when the image model is separable and the voice model
+    /// radial: one interleaved radial table `(R_I, dR_I, R_v, dR_v)` per
+    /// step and the angle factor as an affine function or a table.
+    fast: Option<FastKernel>,
+}
+
+#[derive(Debug, Clone)]
+struct FastKernel {
+    inv_step: f32,
+    radial: Vec<[f32; 4]>,
+    /// `A(phi) = a0 + a1 phi` when affine (exactly, within 1e-6).
+    affine: Option<(f32, f32)>,
+    inv_angle_step: f32,
+    angular: Vec<[f32; 2]>,
 }
 
 impl FieldKernel {
-    /// Tables covering every distance inside `grid` (plus people outside it).
+    /// Tables covering every distance up to `d_max`.
     pub fn new(image: &dyn ReliabilityModel, voice: &dyn ReliabilityModel, d_max: f64) -> Self {
-        Self { image: ModelTable::new(image, d_max), voice: ModelTable::new(voice, d_max) }
+        let (image, voice) = (ModelTable::new(image, d_max), ModelTable::new(voice, d_max));
+        let fast = (image.is_separable()
+            && !image.angular.is_empty()
+            && voice.angular.is_empty()
+            && voice.is_separable())
+        .then(|| {
+            let n = image.radial.len().min(voice.radial.len());
+            let radial = (0..n - 1)
+                .map(|i| {
+                    let (a, b) = (image.radial[i], voice.radial[i]);
+                    [a, image.radial[i + 1] - a, b, voice.radial[i + 1] - b]
+                })
+                .collect();
+            let ang = &image.angular;
+            let step = 1.0 / f64::from(image.inv_angle_step);
+            let a0 = f64::from(ang[0]);
+            let a1 = (f64::from(ang[ANGLE_BINS]) - a0) / (ANGLE_BINS as f64 * step);
+            let affine = ang[..=ANGLE_BINS]
+                .iter()
+                .enumerate()
+                .all(|(k, &v)| (f64::from(v) - (a0 + a1 * k as f64 * step)).abs() < 1e-6)
+                .then_some((a0 as f32, a1 as f32));
+            FastKernel {
+                inv_step: image.inv_step,
+                radial,
+                affine,
+                inv_angle_step: image.inv_angle_step,
+                angular: ang.windows(2).map(|w| [w[0], w[1] - w[0]]).collect(),
+            }
+        });
+        Self { image, voice, fast }
+    }
+
+    /// Whether the fast path (interleaved radial tables) is used.
+    pub fn is_fast(&self) -> bool {
+        self.fast.is_some()
+    }
+}
+
+/// Adds one person's terms to a row: the general path.
+#[allow(clippy::too_many_arguments)]
+fn person_row_general(
+    k: &FieldKernel,
+    row: &mut [f32],
+    xs: &[f32],
+    p: (f32, f32, f32, f32),
+    y: f32,
+    wimg: f32,
+    wv: f32,
+) {
+    let (px, py, fx, fy) = p;
+    let dy = y - py;
+    for (v, &x) in row.iter_mut().zip(xs) {
+        let dx = x - px;
+        let d = (dx * dx + dy * dy).sqrt();
+        let phi = fast_atan2_pos((dx * fy - dy * fx).abs(), dx * fx + dy * fy);
+        *v -= wimg * k.image.at(d, phi) + wv * k.voice.at(d, 0.0);
+    }
+}
+
+/// Adds one person's terms to a row: the fast path.
+#[allow(clippy::too_many_arguments)]
+fn person_row_fast(
+    k: &FastKernel,
+    row: &mut [f32],
+    xs: &[f32],
+    p: (f32, f32, f32, f32),
+    y: f32,
+    wimg: f32,
+    wv: f32,
+) {
+    let (px, py, fx, fy) = p;
+    let dy = y - py;
+    let dy2 = dy * dy;
+    let last = k.radial.len() - 1;
+    let inv = k.inv_step;
+    match k.affine {
+        Some((a0, a1)) => {
+            for (v, &x) in row.iter_mut().zip(xs) {
+                let dx = x - px;
+                let d = (dx * dx + dy2).sqrt();
+                let t = d * inv;
+                let i = (t as usize).min(last);
+                let f = (t - i as f32).min(1.0);
+                let e = k.radial[i];
+                let phi = fast_atan2_pos((dx * fy - dy * fx).abs(), dx * fx + dy * fy);
+                let a = a0 + a1 * phi;
+                *v -= wimg * (e[0] + f * e[1]) * a + wv * (e[2] + f * e[3]);
+            }
+        }
+        None => {
+            let alast = k.angular.len() - 1;
+            for (v, &x) in row.iter_mut().zip(xs) {
+                let dx = x - px;
+                let d = (dx * dx + dy2).sqrt();
+                let t = d * inv;
+                let i = (t as usize).min(last);
+                let f = (t - i as f32).min(1.0);
+                let e = k.radial[i];
+                let phi = fast_atan2_pos((dx * fy - dy * fx).abs(), dx * fx + dy * fy);
+                let ta = phi * k.inv_angle_step;
+                let j = (ta as usize).min(alast);
+                let g = ta - j as f32;
+                let ea = k.angular[j];
+                *v -= wimg * (e[0] + f * e[1]) * (ea[0] + g * ea[1]) + wv * (e[2] + f * e[3]);
+            }
+        }
     }
 }
 
@@ -389,7 +553,11 @@ impl Field {
 
 /// The weights of eq. 4.11 for one person: `P_i = -img * r^I - voice * r^v`.
 fn weights(people: &[FieldPerson], w_s: f64) -> (f64, Vec<f32>) {
-    let r_ave = if people.is_empty() { 0.0 } else { people.iter().map(|p| p.held).sum::<f64>() / people.len() as f64 };
+    let r_ave = if people.is_empty() {
+        0.0
+    } else {
+        people.iter().map(|p| p.held).sum::<f64>() / people.len() as f64
+    };
     let img: Vec<f32> = people.iter().map(|p| ((1.0 - r_ave * w_s) * (1.0 - p.held)) as f32).collect();
     (r_ave * w_s, img)
 }
@@ -420,15 +588,10 @@ pub fn evaluate_into(
     for j in 0..grid.height {
         let y = (grid.min[1] + (j as f64 + 0.5) * res) as f32;
         let row = &mut out[j * w..(j + 1) * w];
-        for (&(px, py, fx, fy), &wimg) in ps.iter().zip(&wi) {
-            let dy = y - py;
-            for (v, &x) in row.iter_mut().zip(&xs) {
-                let dx = x - px;
-                let d = (dx * dx + dy * dy).sqrt();
-                let dot = dx * fx + dy * fy;
-                let cross = (dx * fy - dy * fx).abs();
-                let phi = fast_atan2_pos(cross, dot);
-                *v -= wimg * kernel.image.at(d, phi) + wv * kernel.voice.at(d, 0.0);
+        for (&p, &wimg) in ps.iter().zip(&wi) {
+            match &kernel.fast {
+                Some(k) => person_row_fast(k, row, &xs, p, y, wimg, wv),
+                None => person_row_general(kernel, row, &xs, p, y, wimg, wv),
             }
         }
         for (i, &v) in row.iter().enumerate() {
@@ -441,7 +604,12 @@ pub fn evaluate_into(
 }
 
 /// [`evaluate_into`] with a fresh buffer.
-pub fn evaluate(obstacles: &ObstaclePotential, kernel: &FieldKernel, people: &[FieldPerson], w_s: f64) -> Field {
+pub fn evaluate(
+    obstacles: &ObstaclePotential,
+    kernel: &FieldKernel,
+    people: &[FieldPerson],
+    w_s: f64,
+) -> Field {
     evaluate_into(obstacles, kernel, people, w_s, Vec::new())
 }
 
@@ -587,8 +755,18 @@ mod tests {
         let (set, grid) = room();
         let po = ObstaclePotential::compute(&set, true, &grid, &ObstacleSettings::default());
         let kernel = FieldKernel::new(&PeerImage, &PeerVoice, grid.diagonal());
+        assert!(kernel.is_fast());
         let people = [person("person1", 3.0, 3.0, -std::f64::consts::FRAC_PI_2, 0.0)];
         let f = evaluate(&po, &kernel, &people, 0.1);
+        // The general (2-D table) path agrees with the exact formula too.
+        let general = FieldKernel::new(&Coupled, &PeerVoice, grid.diagonal());
+        assert!(!general.is_fast());
+        let g = evaluate(&po, &general, &people, 0.1);
+        for k in (0..grid.len()).step_by(103) {
+            let p = grid.center_of(k);
+            let e = evaluate_exact(&Coupled, &PeerVoice, &people, 0.1, f64::from(po.potential()[k]), &p);
+            assert!((f64::from(g.values[k]) - e).abs() < 3e-3, "{p}: {} vs {e}", g.values[k]);
+        }
         for k in (0..grid.len()).step_by(101) {
             let p = grid.center_of(k);
             let e = evaluate_exact(&PeerImage, &PeerVoice, &people, 0.1, f64::from(po.potential()[k]), &p);

@@ -27,8 +27,8 @@ pub mod model;
 pub mod person;
 pub mod plan;
 pub mod rng;
-pub mod setup;
 pub mod settings;
+pub mod setup;
 
 pub use approach::{ApproachReport, run_approach};
 pub use error::HriError;

@@ -3,7 +3,7 @@
 //! registry built from it.
 //!
 //! A plugin crate registers a model with
-//! ```ignore
+//! ```text
 //! actgraph_hri::inventory::submit! {
 //!     actgraph_hri::ModelRegistration::new("image", "camera (eq. 4.3)", construct)
 //! }
@@ -273,7 +273,9 @@ mod tests {
         let r = ModelRegistry::from_registrations([&A, &C]).unwrap();
         let e = r.create("sonar", &serde_json::Value::Null).unwrap_err();
         assert_eq!(e.field, "model");
-        assert!(e.message.contains("unknown reliability model 'sonar'") && e.message.contains("broken, voice"));
+        assert!(
+            e.message.contains("unknown reliability model 'sonar'") && e.message.contains("broken, voice")
+        );
         let e = r.create("broken", &serde_json::Value::Null).unwrap_err();
         assert_eq!(e.field, "params.slope");
         assert!(r.create("voice", &serde_json::json!({})).is_ok());

@@ -320,8 +320,8 @@ mod tests {
         let e = HriKnowledge::parse(r#"{"approach": {"speed": 1}}"#, Path::new("k.json")).unwrap_err();
         assert_eq!(e.field, "approach.speed");
         assert!(e.to_string().starts_with("k.json: approach.speed: unknown field"), "{e}");
-        let e = HriKnowledge::parse(r#"{"task_weights": {"tasks": {"x": 2}}}"#, Path::new("k.json"))
-            .unwrap_err();
+        let e =
+            HriKnowledge::parse(r#"{"task_weights": {"tasks": {"x": 2}}}"#, Path::new("k.json")).unwrap_err();
         assert_eq!(e.field, "task_weights.tasks.x");
     }
 

@@ -25,7 +25,9 @@ use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
+use actgraph_plugin_manipulator as _;
 use actgraph_plugin_mobile_base as _;
+use actgraph_plugin_speaker as _;
 
 /// Side of the grid graph.
 const GRID: usize = 100;
@@ -33,11 +35,13 @@ const GRID: usize = 100;
 const STEP: f64 = 0.1;
 
 fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    std::fs::canonicalize(&p).unwrap_or(p)
 }
 
 fn peer_scenes() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/peers/python/scenes")
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/peers/python/scenes");
+    std::fs::canonicalize(&p).unwrap_or(p)
 }
 
 fn load(path: &Path, reg: &SubsystemRegistry) -> Option<Scene> {
@@ -79,7 +83,11 @@ fn built(scene: &Scene) -> Built {
 }
 
 fn bench_plan(c: &mut Criterion) {
-    let _ = actgraph_plugin_mobile_base::CAPABILITIES;
+    let _ = (
+        actgraph_plugin_mobile_base::CAPABILITIES,
+        actgraph_plugin_speaker::CAPABILITIES,
+        actgraph_plugin_manipulator::CAPABILITIES,
+    );
     let reg = SubsystemRegistry::from_inventory().expect("the subsystem plugins are linked");
     let mut group = c.benchmark_group("plan");
     group.sample_size(20).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2));

@@ -28,8 +28,9 @@ fn csr_from_arcs(arcs: &[(u32, u32, Arc)], n: usize) -> Csr<(), Arc, petgraph::D
         *slot += 1;
     }
     for i in 0..n {
-        sorted[start[i]..start[i + 1]]
-            .sort_unstable_by(|a, b| a.1.cmp(&b.1).then(a.2.cost.total_cmp(&b.2.cost)).then(a.2.edge.cmp(&b.2.edge)));
+        sorted[start[i]..start[i + 1]].sort_unstable_by(|a, b| {
+            a.1.cmp(&b.1).then(a.2.cost.total_cmp(&b.2.cost)).then(a.2.edge.cmp(&b.2.edge))
+        });
     }
     // parallel arcs: only the cheapest can be on a shortest path; self-loops never are
     sorted.dedup_by(|later, kept| later.0 == kept.0 && later.1 == kept.1);

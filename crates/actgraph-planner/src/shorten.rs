@@ -169,7 +169,11 @@ mod tests {
         assert_eq!(run.last(), Some(&4));
         assert!(run.len() >= 3);
         for w in run.windows(2) {
-            assert!(blocked.sweep_free(&g.nodes[w[0] as usize].position, &g.nodes[w[1] as usize].position, &fp));
+            assert!(blocked.sweep_free(
+                &g.nodes[w[0] as usize].position,
+                &g.nodes[w[1] as usize].position,
+                &fp
+            ));
         }
     }
 }

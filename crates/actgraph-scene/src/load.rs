@@ -6,7 +6,6 @@ use crate::world::{WorldGeometry, WorldGeometryOptions};
 use crate::{SceneError, SubsystemRegistry};
 use actgraph_geometry::shape::validate_polygon;
 use actgraph_geometry::{Aabb, Footprint, PlacedShape, Point, Pose2, Shape};
-use serde::de::IgnoredAny;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -52,9 +51,13 @@ fn parse_json(text: &str, path: &Path) -> Result<RawScene, SceneError> {
     // Syntax first: serde reads lazily, so a type error early in the file
     // would hide a later syntax error, and text after the top-level value
     // would go unnoticed.
-    if let Err(e) = serde_json::from_str::<IgnoredAny>(text) {
-        let at = format!("line {} column {}", e.line(), e.column());
-        return Err(SceneError::new(path, at, strip_position(&e.to_string())));
+    match serde_json::from_str::<serde_json::Value>(text) {
+        Err(e) => {
+            let at = format!("line {} column {}", e.line(), e.column());
+            return Err(SceneError::new(path, at, strip_position(&e.to_string())));
+        }
+        Ok(v) if !v.is_object() => return Err(not_a_map(path)),
+        Ok(_) => {}
     }
     let de = &mut serde_json::Deserializer::from_str(text);
     serde_path_to_error::deserialize(de).map_err(|e| {
@@ -72,19 +75,42 @@ fn parse_json(text: &str, path: &Path) -> Result<RawScene, SceneError> {
 fn parse_yaml(text: &str, path: &Path) -> Result<RawScene, SceneError> {
     // Syntax first (see `parse_json`): `pose: [0, 0, 0` followed by a badly
     // indented line would otherwise read as the string "0 footprint".
-    if let Err(e) = serde_yaml_ng::from_str::<IgnoredAny>(text) {
-        return Err(yaml_located(path, &e));
+    let mut repeated_key = None;
+    match serde_yaml_ng::from_str::<serde_yaml_ng::Value>(text) {
+        // A repeated field is better named by its path in the typed read
+        // below; a repeated key of a free map (`hri.held_reliability`) is
+        // reported here if the typed read takes it.
+        Err(e) if e.to_string().contains("duplicate entry with key") => {
+            repeated_key = Some(yaml_located(path, &e))
+        }
+        Err(e) => return Err(yaml_located(path, &e)),
+        Ok(v) if !v.is_mapping() => return Err(not_a_map(path)),
+        Ok(_) => {}
     }
     let de = serde_yaml_ng::Deserializer::from_str(text);
-    serde_path_to_error::deserialize(de).map_err(|e| {
+    let raw = serde_path_to_error::deserialize(de).map_err(|e| {
         let field = e.path().to_string();
         let inner = e.into_inner();
         let at = inner.location().map(|l| format!("line {} column {}", l.line(), l.column()));
         let msg = strip_position(&inner.to_string());
-        // serde_yaml_ng starts its messages with the path too
-        let msg = msg.strip_prefix(&format!("{field}: ")).map(str::to_string).unwrap_or(msg);
+        // serde_yaml_ng starts its messages with its own path (the field or
+        // the mapping holding it): the field already says where.
+        let msg = match msg.split_once(": ") {
+            Some((p, rest)) if !p.is_empty() && !p.contains(' ') && field.starts_with(p) => rest.to_string(),
+            _ => msg,
+        };
         data_error(path, &field, msg, at)
-    })
+    })?;
+    match repeated_key {
+        Some(e) => Err(e),
+        None => Ok(raw),
+    }
+}
+
+/// The top level is a list or a plain value (serde would read a list as
+/// the fields in order and complain about the first one).
+fn not_a_map(path: &Path) -> SceneError {
+    SceneError::new(path, "", "a scene must be a map of fields (`name`, `robot`, `objects`, ...)")
 }
 
 /// A YAML syntax error at its line and column.
@@ -422,9 +448,8 @@ fn check_positions(scene: &Scene, path: &Path) -> Result<(), SceneError> {
     let fp = &scene.robot.footprint;
     let check = |field: &str, what: &str, p: Point| -> Result<(), SceneError> {
         let at = format!("the {what} ({:.3}, {:.3})", p.x, p.y);
-        let area = |b: &Aabb| {
-            format!("x {:.3} to {:.3}, y {:.3} to {:.3}", b.min.x, b.max.x, b.min.y, b.max.y)
-        };
+        let area =
+            |b: &Aabb| format!("x {:.3} to {:.3}, y {:.3} to {:.3}", b.min.x, b.max.x, b.min.y, b.max.y);
         if let Some(b) = &scene.bounds
             && !b.contains(&p)
         {

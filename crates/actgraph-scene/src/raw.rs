@@ -114,9 +114,10 @@ pub struct RawGoal {
     pub relations: Vec<[String; 3]>,
 }
 
-/// The `hri` block.
+/// The `hri` block. Keys other than the four below are kept in `extra`
+/// for the approach loop (so no `deny_unknown_fields` here: serde does not
+/// support it together with `flatten`, and it refused every extra key).
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct RawHri {
     /// `taking_orders` or `serving_drinks`.
     #[serde(default)]

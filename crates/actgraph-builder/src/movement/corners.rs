@@ -1,5 +1,7 @@
 //! Nodes close around obstacles: around each disc and at each convex
-//! polygon corner, at the footprint radius plus a small margin.
+//! polygon corner, at the footprint radius plus a small margin. Nodes lie
+//! on the polygon circumscribing the grown disc or corner arc, so the
+//! straight chord between two neighbouring nodes never dips below the offset.
 //!
 //! The GVD runs through the middle of free space, so a path through GVD
 //! nodes alone keeps away from obstacles and is longer than needed (the
@@ -25,7 +27,9 @@ pub fn corner_nodes(set: &ObstacleSet, radius: f64, settings: &MovementSettings)
                 let n = ((std::f64::consts::TAU * ring / settings.corner_spacing).ceil() as usize).max(6);
                 for k in 0..n {
                     let a = std::f64::consts::TAU * k as f64 / n as f64;
-                    cands.push(center + Vector::new(a.cos(), a.sin()) * ring);
+                    // on the circumscribed polygon: chords between neighbours keep the offset
+                    let out = ring / (std::f64::consts::PI / n as f64).cos();
+                    cands.push(center + Vector::new(a.cos(), a.sin()) * out);
                 }
             }
             PlacedShape::Polygon { vertices } => {
@@ -39,13 +43,18 @@ pub fn corner_nodes(set: &ObstacleSet, radius: f64, settings: &MovementSettings)
                     }
                     let n1 = Vector::new(e1.y, -e1.x);
                     let n2 = Vector::new(e2.y, -e2.x);
-                    let mid = (n1 + n2).normalize();
-                    // the grown corner is an arc from n1 to n2; place nodes on
-                    // its circumscribed polygon so they keep the full offset
-                    let half = 0.5 * n1.angle(&n2);
-                    cands.push(v + n1 * offset);
-                    cands.push(v + mid * (offset / half.cos().max(0.5)));
-                    cands.push(v + n2 * offset);
+                    // the grown corner is an arc from n1 to n2: cover it with
+                    // pieces of at most `corner_arc_step`, nodes on the
+                    // circumscribed polygon so chords between them keep the offset
+                    let turn = n1.angle(&n2);
+                    let pieces = ((turn / settings.corner_arc_step).ceil() as usize).max(1);
+                    let step = turn / pieces as f64;
+                    let reach = offset / (0.5 * step).cos();
+                    let a0 = n1.y.atan2(n1.x);
+                    for j in 0..=pieces {
+                        let a = a0 + step * j as f64;
+                        cands.push(v + Vector::new(a.cos(), a.sin()) * reach);
+                    }
                 }
             }
         }

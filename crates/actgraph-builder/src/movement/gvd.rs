@@ -58,7 +58,9 @@ pub fn generalized_voronoi(set: &ObstacleSet, radius: f64, settings: &MovementSe
     // every boundary point lies within `slack` of a sample, so a vertex's
     // clearance is at least its circumradius minus `slack`
     let slack = match set.grid() {
-        Some(g) => (0.5 * settings.sample_spacing).max(g.grid().resolution() * std::f64::consts::FRAC_1_SQRT_2),
+        Some(g) => {
+            (0.5 * settings.sample_spacing).max(g.grid().resolution() * std::f64::consts::FRAC_1_SQRT_2)
+        }
         None => 0.5 * settings.sample_spacing,
     };
     let sep2 = separation * separation;
@@ -72,7 +74,7 @@ pub fn generalized_voronoi(set: &ObstacleSet, radius: f64, settings: &MovementSe
             let rho = vor.radii[v];
             clearance[v] = if rho < radius || !extent.contains(&p) {
                 -1.0
-            } else if rho - slack >= radius {
+            } else if rho - slack >= radius && set.clearance(&p, radius) >= radius {
                 rho - slack
             } else {
                 let c = set.clearance(&p, rho + 1e-9);

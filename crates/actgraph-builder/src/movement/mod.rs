@@ -125,11 +125,67 @@ fn add_shortcuts(g: &mut MovementGraph, set: &ObstacleSet, footprint: &Footprint
         tested += 1;
         let (pa, pb) = (g.points[a as usize], g.points[b as usize]);
         let (ca, cb) = (g.clearance[a as usize], g.clearance[b as usize]);
-        if free_by_clearance(ca, cb, (pb - pa).norm(), footprint.radius()) || set.sweep_free(&pa, &pb, footprint) {
+        if free_by_clearance(ca, cb, (pb - pa).norm(), footprint.radius())
+            || set.sweep_free(&pa, &pb, footprint)
+        {
             g.edges.push((a, b, MoveEdgeKind::Shortcut));
             added += 1;
         }
     }
     g.stats.delaunay_candidates = tested;
     g.stats.shortcut_edges = added;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use actgraph_geometry::{Aabb, Obstacle, ObstacleKind, PlacedShape};
+
+    fn corridor() -> ObstacleSet {
+        // a 6 x 1 m corridor with a pillar in the middle of the far half
+        let pillar = Obstacle::new(
+            "pillar",
+            ObstacleKind::Object,
+            PlacedShape::Circle { center: Point::new(4.5, 0.5), radius: 0.1 },
+        );
+        ObstacleSet::new(vec![pillar], Some(Aabb::new(Point::new(0.0, 0.0), Point::new(6.0, 1.0))), None, 1.0)
+    }
+
+    #[test]
+    fn clearance_bound_is_conservative() {
+        assert!(free_by_clearance(0.5, 0.5, 0.4, 0.3));
+        assert!(!free_by_clearance(0.5, 0.5, 0.5, 0.3));
+    }
+
+    #[test]
+    fn corridor_graph_runs_along_the_middle_and_around_the_pillar() {
+        let set = corridor();
+        let fp = Footprint::circle(0.2).unwrap();
+        let g = build_movement_graph(&set, &fp, &MovementSettings::default());
+        assert!(g.stats.gvd_nodes >= 2 && g.stats.corner_nodes > 0);
+        // the GVD of the empty half is the corridor's centre line
+        let gvd_left: Vec<&Point> = g
+            .points
+            .iter()
+            .zip(&g.kinds)
+            .filter(|(p, k)| **k == MoveNodeKind::Gvd && p.x > 1.0 && p.x < 3.0)
+            .map(|(p, _)| p)
+            .collect();
+        assert!(!gvd_left.is_empty());
+        assert!(gvd_left.iter().all(|p| (p.y - 0.5).abs() < 0.05), "{gvd_left:?}");
+        for (i, p) in g.points.iter().enumerate() {
+            assert!(set.clearance(p, 1.0) >= 0.2 - 1e-9, "node {i} at {p:?}");
+        }
+        for &(a, b, _) in &g.edges {
+            assert!(set.sweep_free(&g.points[a as usize], &g.points[b as usize], &fp));
+        }
+    }
+
+    #[test]
+    fn no_corner_nodes_when_disabled() {
+        let settings = MovementSettings { corner_margin: -1.0, ..Default::default() };
+        let g = build_movement_graph(&corridor(), &Footprint::circle(0.2).unwrap(), &settings);
+        assert_eq!(g.stats.corner_nodes, 0);
+        assert!(g.kinds.iter().all(|k| *k == MoveNodeKind::Gvd));
+    }
 }

@@ -1,6 +1,9 @@
 //! One module per subcommand.
 
+mod approach;
 mod common;
+mod field;
+mod fit_model;
 mod graph;
 mod plan;
 mod plugins;
@@ -18,5 +21,12 @@ pub(crate) fn run(cli: &Cli) -> Result<i32, CliError> {
             graph::run(scene, (*method).into(), *json, svg.as_deref())
         }
         Command::Plugins => plugins::run(),
+        Command::Field { scene, json, png } => field::run(scene, *json, png.as_deref()),
+        Command::Approach { scene, json, svg, png, seed } => {
+            approach::run(scene, *json, svg.as_deref(), png.as_deref(), *seed)
+        }
+        Command::FitModel { measurements, model, params, json, png } => {
+            fit_model::run(measurements, model, params.as_deref(), *json, png.as_deref())
+        }
     }
 }

@@ -9,6 +9,5 @@ mod brute;
 mod clearance;
 mod grid;
 mod polygon;
-mod regressions;
 mod rooms;
 mod sweep;

@@ -33,7 +33,10 @@ fn loads_json_and_yaml_files() {
 
 #[test]
 fn errors_name_the_knowledge_file_and_field() {
-    let p = temp_file("bad.json", r#"{"actions": [{"label": "a", "target": "person", "appropriate_distance": 0.5, "cost": 1, "colour": 1}]}"#);
+    let p = temp_file(
+        "bad.json",
+        r#"{"actions": [{"label": "a", "target": "person", "appropriate_distance": 0.5, "cost": 1, "colour": 1}]}"#,
+    );
     let e = load_knowledge(&KnowledgeSource::File(p.clone()), Path::new("scene.json")).unwrap_err();
     assert_eq!(e.file, p);
     assert_eq!(e.field, "actions[0].colour");

@@ -1,3 +1,4 @@
 //! Integration tests of actgraph-scene.
 
+mod load;
 mod ros_map;

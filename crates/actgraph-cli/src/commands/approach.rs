@@ -1,0 +1,77 @@
+//! `actgraph approach`: the approaching-people loop in simulation.
+
+use super::field::setup;
+use crate::exit::CliError;
+use actgraph_hri::figure::{approach_png, approach_svg};
+use std::path::Path;
+
+fn write(file: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    actgraph_render::write_atomically(file, bytes)
+        .map_err(|e| CliError::Other(format!("{}: cannot write the figure: {e}", file.display())))
+}
+
+pub(crate) fn run(
+    path: &Path,
+    json: bool,
+    svg: Option<&Path>,
+    png: Option<&Path>,
+    seed: Option<u64>,
+) -> Result<i32, CliError> {
+    let (scene, setup) = setup(path)?;
+    let report =
+        actgraph_hri::run_approach(&scene.name, &setup, scene.robot.pose, &scene.robot.footprint, seed);
+    if svg.is_some() || png.is_some() {
+        let po = setup.obstacle_potential();
+        if let Some(f) = svg {
+            write(f, approach_svg(&report, &po, &setup.people).as_bytes())?;
+        }
+        if let Some(f) = png {
+            write(f, &approach_png(&report, &po, &setup.people))?;
+        }
+    }
+    if json {
+        crate::output::emit(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&report).expect("reports serialise")
+        ));
+    } else {
+        use std::fmt::Write as _;
+        let mut o = String::new();
+        let f = &report.final_state;
+        let _ = writeln!(
+            o,
+            "scene {}: {} after {:.1} s ({}), collision free: {}, {} replans, path {:.2} m",
+            report.scene,
+            if report.reached { "reached" } else { "not reached" },
+            report.duration_s,
+            report.stop_reason,
+            report.collision_free,
+            report.replans,
+            report.path_length
+        );
+        let _ = writeln!(
+            o,
+            "final position ({:.3}, {:.3}), w_s {} ({})",
+            f.position[0], f.position[1], report.w_s, report.w_s_source
+        );
+        for p in &report.people {
+            let _ = writeln!(
+                o,
+                "  {}: held reliability {:.3}, distance {:.3} m, angle {:.1} deg, expected image {:.3}, voice {:.3}",
+                p.id,
+                f.held_reliability[&p.id],
+                p.distance,
+                p.angle_deg,
+                p.image_reliability,
+                p.voice_reliability
+            );
+        }
+        let _ = writeln!(
+            o,
+            "timing: {:.1} ms total (field {:.3} ms, path {:.3} ms per replan)",
+            report.timing_ms.total, report.timing_ms.field_mean, report.timing_ms.plan_mean
+        );
+        crate::output::emit(&o);
+    }
+    Ok(0)
+}

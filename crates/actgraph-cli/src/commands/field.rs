@@ -1,0 +1,191 @@
+//! `actgraph field`: the multimodal potential field (eq. 4.11) of a scene,
+//! its minimum and the people's expected reliabilities there.
+
+use crate::context::load;
+use crate::exit::CliError;
+use actgraph_hri::field::{distance_and_angle, evaluate};
+use actgraph_hri::{HriSetup, ModelRegistry};
+use serde::Serialize;
+use std::path::Path;
+use std::time::Instant;
+
+#[derive(Serialize)]
+struct GridOut {
+    min: [f64; 2],
+    resolution: f64,
+    width: usize,
+    height: usize,
+}
+
+#[derive(Serialize)]
+struct MinimumOut {
+    position: [f64; 2],
+    value: f64,
+}
+
+#[derive(Serialize)]
+struct PersonOut {
+    id: String,
+    distance: f64,
+    image_reliability: f64,
+    voice_reliability: f64,
+    held_reliability: f64,
+}
+
+#[derive(Serialize)]
+struct TimingOut {
+    field: f64,
+    obstacles: f64,
+    potential: f64,
+    tables: f64,
+}
+
+#[derive(Serialize)]
+struct FieldReport {
+    scene: String,
+    grid: GridOut,
+    minimum: MinimumOut,
+    people: Vec<PersonOut>,
+    timing_ms: TimingOut,
+    w_s: f64,
+    w_s_source: String,
+    r_held_ave: f64,
+    minimum_footprint_free: Option<MinimumOut>,
+    knowledge: Option<String>,
+}
+
+/// The model registry of the linked reliability plugins.
+pub(crate) fn models() -> Result<ModelRegistry, CliError> {
+    ModelRegistry::from_inventory().map_err(|e| CliError::Other(format!("plugin registry: {e}")))
+}
+
+/// The scene's HRI setup; every problem is bad input naming file and field.
+pub(crate) fn setup(path: &Path) -> Result<(actgraph_scene::Scene, HriSetup), CliError> {
+    let scene = load(path)?;
+    let setup = HriSetup::new(&scene, &models()?).map_err(|e| CliError::BadInput(e.to_string()))?;
+    if setup.people.is_empty() {
+        return Err(CliError::BadInput(format!(
+            "{}: objects: no object labelled 'person' (the field needs people)",
+            path.display()
+        )));
+    }
+    Ok((scene, setup))
+}
+
+fn r(v: f64, digits: i32) -> f64 {
+    let s = 10f64.powi(digits);
+    (v * s).round() / s
+}
+
+pub(crate) fn run(path: &Path, json: bool, png: Option<&Path>) -> Result<i32, CliError> {
+    let (scene, setup) = setup(path)?;
+    let t0 = Instant::now();
+    let kernel = setup.kernel();
+    let t1 = Instant::now();
+    let po = setup.obstacle_potential();
+    let t2 = Instant::now();
+    let field = evaluate(&po, &kernel, &setup.people, setup.w_s);
+    let t3 = Instant::now();
+    let ms = |a: Instant, b: Instant| r((b - a).as_secs_f64() * 1e3, 4);
+    let m = field.min_position();
+    let free = field.min_where_clear(&po, setup.footprint_radius).map(|k| MinimumOut {
+        position: {
+            let p = setup.grid.center_of(k);
+            [r(p.x, 6), r(p.y, 6)]
+        },
+        value: r(f64::from(field.values[k]), 6),
+    });
+    let r_ave = setup.people.iter().map(|p| p.held).sum::<f64>() / setup.people.len() as f64;
+    let people = setup
+        .people
+        .iter()
+        .map(|p| {
+            let (d, phi) = distance_and_angle(p, &m);
+            PersonOut {
+                id: p.id.clone(),
+                distance: r(d, 4),
+                image_reliability: r(setup.image.evaluate(d, phi), 4),
+                voice_reliability: r(setup.voice.evaluate(d, phi), 4),
+                held_reliability: p.held,
+            }
+        })
+        .collect();
+    let report = FieldReport {
+        scene: scene.name.clone(),
+        grid: GridOut {
+            min: setup.grid.min,
+            resolution: setup.grid.resolution,
+            width: setup.grid.width,
+            height: setup.grid.height,
+        },
+        minimum: MinimumOut { position: [r(m.x, 6), r(m.y, 6)], value: r(f64::from(field.min_value()), 6) },
+        people,
+        timing_ms: TimingOut {
+            field: ms(t1, t3),
+            obstacles: ms(t1, t2),
+            potential: ms(t2, t3),
+            tables: ms(t0, t1),
+        },
+        w_s: setup.w_s,
+        w_s_source: setup.w_s_source.clone(),
+        r_held_ave: r(r_ave, 6),
+        minimum_footprint_free: free,
+        knowledge: setup.knowledge_file.as_ref().map(|p| p.display().to_string()),
+    };
+    if let Some(file) = png {
+        let robot = Some([scene.robot.pose.x, scene.robot.pose.y, scene.robot.pose.yaw]);
+        let bytes = actgraph_hri::figure::field_png(&field, &po, &setup.people, robot);
+        actgraph_render::write_atomically(file, &bytes)
+            .map_err(|e| CliError::Other(format!("{}: cannot write the figure: {e}", file.display())))?;
+    }
+    if json {
+        crate::output::emit(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&report).expect("reports serialise")
+        ));
+    } else {
+        use std::fmt::Write as _;
+        let mut o = String::new();
+        let _ = writeln!(
+            o,
+            "scene {}: grid {} x {} cells at {} m; {} people; w_s {} ({}); r_held_ave {:.3}",
+            report.scene,
+            report.grid.width,
+            report.grid.height,
+            report.grid.resolution,
+            report.people.len(),
+            report.w_s,
+            report.w_s_source,
+            r_ave
+        );
+        let _ = writeln!(
+            o,
+            "minimum: {:.6} at ({:.3}, {:.3})",
+            report.minimum.value, report.minimum.position[0], report.minimum.position[1]
+        );
+        if let Some(f) = &report.minimum_footprint_free {
+            let _ = writeln!(
+                o,
+                "minimum where the footprint fits: {:.6} at ({:.3}, {:.3})",
+                f.value, f.position[0], f.position[1]
+            );
+        }
+        for p in &report.people {
+            let _ = writeln!(
+                o,
+                "  {}: distance {:.3} m, image reliability {:.3}, voice reliability {:.3}",
+                p.id, p.distance, p.image_reliability, p.voice_reliability
+            );
+        }
+        let _ = writeln!(
+            o,
+            "timing: field {:.3} ms (obstacles {:.3}, potential {:.3}; tables {:.3})",
+            report.timing_ms.field,
+            report.timing_ms.obstacles,
+            report.timing_ms.potential,
+            report.timing_ms.tables
+        );
+        crate::output::emit(&o);
+    }
+    Ok(0)
+}

@@ -1,0 +1,371 @@
+//! Bad input: exit 2, one line on stderr naming the file and the field (or
+//! line), nothing on stdout, no figure left behind. One test per case; the
+//! scene files are in `fixtures/bad/` (named after the case) or built in a
+//! temp dir when they need one.
+
+use crate::common::{Run, TempDir, actgraph, root, s};
+use std::path::Path;
+
+/// The names in a folder, sorted.
+fn listing(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .expect("list the temp dir")
+        .map(|e| e.expect("dir entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// Checks one run against the bad-input rules and returns the message line.
+fn check_run(run: &Run, what: &str, file: &str, field: &str, needles: &[&str]) {
+    assert_eq!(run.code, Some(2), "{what}: exit code: {run:#?}");
+    assert!(run.stdout.is_empty(), "{what}: stdout must be empty: {run:#?}");
+    let line = run.stderr.strip_suffix('\n').unwrap_or_else(|| panic!("{what}: no message line: {run:#?}"));
+    assert!(!line.contains('\n'), "{what}: the message must be one line: {run:#?}");
+    for bad in ["panicked", "backtrace", "RUST_BACKTRACE", "thread '"] {
+        assert!(!line.contains(bad), "{what}: a panic on bad input: {line}");
+    }
+    let prefix =
+        if field.is_empty() { format!("actgraph: {file}: ") } else { format!("actgraph: {file}: {field}: ") };
+    assert!(
+        line.starts_with(&prefix),
+        "{what}: expected the message to start with\n  {prefix}\ngot\n  {line}"
+    );
+    let message = &line[prefix.len()..];
+    assert!(!message.trim().is_empty(), "{what}: no explanation after the field: {line}");
+    for n in needles {
+        assert!(message.contains(n), "{what}: expected {n:?} in the message: {line}");
+    }
+}
+
+/// Runs `plan SCENE --json --svg OUT` and `graph SCENE --svg OUT` and
+/// checks both: exit 2, nothing on stdout, one line on stderr that starts
+/// with `actgraph: FILE: FIELD: ` (FILE is the file that is wrong, as the
+/// user would write it; FIELD the exact field path or `line L column C`)
+/// and contains every needle, and OUT (nor anything else) left in the
+/// output folder.
+fn bad_naming(scene: &str, file: &str, field: &str, needles: &[&str]) {
+    let out_dir = TempDir::new("bad-out");
+    let svg = out_dir.join("out.svg");
+    let commands: [&[&str]; 2] =
+        [&["plan", scene, "--json", "--svg", s(&svg)], &["graph", scene, "--svg", s(&svg)]];
+    for args in commands {
+        let what = format!("actgraph {}", args.join(" "));
+        check_run(&actgraph(args), &what, file, field, needles);
+        assert!(!svg.exists(), "{what}: the figure must not be written");
+        assert!(listing(out_dir.path()).is_empty(), "{what}: files left: {:?}", listing(out_dir.path()));
+    }
+}
+
+/// [`bad_naming`] where the wrong file is the scene itself.
+fn bad(scene: &str, field: &str, needles: &[&str]) {
+    bad_naming(scene, scene, field, needles);
+}
+
+/// A scene of `fixtures/bad/`, relative to the workspace root.
+fn fixture(name: &str) -> String {
+    let rel = format!("fixtures/bad/{name}");
+    assert!(root().join(&rel).is_file(), "missing fixture {rel}");
+    rel
+}
+
+/// A valid scene around the given JSON members (bounds, a disc robot at
+/// (0, 0.5), a goal), for cases built in a temp dir.
+fn scene_with(members: &str) -> String {
+    format!(
+        r#"{{"name": "t", "bounds": {{"min": [-2.0, 0.0], "max": [2.0, 6.0]}},
+ "robot": {{"pose": [0.0, 0.5, 0.0], "footprint": {{"circle": 0.2}}, "subsystems": ["mobile_base"]}},
+ "task": {{"goal": {{"position": [0.0, 5.0]}}}}{members}}}"#
+    )
+}
+
+#[test]
+fn the_valid_base_scene_of_the_temp_cases_loads() {
+    // Guards the temp-dir cases below: their only defect is the one they add.
+    let dir = TempDir::new("base");
+    let scene = dir.write("base.json", scene_with(""));
+    let run = actgraph(["plan", s(&scene), "--json"]);
+    assert_eq!(run.code, Some(0), "{run:#?}");
+}
+
+#[test]
+fn malformed_json_names_the_line() {
+    bad(&fixture("malformed.json"), "line 6 column 5", &["expected `,` or `]`"]);
+}
+
+#[test]
+fn malformed_yaml_names_the_line() {
+    bad(&fixture("malformed.yaml"), "line 5 column 12", &["flow sequence", "line 4 column 9"]);
+}
+
+#[test]
+fn empty_file() {
+    bad(&fixture("empty.json"), "", &["the file is empty"]);
+}
+
+#[test]
+fn whitespace_only_yaml_file() {
+    let dir = TempDir::new("blank");
+    let scene = dir.write("blank.yaml", "  \n\n");
+    bad(s(&scene), "", &["the file is empty"]);
+}
+
+#[test]
+fn missing_file() {
+    let scene = "fixtures/bad/no-such-scene.json";
+    assert!(!root().join(scene).exists());
+    bad(scene, "", &["cannot read the file"]);
+}
+
+#[test]
+fn wrong_type_pose_string() {
+    bad(&fixture("wrong-type.json"), "objects[0].pose", &["invalid type: string \"a\""]);
+}
+
+#[test]
+fn missing_required_field_robot() {
+    bad(&fixture("missing-robot.json"), "robot", &["missing required field"]);
+}
+
+#[test]
+fn missing_nested_field() {
+    let dir = TempDir::new("nested");
+    let scene = dir.write("no-footprint.json", r#"{"robot": {"pose": [0.0, 0.0, 0.0]}}"#);
+    bad(s(&scene), "robot.footprint", &["missing required field"]);
+}
+
+#[test]
+fn unknown_top_level_field() {
+    bad(&fixture("unknown-field.json"), "obstacels", &["unknown field `obstacels`", "`obstacles`"]);
+}
+
+#[test]
+fn unknown_shape() {
+    bad(&fixture("unknown-shape.json"), "objects[1].shape", &["unknown shape `triangle`", "`circle`"]);
+}
+
+#[test]
+fn negative_circle_radius() {
+    bad(&fixture("negative-radius.json"), "objects[0].shape", &["radius must be positive", "-0.25"]);
+}
+
+#[test]
+fn zero_circle_radius() {
+    bad(&fixture("zero-radius.json"), "objects[0].shape", &["radius must be positive, got 0"]);
+}
+
+#[test]
+fn nan_in_a_pose() {
+    bad(&fixture("nan-pose.yaml"), "objects[0].pose", &["finite", "NaN"]);
+}
+
+#[test]
+fn infinity_in_a_size() {
+    bad(&fixture("inf-size.yaml"), "objects[0].shape", &["size_y", "finite", "inf"]);
+}
+
+#[test]
+fn nan_in_the_goal() {
+    bad(&fixture("nan-goal.yaml"), "task.goal.position", &["finite", "NaN"]);
+}
+
+#[test]
+fn infinity_in_the_robot_pose() {
+    let dir = TempDir::new("inf-robot");
+    let scene = dir.write("inf-robot.yaml", "robot: {pose: [-.inf, 0.5, 0.0], footprint: {circle: 0.2}}\n");
+    bad(s(&scene), "robot.pose", &["finite", "-inf"]);
+}
+
+#[test]
+fn huge_coordinate() {
+    // 1e30 is finite but no building: it would make the builder sample a
+    // boundary of astronomical length.
+    let dir = TempDir::new("huge");
+    let scene = dir.write(
+        "huge.json",
+        r#"{"bounds": {"min": [-1e30, 0.0], "max": [2.0, 6.0]}, "robot": {"pose": [0.0, 0.5, 0.0], "footprint": {"circle": 0.2}}}"#,
+    );
+    bad(s(&scene), "bounds.min", &["out of range"]);
+}
+
+#[test]
+fn obstacle_polygon_with_two_vertices() {
+    bad(
+        &fixture("obstacle-two-vertices.json"),
+        "obstacles[0].polygon",
+        &["degenerate polygon", "2 vertices"],
+    );
+}
+
+#[test]
+fn obstacle_polygon_with_zero_area() {
+    bad(&fixture("obstacle-zero-area.json"), "obstacles[0].polygon", &["degenerate polygon", "zero area"]);
+}
+
+#[test]
+fn obstacle_polygon_bow_tie() {
+    bad(&fixture("obstacle-bow-tie.json"), "obstacles[0].polygon", &["degenerate polygon", "cross"]);
+}
+
+#[test]
+fn object_polygon_with_two_vertices() {
+    bad(&fixture("object-two-vertices.json"), "objects[1].shape", &["degenerate polygon", "2 vertices"]);
+}
+
+#[test]
+fn object_polygon_with_zero_area() {
+    bad(&fixture("object-zero-area.json"), "objects[1].shape", &["degenerate polygon", "zero area"]);
+}
+
+#[test]
+fn object_polygon_bow_tie() {
+    bad(&fixture("object-bow-tie.json"), "objects[1].shape", &["degenerate polygon", "cross"]);
+}
+
+#[test]
+fn duplicate_object_ids() {
+    bad(&fixture("duplicate-id.json"), "objects[1].id", &["duplicate id 'chair1'", "objects[0]"]);
+}
+
+#[test]
+fn bounds_min_equal_to_max() {
+    bad(&fixture("bounds-min-max.json"), "bounds", &["min must be below max"]);
+}
+
+#[test]
+fn bounds_min_above_max() {
+    let dir = TempDir::new("bounds");
+    let scene = dir.write(
+        "bounds.json",
+        r#"{"bounds": {"min": [3.0, 0.0], "max": [-3.0, 6.0]}, "robot": {"pose": [0.0, 0.5, 0.0], "footprint": {"circle": 0.2}}}"#,
+    );
+    bad(s(&scene), "bounds", &["min must be below max"]);
+}
+
+#[test]
+fn start_inside_an_obstacle() {
+    bad(&fixture("start-in-obstacle.json"), "robot.pose", &["start (0.000, 0.500)", "obstacle 'sofa1'"]);
+}
+
+#[test]
+fn start_inside_a_plain_polygon() {
+    let dir = TempDir::new("start-poly");
+    let scene = dir.write(
+        "start-poly.json",
+        scene_with(r#", "obstacles": [{"polygon": [[-0.5, 0.2], [0.5, 0.2], [0.5, 0.8], [-0.5, 0.8]]}]"#),
+    );
+    bad(s(&scene), "robot.pose", &["obstacle 'obstacles[0]'"]);
+}
+
+#[test]
+fn start_outside_the_bounds() {
+    bad(&fixture("start-outside-bounds.json"), "robot.pose", &["start (0.000, 0.500)", "outside the bounds"]);
+}
+
+#[test]
+fn goal_inside_an_obstacle() {
+    bad(
+        &fixture("goal-in-obstacle.json"),
+        "task.goal.position",
+        &["goal (0.000, 5.000)", "obstacle 'table1'"],
+    );
+}
+
+#[test]
+fn start_in_an_occupied_map_cell() {
+    // turtlebot3_world's centre pillar stands at (0, 0).
+    bad(&fixture("start-in-map-cell.json"), "robot.pose", &["start (0.000, 0.000)", "occupied"]);
+}
+
+/// A temp dir holding turtlebot3_world's map.yaml (not its image) and a
+/// scene `scene.json` using it.
+fn map_dir(name: &str) -> TempDir {
+    let dir = TempDir::new(name);
+    let yaml = std::fs::read(root().join("fixtures/maps/turtlebot3_world/map.yaml")).expect("map yaml");
+    dir.write("map.yaml", yaml);
+    dir.write(
+        "scene.json",
+        r#"{"occupancy": "map.yaml", "robot": {"pose": [-2.0, -0.5, 0.0], "footprint": {"circle": 0.11}}, "task": {"goal": {"position": [1.9, 0.5]}}}"#,
+    );
+    dir
+}
+
+#[test]
+fn missing_map_image() {
+    let dir = map_dir("no-image");
+    let image = dir.join("map.pgm");
+    bad_naming(s(&dir.join("scene.json")), s(&image), "image", &["cannot read the map image"]);
+}
+
+#[test]
+fn unreadable_map_image() {
+    let dir = map_dir("bad-image");
+    let image = dir.write("map.pgm", "P5\n384 384\n255\nthis is not the pixel data");
+    bad_naming(s(&dir.join("scene.json")), s(&image), "image", &["map image"]);
+}
+
+#[test]
+fn missing_map_yaml() {
+    bad(&fixture("missing-map.json"), "occupancy", &["map file not found", "no_such_map/map.yaml"]);
+}
+
+#[test]
+fn missing_knowledge_file() {
+    bad(&fixture("missing-knowledge.json"), "knowledge", &["not found", "no-such-knowledge.json"]);
+}
+
+#[test]
+fn knowledge_file_with_a_wrong_field() {
+    bad_naming(
+        &fixture("knowledge-wrong-field.json"),
+        "fixtures/bad/knowledge/wrong-field.json",
+        "actions[0].efect",
+        &["unknown field `efect`"],
+    );
+}
+
+#[test]
+fn inline_knowledge_with_a_wrong_value() {
+    let dir = TempDir::new("inline-knowledge");
+    let scene = dir.write(
+        "inline.json",
+        scene_with(
+            r#", "knowledge": {"actions": [{"label": "speech1", "target": "person", "appropriate_distance": 0.8, "cost": -1.0}]}"#,
+        ),
+    );
+    bad(s(&scene), "knowledge.actions[0].cost", &["finite number >= 0"]);
+}
+
+#[test]
+fn unknown_subsystem_lists_the_known_ones() {
+    bad(
+        &fixture("unknown-subsystem.json"),
+        "robot.subsystems[1]",
+        &["unknown subsystem 'laser_pointer'", "known: manipulator, mobile_base, speaker"],
+    );
+}
+
+#[test]
+fn relation_naming_an_unknown_id() {
+    bad(&fixture("unknown-relation-id.json"), "relations[0][2]", &["unknown object id 'table2'"]);
+}
+
+#[test]
+fn hri_w_s_out_of_range() {
+    bad(&fixture("hri-w_s-out-of-range.json"), "hri.w_s", &["must be in [0, 1]", "1.5"]);
+}
+
+#[test]
+fn unknown_method_is_clap_s_error() {
+    let dir = TempDir::new("method");
+    let svg = dir.join("out.svg");
+    let run = actgraph(["plan", "fixtures/scenes/default.json", "--method", "fastest", "--svg", s(&svg)]);
+    assert_eq!(run.code, Some(2), "{run:#?}");
+    assert!(run.stdout.is_empty(), "{run:#?}");
+    assert!(run.stderr.contains("invalid value 'fastest' for '--method <METHOD>'"), "{run:#?}");
+    for m in ["full", "geometric", "association", "namo", "prior-only"] {
+        assert!(run.stderr.contains(m), "{m} not offered: {run:#?}");
+    }
+    assert!(!run.stderr.contains("panicked"), "{run:#?}");
+    assert!(!svg.exists());
+}

@@ -1,0 +1,11 @@
+//! Integration tests of the `actgraph` binary against the outside contract
+//! (`docs/contract.md` of the shared docs): bad input gives exit 2 with one
+//! line naming the file and the field, infeasible scenes exit 3 with a
+//! report, reports have the contract's fields, output is deterministic and
+//! the `graph --json` output of some scenes matches its golden file.
+
+mod bad_input;
+mod common;
+mod determinism;
+mod golden;
+mod outcome;

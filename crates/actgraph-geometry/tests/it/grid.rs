@@ -1,0 +1,124 @@
+//! `GridClearance` against brute force over the blocked cells of random grids.
+
+use crate::brute::GridRef;
+use crate::rooms::arb_grid;
+use actgraph_geometry::{GridClearance, Point};
+use proptest::prelude::*;
+
+/// Query points over the grid's extent and up to 0.5 m around it.
+fn queries(g: &actgraph_geometry::OccupancyGrid, fractions: &[(f64, f64)]) -> Vec<Point> {
+    let e = g.extent().inflated(0.5);
+    fractions.iter().map(|&(u, v)| Point::new(e.min.x + u * e.width(), e.min.y + v * e.height())).collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// Exact clearance to the blocked squares and the outside, axis-aligned grids.
+    #[test]
+    fn grid_clearance_equals_brute_force(
+        grid in arb_grid(6.0, false),
+        fr in prop::collection::vec((0.0..1.0f64, 0.0..1.0f64), 32),
+        cap in prop_oneof![Just(1e3), 0.05..1.5f64],
+    ) {
+        let c = GridClearance::new(grid.clone());
+        let reference = GridRef { grid: &grid };
+        for p in queries(&grid, &fr) {
+            let expected = reference.point_distance(&p).min(cap);
+            let got = c.clearance(&p, cap);
+            prop_assert!((got - expected).abs() <= 1e-9, "at {:?} cap {}: {} vs brute {}", p, cap, got, expected);
+        }
+    }
+
+    /// The same with a turned origin.
+    #[test]
+    fn grid_clearance_with_origin_yaw_equals_brute_force(
+        grid in arb_grid(6.0, true),
+        fr in prop::collection::vec((0.0..1.0f64, 0.0..1.0f64), 32),
+    ) {
+        let c = GridClearance::new(grid.clone());
+        let reference = GridRef { grid: &grid };
+        for p in queries(&grid, &fr) {
+            let expected = reference.point_distance(&p);
+            let got = c.clearance(&p, 1e3);
+            prop_assert!((got - expected).abs() <= 1e-9, "at {:?}: {} vs brute {}", p, got, expected);
+        }
+    }
+
+    /// Near cell centres and corners (where the distance transform's bounds
+    /// are tight) the clearance is still exact.
+    #[test]
+    fn grid_clearance_exact_near_cell_corners(
+        grid in arb_grid(6.0, true),
+        cells in prop::collection::vec((0.0..1.0f64, 0.0..1.0f64, 0usize..3), 32),
+    ) {
+        let c = GridClearance::new(grid.clone());
+        let reference = GridRef { grid: &grid };
+        let res = grid.resolution();
+        for (u, v, kind) in cells {
+            let (ix, iy) = ((u * grid.width() as f64) as i64, (v * grid.height() as f64) as i64);
+            let centre = grid.cell_center(ix, iy);
+            let o = grid.origin();
+            let off = match kind {
+                0 => actgraph_geometry::Vector::zeros(),
+                1 => o.rotate_vector(&actgraph_geometry::Vector::new(0.5 * res - 1e-7, 0.5 * res - 1e-7)),
+                _ => o.rotate_vector(&actgraph_geometry::Vector::new(-0.5 * res + 1e-7, 0.5 * res - 1e-7)),
+            };
+            let p = centre + off;
+            let expected = reference.point_distance(&p);
+            let got = c.clearance(&p, 1e3);
+            prop_assert!((got - expected).abs() <= 1e-9, "at {:?}: {} vs brute {}", p, got, expected);
+        }
+    }
+
+    /// `GridClearance::capsule_free` against the exact segment distance
+    /// (free iff the segment keeps at least `r` from every blocked square).
+    #[test]
+    fn grid_capsule_free_matches_exact_distance(
+        grid in arb_grid(6.0, true),
+        segs in prop::collection::vec(((0.0..1.0f64, 0.0..1.0f64), (-0.3..0.3f64, -0.3..0.3f64)), 16),
+        r in 0.02..0.4f64,
+    ) {
+        let c = GridClearance::new(grid.clone());
+        let reference = GridRef { grid: &grid };
+        for (f, d) in segs {
+            let a = queries(&grid, &[f])[0];
+            let b = a + actgraph_geometry::Vector::new(d.0 * 4.0, d.1 * 4.0);
+            let exact = reference.segment_distance(&a, &b);
+            if (exact - r).abs() > 1e-9 {
+                prop_assert_eq!(c.capsule_free(&a, &b, r), exact >= r, "{:?}-{:?} r {}: exact {}", a, b, r, exact);
+            }
+            if exact > 0.02 {
+                for delta in [1e-7, 1e-5, 1e-3] {
+                    prop_assert!(c.capsule_free(&a, &b, exact - delta), "{:?}-{:?}: exact {} but r - {} blocked", a, b, exact, delta);
+                    prop_assert!(!c.capsule_free(&a, &b, exact + delta), "{:?}-{:?}: exact {} but r + {} free", a, b, exact, delta);
+                }
+            }
+        }
+    }
+
+    /// `GridClearance::convex_free` against a brute-force overlap test.
+    #[test]
+    fn grid_convex_free_matches_brute_force(
+        grid in arb_grid(6.0, true),
+        boxes in prop::collection::vec(((0.0..1.0f64, 0.0..1.0f64), (0.02..0.8f64, 0.02..0.8f64), -3.2..3.2f64), 16),
+    ) {
+        let c = GridClearance::new(grid.clone());
+        let reference = GridRef { grid: &grid };
+        for (f, (sx, sy), yaw) in boxes {
+            let centre = queries(&grid, &[f])[0];
+            let pose = actgraph_geometry::Pose2::new(centre.x, centre.y, yaw);
+            let quad = |grow: f64| -> Vec<Point> {
+                let (hx, hy) = (0.5 * sx + grow, 0.5 * sy + grow);
+                [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)].iter().map(|&(x, y)| pose.transform_point(&Point::new(x, y))).collect()
+            };
+            let free = c.convex_free(&quad(0.0));
+            // decided away from touching: the box shrunk / grown by 1e-9
+            if free {
+                prop_assert!(!reference.convex_meets(&quad(-1e-9)), "box at {:?} free but overlaps", centre);
+            } else {
+                prop_assert!(reference.convex_meets(&quad(1e-9)), "box at {:?} blocked but meets nothing", centre);
+            }
+        }
+    }
+}

@@ -1,0 +1,180 @@
+//! From a loaded scene to what the field and the approach loop need: the
+//! HRI knowledge (`hri.knowledge` or the defaults), the sensor models from
+//! the plugin registry, the people, the task weight, the grid and the
+//! obstacles.
+
+use crate::field::{FieldGrid, FieldKernel, FieldPerson, ObstaclePotential};
+use crate::settings::ModelSpec;
+use crate::{HriError, HriKnowledge, ModelRegistry, ReliabilityModel};
+use actgraph_geometry::ObstacleSet;
+use actgraph_scene::{Scene, WorldGeometry, WorldGeometryOptions};
+use std::path::{Path, PathBuf};
+
+/// Everything a field evaluation of one scene needs.
+#[derive(Debug)]
+pub struct HriSetup {
+    /// The constants.
+    pub knowledge: HriKnowledge,
+    /// Where they came from (`None`: the defaults).
+    pub knowledge_file: Option<PathBuf>,
+    /// `r^I`.
+    pub image: Box<dyn ReliabilityModel>,
+    /// `r^v`.
+    pub voice: Box<dyn ReliabilityModel>,
+    /// People (objects labelled `person`, any case) with their initial held reliability.
+    pub people: Vec<FieldPerson>,
+    /// The task weight `w^s`.
+    pub w_s: f64,
+    /// Where `w^s` came from (`hri.w_s`, `hri.task=...`, `default`).
+    pub w_s_source: String,
+    /// The grid.
+    pub grid: FieldGrid,
+    /// The obstacles of the initial state.
+    pub obstacles: ObstacleSet,
+    /// Whether the bounds are a real wall (not virtual).
+    pub walls: bool,
+    /// The robot footprint's radius.
+    pub footprint_radius: f64,
+}
+
+/// Makes a model from a spec; errors name `file` and `field.*`.
+pub fn model_from_spec(
+    registry: &ModelRegistry,
+    spec: &ModelSpec,
+    file: &Path,
+    field: &str,
+) -> Result<Box<dyn ReliabilityModel>, HriError> {
+    registry
+        .create(&spec.model, &spec.params)
+        .map_err(|e| HriError::new(file, format!("{field}.{}", e.field), e.message))
+}
+
+impl HriSetup {
+    /// Reads the scene's `hri` block (absent: defaults) and builds the models.
+    pub fn new(scene: &Scene, registry: &ModelRegistry) -> Result<Self, HriError> {
+        let src = &scene.source;
+        let hri = scene.hri.clone();
+        let (knowledge, knowledge_file) = match hri.as_ref().and_then(|h| h.extra.get("knowledge")) {
+            None => (HriKnowledge::default(), None),
+            Some(serde_json::Value::String(p)) => {
+                let base = src.parent().unwrap_or(Path::new("."));
+                let path = base.join(p);
+                if !path.is_file() {
+                    return Err(HriError::new(
+                        src,
+                        "hri.knowledge",
+                        format!("no such HRI knowledge file '{}'", path.display()),
+                    ));
+                }
+                (HriKnowledge::load(&path)?, Some(path))
+            }
+            Some(serde_json::Value::Object(_)) => {
+                let v = &hri.as_ref().expect("checked").extra["knowledge"];
+                let k = HriKnowledge::parse(&v.to_string(), src).map_err(|e| {
+                    HriError::new(src, format!("hri.knowledge.{}", e.field).trim_end_matches('.'), e.message)
+                })?;
+                (k, None)
+            }
+            Some(v) => {
+                return Err(HriError::new(
+                    src,
+                    "hri.knowledge",
+                    format!("expected a file path or an object, got {v}"),
+                ));
+            }
+        };
+        let (kfile, prefix) = match &knowledge_file {
+            Some(p) => (p.clone(), "models".to_string()),
+            None => (src.clone(), "hri.knowledge.models".to_string()),
+        };
+        let registry_model = |spec: &ModelSpec, name: &str| {
+            model_from_spec(registry, spec, &kfile, &format!("{prefix}.{name}"))
+        };
+        let image = registry_model(&knowledge.models.image, "image")?;
+        let voice = registry_model(&knowledge.models.voice, "voice")?;
+        for (label, spec) in &knowledge.action_models {
+            let f = if knowledge_file.is_some() { "action_models" } else { "hri.knowledge.action_models" };
+            model_from_spec(registry, spec, &kfile, &format!("{f}.{label}"))?;
+        }
+        let held = hri.as_ref().map(|h| h.held_reliability.clone()).unwrap_or_default();
+        let people: Vec<FieldPerson> = scene
+            .objects
+            .iter()
+            .filter(|o| o.label.eq_ignore_ascii_case("person"))
+            .map(|o| FieldPerson {
+                id: o.id.clone(),
+                position: o.pose.position(),
+                facing: o.pose.yaw,
+                held: held.get(&o.id).copied().unwrap_or(knowledge.reliability.initial_held),
+            })
+            .collect();
+        for id in held.keys() {
+            if !people.iter().any(|p| &p.id == id) {
+                return Err(HriError::new(
+                    src,
+                    format!("hri.held_reliability.{id}"),
+                    "this object is not labelled 'person'",
+                ));
+            }
+        }
+        let (w_s, w_s_source) = match hri.as_ref() {
+            Some(h) if h.w_s.is_some() => (h.w_s.expect("checked"), "hri.w_s".to_string()),
+            Some(h) if h.task.is_some() => {
+                let t = h.task.as_deref().expect("checked");
+                match knowledge.task_weights.tasks.get(t) {
+                    Some(w) => (*w, format!("hri.task={t}")),
+                    None => {
+                        return Err(HriError::new(
+                            src,
+                            "hri.task",
+                            format!("no task weight for '{t}' in the HRI knowledge"),
+                        ));
+                    }
+                }
+            }
+            _ => (knowledge.task_weights.default, "default".to_string()),
+        };
+        let world = WorldGeometry::new(scene, &WorldGeometryOptions::default());
+        let walls = !world.has_virtual_bounds();
+        let obstacles = world.initial().clone();
+        let area = match (scene.bounds, obstacles.grid()) {
+            (Some(b), _) => b,
+            (None, Some(g)) => g.grid().extent(),
+            (None, None) => obstacles.extent(),
+        };
+        let res = hri.as_ref().and_then(|h| h.grid_resolution).unwrap_or(0.05);
+        let grid = FieldGrid::over(&area, res);
+        if grid.len() > 50_000_000 {
+            return Err(HriError::new(
+                src,
+                "hri.grid_resolution",
+                format!("{} x {} cells is too many for the field", grid.width, grid.height),
+            ));
+        }
+        Ok(Self {
+            knowledge,
+            knowledge_file,
+            image,
+            voice,
+            people,
+            w_s,
+            w_s_source,
+            grid,
+            obstacles,
+            walls,
+            footprint_radius: scene.robot.footprint.radius(),
+        })
+    }
+
+    /// The obstacle potential over the grid (once per map).
+    pub fn obstacle_potential(&self) -> ObstaclePotential {
+        ObstaclePotential::compute(&self.obstacles, self.walls, &self.grid, &self.knowledge.obstacle)
+    }
+
+    /// The model tables covering the grid and the people.
+    pub fn kernel(&self) -> FieldKernel {
+        let corner = actgraph_geometry::Point::new(self.grid.min[0], self.grid.min[1]);
+        let far = self.people.iter().map(|p| (p.position - corner).norm()).fold(0.0, f64::max);
+        FieldKernel::new(self.image.as_ref(), self.voice.as_ref(), self.grid.diagonal() + far)
+    }
+}
