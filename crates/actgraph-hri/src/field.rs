@@ -453,7 +453,17 @@ fn person_row_general(
     }
 }
 
-/// Adds one person's terms to a row: the fast path.
+/// Scratch rows for [`person_row_fast`]: the table position and the angle
+/// of every cell of a row.
+#[derive(Debug, Default)]
+struct RowScratch {
+    t: Vec<f32>,
+    phi: Vec<f32>,
+}
+
+/// Adds one person's terms to a row: the fast path. Two passes: the first
+/// (distance, angle) has no table look-ups and vectorises; the second does
+/// the look-ups.
 #[allow(clippy::too_many_arguments)]
 fn person_row_fast(
     k: &FastKernel,
@@ -463,36 +473,36 @@ fn person_row_fast(
     y: f32,
     wimg: f32,
     wv: f32,
+    scratch: &mut RowScratch,
 ) {
     let (px, py, fx, fy) = p;
     let dy = y - py;
     let dy2 = dy * dy;
     let last = k.radial.len() - 1;
     let inv = k.inv_step;
+    let n = row.len();
+    scratch.t.resize(n, 0.0);
+    scratch.phi.resize(n, 0.0);
+    for ((t, phi), &x) in scratch.t.iter_mut().zip(scratch.phi.iter_mut()).zip(xs) {
+        let dx = x - px;
+        *t = (dx * dx + dy2).sqrt() * inv;
+        *phi = fast_atan2_pos((dx * fy - dy * fx).abs(), dx * fx + dy * fy);
+    }
     match k.affine {
         Some((a0, a1)) => {
-            for (v, &x) in row.iter_mut().zip(xs) {
-                let dx = x - px;
-                let d = (dx * dx + dy2).sqrt();
-                let t = d * inv;
+            for ((v, &t), &phi) in row.iter_mut().zip(&scratch.t).zip(&scratch.phi) {
                 let i = (t as usize).min(last);
                 let f = (t - i as f32).min(1.0);
                 let e = k.radial[i];
-                let phi = fast_atan2_pos((dx * fy - dy * fx).abs(), dx * fx + dy * fy);
-                let a = a0 + a1 * phi;
-                *v -= wimg * (e[0] + f * e[1]) * a + wv * (e[2] + f * e[3]);
+                *v -= wimg * (e[0] + f * e[1]) * (a0 + a1 * phi) + wv * (e[2] + f * e[3]);
             }
         }
         None => {
             let alast = k.angular.len() - 1;
-            for (v, &x) in row.iter_mut().zip(xs) {
-                let dx = x - px;
-                let d = (dx * dx + dy2).sqrt();
-                let t = d * inv;
+            for ((v, &t), &phi) in row.iter_mut().zip(&scratch.t).zip(&scratch.phi) {
                 let i = (t as usize).min(last);
                 let f = (t - i as f32).min(1.0);
                 let e = k.radial[i];
-                let phi = fast_atan2_pos((dx * fy - dy * fx).abs(), dx * fx + dy * fy);
                 let ta = phi * k.inv_angle_step;
                 let j = (ta as usize).min(alast);
                 let g = ta - j as f32;
@@ -585,12 +595,13 @@ pub fn evaluate_into(
         .map(|p| (p.position.x as f32, p.position.y as f32, p.facing.cos() as f32, p.facing.sin() as f32))
         .collect();
     let mut best = (0usize, f32::INFINITY);
+    let mut scratch = RowScratch::default();
     for j in 0..grid.height {
         let y = (grid.min[1] + (j as f64 + 0.5) * res) as f32;
         let row = &mut out[j * w..(j + 1) * w];
         for (&p, &wimg) in ps.iter().zip(&wi) {
             match &kernel.fast {
-                Some(k) => person_row_fast(k, row, &xs, p, y, wimg, wv),
+                Some(k) => person_row_fast(k, row, &xs, p, y, wimg, wv, &mut scratch),
                 None => person_row_general(kernel, row, &xs, p, y, wimg, wv),
             }
         }
