@@ -21,7 +21,15 @@ pub struct GridClearance {
     ph: usize,
     /// Distance (metres) from each padded cell centre to the nearest blocked centre.
     dist: Vec<f32>,
+    /// Boundary cells (blocked, with a free 4-neighbour; outside cells
+    /// included) bucketed in squares of [`BUCKET`] cells: the only squares
+    /// a free point can be nearest to.
+    boundary: Vec<Vec<(i32, i32)>>,
+    bw: usize,
 }
+
+/// Side of a boundary bucket, in cells.
+const BUCKET: i64 = 8;
 
 const SQRT2: f64 = std::f64::consts::SQRT_2;
 
@@ -80,14 +88,23 @@ impl GridClearance {
         let n = pw.max(ph);
         let (mut col, mut out) = (vec![0.0; n], vec![0.0; n]);
         let (mut v, mut z) = (vec![0usize; n], vec![0.0; n + 1]);
-        // columns
-        for px in 0..pw {
-            for py in 0..ph {
-                col[py] = f[py * pw + px];
+        // columns: on a binary image the 1-D transform is the squared
+        // distance to the nearest blocked cell of the column, found by one
+        // sweep up and one down (row by row, so memory is read in order)
+        let mut near = vec![INF; pw];
+        for py in 0..ph {
+            let row = &mut f[py * pw..(py + 1) * pw];
+            for (d, n) in row.iter_mut().zip(near.iter_mut()) {
+                *n = if *d == 0.0 { 0.0 } else { *n + 1.0 };
+                *d = *n;
             }
-            edt_1d(&col[..ph], &mut out[..ph], &mut v, &mut z);
-            for py in 0..ph {
-                f[py * pw + px] = out[py];
+        }
+        near.fill(INF);
+        for py in (0..ph).rev() {
+            let row = &mut f[py * pw..(py + 1) * pw];
+            for (d, n) in row.iter_mut().zip(near.iter_mut()) {
+                *n = if *d == 0.0 { 0.0 } else { (*n + 1.0).min(*d) };
+                *d = *n * *n;
             }
         }
         // rows
@@ -98,7 +115,52 @@ impl GridClearance {
         }
         let res = grid.resolution();
         let dist = f.iter().map(|d2| (d2.sqrt() * res) as f32).collect();
-        Self { grid, pw, ph, dist }
+        let bw = (pw as i64 + BUCKET - 1) / BUCKET;
+        let bh = (ph as i64 + BUCKET - 1) / BUCKET;
+        let mut boundary = vec![Vec::new(); (bw * bh) as usize];
+        for iy in -1..=h as i64 {
+            for ix in -1..=w as i64 {
+                if !grid.is_blocked(ix, iy) {
+                    continue;
+                }
+                let touches_free = [(1, 0), (-1, 0), (0, 1), (0, -1)]
+                    .iter()
+                    .any(|(dx, dy)| !grid.is_blocked(ix + dx, iy + dy));
+                if touches_free {
+                    let (bx, by) = ((ix + 1) / BUCKET, (iy + 1) / BUCKET);
+                    boundary[(by * bw + bx) as usize].push((ix as i32, iy as i32));
+                }
+            }
+        }
+        Self { grid, pw, ph, dist, boundary, bw: bw as usize }
+    }
+
+    /// Whether the grid-frame segment `ab` keeps a distance of at least `r`
+    /// from every boundary square (exact; endpoints assumed outside blocked cells).
+    fn segment_clear_of_boundary(&self, a: &Point, b: &Point, r: f64) -> bool {
+        let res = self.grid.resolution();
+        let reach = r + res;
+        let to_bucket = |v: f64| (((v / res).floor() as i64 + 1).div_euclid(BUCKET)).max(0);
+        let bh = self.boundary.len() / self.bw;
+        let (bx0, bx1) =
+            (to_bucket(a.x.min(b.x) - reach), to_bucket(a.x.max(b.x) + reach).min(self.bw as i64 - 1));
+        let (by0, by1) =
+            (to_bucket(a.y.min(b.y) - reach), to_bucket(a.y.max(b.y) + reach).min(bh as i64 - 1));
+        let near = r + res * std::f64::consts::FRAC_1_SQRT_2;
+        for by in by0..=by1 {
+            for bx in bx0..=bx1 {
+                for &(cx, cy) in &self.boundary[(by as usize) * self.bw + bx as usize] {
+                    let c = Point::new((f64::from(cx) + 0.5) * res, (f64::from(cy) + 0.5) * res);
+                    if crate::distance::distance_point_segment(&c, a, b) > near {
+                        continue;
+                    }
+                    if segment_square_distance(a, b, i64::from(cx), i64::from(cy), res) < r {
+                        return false;
+                    }
+                }
+            }
+        }
+        true
     }
 
     /// The grid the queries run against.
@@ -170,6 +232,7 @@ impl GridClearance {
         let len = (gb - ga).norm();
         let steps = ((len / (0.5 * res)).ceil() as usize).max(1);
         let h = len / steps as f64;
+        let mut borderline = false;
         for i in 0..=steps {
             let t = i as f64 / steps as f64;
             let q = ga + (gb - ga) * t;
@@ -178,27 +241,12 @@ impl GridClearance {
                 return false;
             }
             let lower = self.center_distance(ix, iy) - res * SQRT2 - 0.5 * h;
-            if lower >= r {
-                continue;
-            }
-            // borderline: the exact distance of this piece of the segment
-            let t0 = ((i as f64 - 0.5) / steps as f64).max(0.0);
-            let t1 = ((i as f64 + 0.5) / steps as f64).min(1.0);
-            let (s0, s1) = (ga + (gb - ga) * t0, ga + (gb - ga) * t1);
-            let reach = r + 0.5 * h + res;
-            let x0 = ((q.x - reach) / res).floor() as i64;
-            let x1 = ((q.x + reach) / res).floor() as i64;
-            let y0 = ((q.y - reach) / res).floor() as i64;
-            let y1 = ((q.y + reach) / res).floor() as i64;
-            for cy in y0..=y1 {
-                for cx in x0..=x1 {
-                    if self.grid.is_blocked(cx, cy) && segment_square_distance(&s0, &s1, cx, cy, res) < r {
-                        return false;
-                    }
-                }
+            if lower < r {
+                borderline = true;
             }
         }
-        true
+        // near obstacles: the exact distance to the boundary squares nearby
+        !borderline || self.segment_clear_of_boundary(&ga, &gb, r)
     }
 
     /// Whether the convex map-frame polygon `hull` overlaps no blocked square.
