@@ -196,7 +196,9 @@ impl ObstaclePotential {
         if let Some(g) = set.grid() {
             for (k, c) in clr.iter_mut().enumerate() {
                 if *c > 0.0 {
-                    *c = g.clearance(&grid.center_of(k), f64::from(*c)) as f32;
+                    // the transform's estimate (within a map cell): exact
+                    // queries with a 1.5 m reach cost ~100x more per cell
+                    *c = c.min(g.clearance_estimate(&grid.center_of(k)) as f32);
                 }
             }
         }

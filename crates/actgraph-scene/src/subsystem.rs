@@ -2,7 +2,7 @@
 //! registration record and the registry built from it.
 //!
 //! A plugin crate registers a subsystem with
-//! ```ignore
+//! ```text
 //! actgraph_scene::inventory::submit! {
 //!     actgraph_scene::SubsystemRegistration::new("speaker", "loudspeaker for speech", || Box::new(Speaker))
 //! }

@@ -207,6 +207,18 @@ impl GridClearance {
         best
     }
 
+    /// A fast estimate of [`Self::clearance`] from the distance transform
+    /// alone: the distance from `p`'s cell centre to the nearest blocked
+    /// cell centre, less half a cell (0 in a blocked cell). It is within one
+    /// cell of the exact value; for potential fields, not for collision tests.
+    pub fn clearance_estimate(&self, p: &Point) -> f64 {
+        let (ix, iy) = self.grid.world_to_cell(p);
+        if self.grid.is_blocked(ix, iy) {
+            return 0.0;
+        }
+        (self.center_distance(ix, iy) - 0.5 * self.grid.resolution()).max(0.0)
+    }
+
     /// Exact distance from the map-frame point `p` to the nearest blocked
     /// cell square (0 inside one), capped at `cap`.
     pub fn clearance(&self, p: &Point, cap: f64) -> f64 {
@@ -334,6 +346,16 @@ mod tests {
             let exact = brute(&c, &p);
             let got = c.clearance(&p, 10.0);
             assert!((exact - got).abs() < 1e-9, "at {p:?}: {got} vs {exact}");
+        }
+    }
+
+    #[test]
+    fn estimate_is_within_a_cell() {
+        let g = room(40, 30, 0.1);
+        let c = GridClearance::new(g);
+        for k in 0..200 {
+            let p = Point::new(0.13 + (k as f64 * 0.137) % 3.7, 0.11 + (k as f64 * 0.071) % 2.8);
+            assert!((c.clearance_estimate(&p) - c.clearance(&p, 10.0)).abs() <= 0.1 + 1e-9);
         }
     }
 
