@@ -27,7 +27,7 @@
 //! hands the job to it.
 
 use actgraph_builder::{Method, MovementSettings};
-use actgraph_hri::field::evaluate;
+use actgraph_hri::field::evaluate_parallel;
 use actgraph_hri::{HriSetup, ModelRegistry};
 use actgraph_planner::{PlanSettings, best_strategy, build, plan_strategies};
 use actgraph_scene::{LoadOptions, Scene, SubsystemRegistry, load_scene, parse_scene_str};
@@ -524,7 +524,7 @@ fn field_ours(scene: &Scene, models: &ModelRegistry) -> Result<OurField, String>
     let t2 = Instant::now();
     let po = setup.obstacle_potential();
     let t3 = Instant::now();
-    let field = evaluate(&po, &kernel, &setup.people, setup.w_s);
+    let field = evaluate_parallel(&po, &kernel, &setup.people, setup.w_s);
     let m = field.min_position();
     let free = field.min_where_clear(&po, setup.footprint_radius);
     let t4 = Instant::now();

@@ -616,6 +616,62 @@ pub fn evaluate_into(
     Field { grid, values: out, min_index: best.0 }
 }
 
+/// Grids with at least this many cells are evaluated on all cores by
+/// [`evaluate_parallel`]; smaller ones are not worth the threads.
+pub const PARALLEL_MIN_CELLS: usize = 32_768;
+
+/// [`evaluate`] with the rows spread over the cores (rayon); the result is
+/// identical (each row is computed the same way, the minimum is the first
+/// in row-major order).
+pub fn evaluate_parallel(
+    obstacles: &ObstaclePotential,
+    kernel: &FieldKernel,
+    people: &[FieldPerson],
+    w_s: f64,
+) -> Field {
+    use rayon::prelude::*;
+    let grid = *obstacles.grid();
+    if grid.len() < PARALLEL_MIN_CELLS {
+        return evaluate(obstacles, kernel, people, w_s);
+    }
+    let (wv, wi) = weights(people, w_s);
+    let wv = wv as f32;
+    let (w, res) = (grid.width, grid.resolution);
+    let mut out = obstacles.potential().to_vec();
+    let xs: Vec<f32> = (0..w).map(|i| (grid.min[0] + (i as f64 + 0.5) * res) as f32).collect();
+    let ps: Vec<(f32, f32, f32, f32)> = people
+        .iter()
+        .map(|p| (p.position.x as f32, p.position.y as f32, p.facing.cos() as f32, p.facing.sin() as f32))
+        .collect();
+    let row_min: Vec<(usize, f32)> = out
+        .par_chunks_mut(w)
+        .enumerate()
+        .map_init(RowScratch::default, |scratch, (j, row)| {
+            let y = (grid.min[1] + (j as f64 + 0.5) * res) as f32;
+            for (&p, &wimg) in ps.iter().zip(&wi) {
+                match &kernel.fast {
+                    Some(k) => person_row_fast(k, row, &xs, p, y, wimg, wv, scratch),
+                    None => person_row_general(kernel, row, &xs, p, y, wimg, wv),
+                }
+            }
+            let mut best = (0usize, f32::INFINITY);
+            for (i, &v) in row.iter().enumerate() {
+                if v < best.1 {
+                    best = (j * w + i, v);
+                }
+            }
+            best
+        })
+        .collect();
+    let mut best = (0usize, f32::INFINITY);
+    for &(k, v) in &row_min {
+        if v < best.1 {
+            best = (k, v);
+        }
+    }
+    Field { grid, values: out, min_index: best.0 }
+}
+
 /// [`evaluate_into`] with a fresh buffer.
 pub fn evaluate(
     obstacles: &ObstaclePotential,
@@ -651,6 +707,39 @@ pub fn evaluate_exact(
         p -= f64::from(wimg) * image.evaluate(d, phi) + wv * voice.evaluate(d, phi);
     }
     p
+}
+
+#[cfg(test)]
+mod parallel_tests {
+    use super::*;
+    use crate::model::testing::{PeerImage, PeerVoice};
+    use actgraph_geometry::Aabb;
+
+    #[test]
+    fn parallel_evaluation_is_identical() {
+        let set = ObstacleSet::new(
+            vec![],
+            Some(Aabb::new(Point::new(0.0, 0.0), Point::new(10.0, 10.0))),
+            None,
+            1.0,
+        );
+        let grid = FieldGrid::over(&set.extent(), 0.05);
+        assert!(grid.len() >= PARALLEL_MIN_CELLS);
+        let po = ObstaclePotential::compute(&set, true, &grid, &ObstacleSettings::default());
+        let kernel = FieldKernel::new(&PeerImage, &PeerVoice, grid.diagonal());
+        let people: Vec<FieldPerson> = (0..4)
+            .map(|i| FieldPerson {
+                id: format!("p{i}"),
+                position: Point::new(2.0 + 2.0 * i as f64, 3.0 + i as f64),
+                facing: 0.7 * i as f64,
+                held: 0.2 * i as f64,
+            })
+            .collect();
+        let a = evaluate(&po, &kernel, &people, 0.5);
+        let b = evaluate_parallel(&po, &kernel, &people, 0.5);
+        assert_eq!(a.min_index, b.min_index);
+        assert!(a.values.iter().zip(&b.values).all(|(x, y)| x.to_bits() == y.to_bits()));
+    }
 }
 
 #[cfg(test)]

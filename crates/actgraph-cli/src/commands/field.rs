@@ -3,7 +3,7 @@
 
 use crate::context::load;
 use crate::exit::CliError;
-use actgraph_hri::field::{distance_and_angle, evaluate};
+use actgraph_hri::field::{distance_and_angle, evaluate_parallel};
 use actgraph_hri::{HriSetup, ModelRegistry};
 use serde::Serialize;
 use std::path::Path;
@@ -84,7 +84,7 @@ pub(crate) fn run(path: &Path, json: bool, png: Option<&Path>) -> Result<i32, Cl
     let t1 = Instant::now();
     let po = setup.obstacle_potential();
     let t2 = Instant::now();
-    let field = evaluate(&po, &kernel, &setup.people, setup.w_s);
+    let field = evaluate_parallel(&po, &kernel, &setup.people, setup.w_s);
     let t3 = Instant::now();
     let ms = |a: Instant, b: Instant| r((b - a).as_secs_f64() * 1e3, 4);
     let m = field.min_position();
