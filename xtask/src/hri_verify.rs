@@ -3,6 +3,7 @@
 //! checks it with `actgraph_hri::expect::check`, printing the final
 //! reliabilities beside Table 4.4's.
 
+use crate::verify::status_text;
 use actgraph_hri::expect::{Expectation, check, mean_person_distance};
 use actgraph_hri::{ApproachReport, HriSetup, ModelRegistry, run_approach};
 use actgraph_scene::{LoadOptions, SubsystemRegistry, load_scene};
@@ -83,14 +84,8 @@ pub(crate) fn print(rows: &[HriRow]) -> usize {
     for r in rows {
         let held: Vec<String> =
             r.report.final_state.held_reliability.values().map(|v| format!("{v:.2}")).collect();
-        let status = if r.problems.is_empty() {
-            "ok".to_string()
-        } else {
-            format!("BROKEN: {}", r.problems.join("; "))
-        };
-        if !r.problems.is_empty() {
-            broken += 1;
-        }
+        let status = status_text(&r.problems);
+        broken += usize::from(!r.problems.is_empty());
         println!(
             "{:<10} {:>8} {:>10} {:>9.1} {:>11.2} {:>18} {:>16}  {}",
             r.name,

@@ -138,6 +138,11 @@ fn check_run(
     Ok(rows)
 }
 
+/// `ok`, or `BROKEN: ` and the problems.
+pub(crate) fn status_text(problems: &[String]) -> String {
+    if problems.is_empty() { "ok".to_string() } else { format!("BROKEN: {}", problems.join("; ")) }
+}
+
 fn fmt_cost(c: Option<f64>) -> String {
     c.map_or("N/A".to_string(), |c| format!("{c:.2}"))
 }
@@ -199,14 +204,8 @@ pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
     let mut broken = 0;
     for r in &rows {
         let expected = r.bounds.map_or("-".to_string(), |[lo, hi]| format!("[{lo:.2}, {hi:.2}]"));
-        let status = if r.problems.is_empty() {
-            "ok".to_string()
-        } else {
-            format!("BROKEN: {}", r.problems.join("; "))
-        };
-        if !r.problems.is_empty() {
-            broken += 1;
-        }
+        let status = status_text(&r.problems);
+        broken += usize::from(!r.problems.is_empty());
         println!(
             "{:<28} {:<12} {:>5} {:>9} {:>8} {:>17} {:>12}  {}",
             r.fixture,

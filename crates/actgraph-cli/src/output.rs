@@ -8,3 +8,8 @@ pub(crate) fn emit(text: &str) {
     let mut out = std::io::stdout().lock();
     let _ = out.write_all(text.as_bytes()).and_then(|()| out.flush());
 }
+
+/// Writes a report as pretty JSON and a newline.
+pub(crate) fn emit_json<T: serde::Serialize>(report: &T) {
+    emit(&format!("{}\n", serde_json::to_string_pretty(report).expect("reports serialise")));
+}

@@ -321,18 +321,12 @@ impl ModelTable {
 
     #[inline(always)]
     fn radial_at(&self, d: f32) -> f32 {
-        let t = d * self.inv_step;
-        let i = (t as usize).min(self.radial.len() - 2);
-        let f = (t - i as f32).min(1.0);
-        self.radial[i] + f * (self.radial[i + 1] - self.radial[i])
+        lerp_table(&self.radial, d * self.inv_step)
     }
 
     #[inline(always)]
     fn angular_at(&self, phi: f32) -> f32 {
-        let t = phi * self.inv_angle_step;
-        let i = (t as usize).min(self.angular.len() - 2);
-        let f = (t - i as f32).min(1.0);
-        self.angular[i] + f * (self.angular[i + 1] - self.angular[i])
+        lerp_table(&self.angular, phi * self.inv_angle_step)
     }
 
     /// The tabulated value at `d`, `phi` (rad in `[0, pi]`).
@@ -354,6 +348,15 @@ impl ModelTable {
             }
         }
     }
+}
+
+/// Linear interpolation in `table` at the fractional index `t` (clamped to
+/// the last interval).
+#[inline(always)]
+fn lerp_table(table: &[f32], t: f32) -> f32 {
+    let i = (t as usize).min(table.len() - 2);
+    let f = (t - i as f32).min(1.0);
+    table[i] + f * (table[i + 1] - table[i])
 }
 
 /// `atan2(y, x)` for `y >= 0` in `[0, pi]`, branch-free, error below 1e-5 rad.

@@ -13,7 +13,7 @@
 //! (`use actgraph_plugin_image_reliability as _;`), or the linker drops its
 //! registration.
 
-use std::collections::BTreeMap;
+use actgraph_scene::registry::NamedRegistry;
 use std::fmt;
 
 /// One named constant of a model.
@@ -135,10 +135,16 @@ pub enum RegistryError {
     Duplicate(String),
 }
 
+impl actgraph_scene::registry::Registration for ModelRegistration {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+}
+
 /// The known reliability models by name.
 #[derive(Debug)]
 pub struct ModelRegistry {
-    entries: BTreeMap<&'static str, &'static ModelRegistration>,
+    entries: NamedRegistry<ModelRegistration>,
 }
 
 impl ModelRegistry {
@@ -151,18 +157,13 @@ impl ModelRegistry {
     pub fn from_registrations(
         regs: impl IntoIterator<Item = &'static ModelRegistration>,
     ) -> Result<Self, RegistryError> {
-        let mut entries = BTreeMap::new();
-        for r in regs {
-            if entries.insert(r.name, r).is_some() {
-                return Err(RegistryError::Duplicate(r.name.to_string()));
-            }
-        }
+        let entries = NamedRegistry::new(regs).map_err(|n| RegistryError::Duplicate(n.to_string()))?;
         Ok(Self { entries })
     }
 
     /// Names in sorted order.
     pub fn names(&self) -> Vec<&'static str> {
-        self.entries.keys().copied().collect()
+        self.entries.names()
     }
 
     /// The one-line description of a model.
@@ -185,14 +186,7 @@ impl ModelRegistry {
             }),
             None => Err(ModelError::new(
                 "model",
-                format!(
-                    "unknown reliability model '{name}', known: {}",
-                    if self.entries.is_empty() {
-                        "none (no reliability-model plugin is linked)".to_string()
-                    } else {
-                        self.names().join(", ")
-                    }
-                ),
+                self.entries.unknown("reliability model", name, "reliability-model"),
             )),
         }
     }

@@ -92,6 +92,9 @@ pub fn plan_strategies(
     };
     let tree = settings.any_angle.then(|| any_angle_search(g, &sg, g.start, target, layer_sets, footprint));
     let sp = (!settings.any_angle).then(|| sg.dijkstra(g.start));
+    // node buckets per layer, built the first time a run of that layer is shortened
+    let buckets: Vec<std::cell::OnceCell<NodeBuckets>> =
+        (0..layer_sets.len()).map(|_| Default::default()).collect();
     let mut out = Vec::new();
     for (k, layer) in g.layers.iter().enumerate() {
         let id = k + 1;
@@ -132,13 +135,9 @@ pub fn plan_strategies(
                 return;
             }
             let kept = if settings.shorten {
-                let buckets = NodeBuckets::new(g, layer);
-                let ctx = ShortenContext {
-                    graph: g,
-                    obstacles: layer_sets[layer as usize],
-                    footprint,
-                    buckets: &buckets,
-                };
+                let buckets = buckets[layer as usize].get_or_init(|| NodeBuckets::new(g, layer));
+                let ctx =
+                    ShortenContext { graph: g, obstacles: layer_sets[layer as usize], footprint, buckets };
                 shorten_run(run, &ctx, settings.relax_rounds)
             } else {
                 run.clone()

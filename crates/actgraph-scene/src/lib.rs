@@ -13,6 +13,7 @@ pub mod error;
 pub mod load;
 pub mod model;
 pub mod raw;
+pub mod registry;
 pub mod ros_map;
 pub mod subsystem;
 pub mod world;

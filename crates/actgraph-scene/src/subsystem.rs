@@ -11,7 +11,7 @@
 //! `use actgraph_plugin_speaker as _;`), or its registration is dropped by
 //! the linker.
 
-use std::collections::BTreeMap;
+use crate::registry::NamedRegistry;
 use std::fmt;
 
 /// A part of the robot that makes some actions possible (mobile base,
@@ -57,10 +57,16 @@ pub enum RegistryError {
     Duplicate(String),
 }
 
+impl crate::registry::Registration for SubsystemRegistration {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+}
+
 /// The known subsystems by name.
 #[derive(Debug)]
 pub struct SubsystemRegistry {
-    entries: BTreeMap<&'static str, &'static SubsystemRegistration>,
+    entries: NamedRegistry<SubsystemRegistration>,
 }
 
 impl fmt::Debug for SubsystemRegistration {
@@ -79,32 +85,20 @@ impl SubsystemRegistry {
     pub fn from_registrations(
         regs: impl IntoIterator<Item = &'static SubsystemRegistration>,
     ) -> Result<Self, RegistryError> {
-        let mut entries = BTreeMap::new();
-        for r in regs {
-            if entries.insert(r.name, r).is_some() {
-                return Err(RegistryError::Duplicate(r.name.to_string()));
-            }
-        }
+        let entries = NamedRegistry::new(regs).map_err(|n| RegistryError::Duplicate(n.to_string()))?;
         Ok(Self { entries })
     }
 
     /// Names in sorted order.
     pub fn names(&self) -> Vec<&'static str> {
-        self.entries.keys().copied().collect()
+        self.entries.names()
     }
 
     /// A new instance of the named subsystem, or a message listing the known names.
     pub fn create(&self, name: &str) -> Result<Box<dyn Subsystem>, String> {
         match self.entries.get(name) {
             Some(r) => Ok((r.construct)()),
-            None => Err(format!(
-                "unknown subsystem '{name}', known: {}",
-                if self.entries.is_empty() {
-                    "none (no subsystem plugin is linked)".to_string()
-                } else {
-                    self.names().join(", ")
-                }
-            )),
+            None => Err(self.entries.unknown("subsystem", name, "subsystem")),
         }
     }
 }

@@ -135,15 +135,20 @@ fn check_connectivity(scene: &Scene, fp: Fp, probes: &[(f64, f64)]) -> Result<(b
 
 /// Both properties on one random room.
 fn check_room(room: &RoomSpec, probes: &[(f64, f64)]) -> Result<(), TestCaseError> {
-    let scene = room.scene();
-    let world = WorldGeometry::new(&scene, &WorldGeometryOptions::default());
+    check_scene(&room.scene(), room.footprint, probes)
+}
+
+/// Graph, path and connectivity invariants of one scene (cases whose start
+/// or goal collide are rejected).
+fn check_scene(scene: &Scene, footprint: Fp, probes: &[(f64, f64)]) -> Result<(), TestCaseError> {
+    let world = WorldGeometry::new(scene, &WorldGeometryOptions::default());
     let set = world.initial();
     let fp = &scene.robot.footprint;
     prop_assume!(set.footprint_collision(&scene.robot.pose.position(), fp).is_none());
     prop_assume!(set.footprint_collision(&scene.task.goal.position.unwrap(), fp).is_none());
-    check_graph(&scene)?;
-    check_plan(&scene)?;
-    check_connectivity(&scene, room.footprint, probes)?;
+    check_graph(scene)?;
+    check_plan(scene)?;
+    check_connectivity(scene, footprint, probes)?;
     Ok(())
 }
 
@@ -172,14 +177,6 @@ proptest! {
         yaw in prop_oneof![Just(0.0), -3.2..3.2f64],
         probes in prop::collection::vec((0.02..0.98f64, 0.02..0.98f64), 40),
     ) {
-        let scene = rasterised(&room.scene(), res, yaw);
-        let world = WorldGeometry::new(&scene, &WorldGeometryOptions::default());
-        let set = world.initial();
-        let fp = &scene.robot.footprint;
-        prop_assume!(set.footprint_collision(&scene.robot.pose.position(), fp).is_none());
-        prop_assume!(set.footprint_collision(&scene.task.goal.position.unwrap(), fp).is_none());
-        check_graph(&scene)?;
-        check_plan(&scene)?;
-        check_connectivity(&scene, room.footprint, &probes)?;
+        check_scene(&rasterised(&room.scene(), res, yaw), room.footprint, &probes)?;
     }
 }

@@ -1,14 +1,10 @@
 //! `actgraph approach`: the approaching-people loop in simulation.
 
+use super::common::write_figure;
 use super::field::setup;
 use crate::exit::CliError;
 use actgraph_hri::figure::{approach_png, approach_svg};
 use std::path::Path;
-
-fn write(file: &Path, bytes: &[u8]) -> Result<(), CliError> {
-    actgraph_render::write_atomically(file, bytes)
-        .map_err(|e| CliError::Other(format!("{}: cannot write the figure: {e}", file.display())))
-}
 
 pub(crate) fn run(
     path: &Path,
@@ -23,17 +19,14 @@ pub(crate) fn run(
     if svg.is_some() || png.is_some() {
         let po = setup.obstacle_potential();
         if let Some(f) = svg {
-            write(f, approach_svg(&report, &po, &setup.people).as_bytes())?;
+            write_figure(f, approach_svg(&report, &po, &setup.people).as_bytes())?;
         }
         if let Some(f) = png {
-            write(f, &approach_png(&report, &po, &setup.people))?;
+            write_figure(f, &approach_png(&report, &po, &setup.people))?;
         }
     }
     if json {
-        crate::output::emit(&format!(
-            "{}\n",
-            serde_json::to_string_pretty(&report).expect("reports serialise")
-        ));
+        crate::output::emit_json(&report);
     } else {
         use std::fmt::Write as _;
         let mut o = String::new();

@@ -2,9 +2,10 @@
 
 use crate::exit::CliError;
 
-/// Writes an SVG file atomically; a failure is exit 1 naming the file.
-pub(crate) fn write_svg(path: &std::path::Path, svg: &str) -> Result<(), CliError> {
-    actgraph_render::write_atomically(path, svg.as_bytes())
+/// Writes a figure (SVG or PNG bytes) atomically; a failure is exit 1
+/// naming the file.
+pub(crate) fn write_figure(path: &std::path::Path, bytes: &[u8]) -> Result<(), CliError> {
+    actgraph_render::write_atomically(path, bytes)
         .map_err(|e| CliError::Other(format!("{}: cannot write the figure: {e}", path.display())))
 }
 

@@ -135,14 +135,10 @@ pub(crate) fn run(path: &Path, json: bool, png: Option<&Path>) -> Result<i32, Cl
     if let Some(file) = png {
         let robot = Some([scene.robot.pose.x, scene.robot.pose.y, scene.robot.pose.yaw]);
         let bytes = actgraph_hri::figure::field_png(&field, &po, &setup.people, robot);
-        actgraph_render::write_atomically(file, &bytes)
-            .map_err(|e| CliError::Other(format!("{}: cannot write the figure: {e}", file.display())))?;
+        super::common::write_figure(file, &bytes)?;
     }
     if json {
-        crate::output::emit(&format!(
-            "{}\n",
-            serde_json::to_string_pretty(&report).expect("reports serialise")
-        ));
+        crate::output::emit_json(&report);
     } else {
         use std::fmt::Write as _;
         let mut o = String::new();

@@ -38,8 +38,7 @@ pub(crate) fn run(
         fit(start.as_ref(), &data, 200).map_err(|e| CliError::BadInput(format!("{}: {e}", csv.display())))?;
     if let Some(file) = png {
         let bytes = actgraph_hri::figure::fit_png(&data, result.model.as_ref());
-        actgraph_render::write_atomically(file, &bytes)
-            .map_err(|e| CliError::Other(format!("{}: cannot write the figure: {e}", file.display())))?;
+        super::common::write_figure(file, &bytes)?;
     }
     let report = FitReport {
         model: model.to_string(),
@@ -51,10 +50,7 @@ pub(crate) fn run(
         iterations: result.iterations,
     };
     if json {
-        crate::output::emit(&format!(
-            "{}\n",
-            serde_json::to_string_pretty(&report).expect("reports serialise")
-        ));
+        crate::output::emit_json(&report);
     } else {
         use std::fmt::Write as _;
         let mut o =

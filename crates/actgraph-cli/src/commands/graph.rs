@@ -1,6 +1,6 @@
 //! `actgraph graph`: builds the graph, describes and/or draws it.
 
-use super::common::{pipeline_error, write_svg};
+use super::common::{pipeline_error, write_figure};
 use crate::context::load;
 use crate::exit::CliError;
 use crate::report::{GraphReport, Timing, ms};
@@ -18,7 +18,7 @@ pub(crate) fn run(path: &Path, method: Method, json: bool, svg: Option<&Path>) -
             plan_strategies(&built.graph, &sets, &scene.robot.footprint, &PlanSettings::default());
         let best = best_strategy(&strategies).and_then(|b| strategies.iter().find(|s| s.id == b));
         let fig = actgraph_render::graph_svg(&scene, &built.world, &built.graph, best, &Default::default());
-        write_svg(svg_path, &fig)?;
+        write_figure(svg_path, fig.as_bytes())?;
     }
     let g = &built.graph;
     if json {
@@ -29,10 +29,7 @@ pub(crate) fn run(path: &Path, method: Method, json: bool, svg: Option<&Path>) -
             built.world.has_virtual_bounds(),
             Timing { build: ms(built.build_time), plan: None },
         );
-        crate::output::emit(&format!(
-            "{}\n",
-            serde_json::to_string_pretty(&report).expect("reports serialise")
-        ));
+        crate::output::emit_json(&report);
     } else {
         use std::fmt::Write as _;
         let mut o = String::new();

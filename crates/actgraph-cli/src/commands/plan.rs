@@ -1,6 +1,6 @@
 //! `actgraph plan`: builds the graph, plans every strategy, prints them.
 
-use super::common::{pipeline_error, write_svg};
+use super::common::{pipeline_error, write_figure};
 use crate::context::load;
 use crate::exit::CliError;
 use crate::report::{GraphCounts, PlanReport, Timing, ms};
@@ -38,7 +38,7 @@ pub(crate) fn run(
             best,
             &Default::default(),
         );
-        write_svg(svg_path, &fig)?;
+        write_figure(svg_path, fig.as_bytes())?;
     }
     let reason = best.is_none().then(|| "no strategy reaches the goal".to_string());
     if json {
@@ -51,10 +51,7 @@ pub(crate) fn run(
             timing_ms: Timing { build: ms(built.build_time), plan: Some(ms(plan_time)) },
             reason: reason.clone(),
         };
-        crate::output::emit(&format!(
-            "{}\n",
-            serde_json::to_string_pretty(&report).expect("reports serialise")
-        ));
+        crate::output::emit_json(&report);
     } else {
         crate::output::emit(&text_report(
             &scene.name,
