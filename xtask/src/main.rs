@@ -16,7 +16,9 @@ use std::path::PathBuf;
 
 use actgraph_plugin_expression_reliability as _;
 use actgraph_plugin_image_reliability as _;
+use actgraph_plugin_manipulation_actions as _;
 use actgraph_plugin_manipulator as _;
+use actgraph_plugin_speech_actions as _;
 use actgraph_plugin_mobile_base as _;
 use actgraph_plugin_speaker as _;
 use actgraph_plugin_voice_reliability as _;
@@ -50,6 +52,8 @@ fn main() -> std::process::ExitCode {
         actgraph_plugin_mobile_base::CAPABILITIES,
         actgraph_plugin_speaker::CAPABILITIES,
         actgraph_plugin_manipulator::CAPABILITIES,
+        actgraph_plugin_speech_actions::NAMES,
+        actgraph_plugin_manipulation_actions::NAMES,
     );
     let cli = Cli::parse();
     let result = match cli.command {

@@ -66,6 +66,10 @@ pub struct Node {
     pub layer: u32,
     /// What it is.
     pub kind: NodeKind,
+    /// An action position placed without the footprint check (method
+    /// `association`) that the footprint does not fit.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub collides: bool,
 }
 
 /// An edge. Movement edges are undirected; action edges go `from -> to`.
@@ -99,6 +103,30 @@ pub struct Layer {
     pub goal: Option<NodeId>,
     /// Counts of the layer's movement graph.
     pub movement: MovementStats,
+    /// The actions associated in this layer's world state.
+    pub actions: Vec<LayerAction>,
+}
+
+/// One action associated in a layer: its binding and its execution positions.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LayerAction {
+    /// The action label.
+    pub action: String,
+    /// The target object's id.
+    pub target: String,
+    /// The influenced object's id, for a state-changing action.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub influenced: Option<String>,
+    /// Execution positions kept (nodes of this layer).
+    pub positions: usize,
+    /// Candidate positions dropped: the footprint collides there or no
+    /// movement node can be reached from there.
+    pub rejected: usize,
+    /// Kept positions where the footprint collides (method `association` only).
+    pub colliding: usize,
+    /// The layer its action edges lead into (its own index when the action
+    /// does not change the world or the method has no posterior layers).
+    pub leads_to: u32,
 }
 
 /// The whole layered graph.
@@ -124,7 +152,7 @@ impl ActionGraph {
     pub fn add_movement_layer(&mut self, layer: u32, g: &MovementGraph) -> NodeId {
         let base = self.nodes.len() as NodeId;
         for (p, k) in g.points.iter().zip(&g.kinds) {
-            self.nodes.push(Node { position: *p, layer, kind: (*k).into() });
+            self.nodes.push(Node { position: *p, layer, kind: (*k).into(), collides: false });
         }
         for &(a, b, kind) in &g.edges {
             let (pa, pb) = (g.points[a as usize], g.points[b as usize]);
@@ -143,7 +171,7 @@ impl ActionGraph {
 
     /// Adds a node and returns its id.
     pub fn add_node(&mut self, position: Point, layer: u32, kind: NodeKind) -> NodeId {
-        self.nodes.push(Node { position, layer, kind });
+        self.nodes.push(Node { position, layer, kind, collides: false });
         (self.nodes.len() - 1) as NodeId
     }
 
@@ -158,6 +186,19 @@ impl ActionGraph {
             action: "movement".into(),
             target: None,
             undirected: true,
+        });
+    }
+
+    /// Adds a directed action edge (a self-loop when `from == to`).
+    pub fn add_action(&mut self, from: NodeId, to: NodeId, action: &str, target: &str, cost: f64) {
+        self.edges.push(Edge {
+            from,
+            to,
+            cost,
+            kind: EdgeKind::Action,
+            action: action.to_string(),
+            target: Some(target.to_string()),
+            undirected: false,
         });
     }
 

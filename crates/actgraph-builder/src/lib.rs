@@ -6,14 +6,16 @@
 //! Depends on geometry, scene and knowledge; must not depend on planners,
 //! hri, rendering or the command line.
 
+pub mod actions;
 pub mod build;
 pub mod graph;
 pub mod method;
 pub mod movement;
 pub mod settings;
 
+pub use actions::{ActionBuild, ActionInput, build_action_graph};
 pub use build::build_geometric;
-pub use graph::{ActionGraph, Edge, EdgeKind, Layer, Node, NodeId, NodeKind};
+pub use graph::{ActionGraph, Edge, EdgeKind, Layer, LayerAction, Node, NodeId, NodeKind};
 pub use method::Method;
 pub use movement::{MovementGraph, build_movement_graph};
 pub use settings::MovementSettings;

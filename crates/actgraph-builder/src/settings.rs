@@ -33,6 +33,10 @@ pub struct MovementSettings {
     pub link_k: usize,
     /// Add Delaunay shortcut edges between nodes.
     pub delaunay_shortcuts: bool,
+    /// Execution positions of one action closer than this (metres) to an
+    /// earlier one are merged into it (eq. 2.3 gives one per reachable
+    /// node, and nodes around an obstacle are dense).
+    pub action_position_spacing: f64,
 }
 
 impl Default for MovementSettings {
@@ -49,6 +53,7 @@ impl Default for MovementSettings {
             corner_arc_step: std::f64::consts::PI / 8.0,
             link_k: 10,
             delaunay_shortcuts: true,
+            action_position_spacing: 0.1,
         }
     }
 }

@@ -4,9 +4,11 @@
 
 use actgraph_plugin_expression_reliability as _;
 use actgraph_plugin_image_reliability as _;
+use actgraph_plugin_manipulation_actions as _;
 use actgraph_plugin_manipulator as _;
 use actgraph_plugin_mobile_base as _;
 use actgraph_plugin_speaker as _;
+use actgraph_plugin_speech_actions as _;
 use actgraph_plugin_voice_reliability as _;
 
 /// Makes sure the plugin crates above are linked (their registrations are
@@ -16,6 +18,8 @@ pub(crate) fn link_builtin_plugins() {
         actgraph_plugin_mobile_base::CAPABILITIES,
         actgraph_plugin_speaker::CAPABILITIES,
         actgraph_plugin_manipulator::CAPABILITIES,
+        actgraph_plugin_speech_actions::NAMES,
+        actgraph_plugin_manipulation_actions::NAMES,
         actgraph_plugin_image_reliability::NAME,
         actgraph_plugin_voice_reliability::NAME,
         actgraph_plugin_expression_reliability::NAME,

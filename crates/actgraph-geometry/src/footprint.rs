@@ -58,6 +58,11 @@ impl Footprint {
         &self.hull
     }
 
+    /// The footprint's convex hull placed at `pose` (empty for a disc).
+    pub fn hull_at(&self, pose: &Pose2) -> Vec<Point> {
+        self.hull.iter().map(|p| pose.transform_point(p)).collect()
+    }
+
     /// The convex hull swept when translating from `a` to `b` facing the
     /// direction of travel (empty for a disc: use the capsule of [`Self::radius`]).
     pub fn swept_hull(&self, a: &Point, b: &Point) -> Vec<Point> {

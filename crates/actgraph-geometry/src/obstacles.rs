@@ -232,7 +232,21 @@ impl ObstacleSet {
         if footprint.is_circle() {
             return self.capsule_free(a, b, footprint.radius());
         }
-        let hull = footprint.swept_hull(a, b);
+        self.hull_free(&footprint.swept_hull(a, b))
+    }
+
+    /// Whether the footprint placed at `pose` (not turning: its own shape at
+    /// that heading, not the circumscribed disc) touches nothing. For a disc
+    /// it is [`Self::footprint_collision`] being `None`.
+    pub fn pose_free(&self, pose: &crate::Pose2, footprint: &Footprint) -> bool {
+        if footprint.is_circle() {
+            return self.footprint_collision(&pose.position(), footprint).is_none();
+        }
+        self.hull_free(&footprint.hull_at(pose))
+    }
+
+    /// Whether a convex polygon touches no wall, map cell or obstacle.
+    fn hull_free(&self, hull: &[Point]) -> bool {
         if let Some(bd) = &self.bounds {
             let inner = bd.inflated(-1e-12);
             if !hull.iter().all(|p| inner.contains(p)) {
@@ -240,7 +254,7 @@ impl ObstacleSet {
             }
         }
         if let Some(g) = &self.grid
-            && !g.convex_free(&hull)
+            && !g.convex_free(hull)
         {
             return false;
         }

@@ -198,7 +198,7 @@ mod tests {
     }
 
     fn node(x: f64, y: f64, layer: u32, kind: NodeKind) -> Node {
-        Node { position: Point::new(x, y), layer, kind }
+        Node { position: Point::new(x, y), layer, kind, collides: false }
     }
 
     fn edge(from: u32, to: u32, kind: EdgeKind, action: &str) -> Edge {
@@ -218,8 +218,8 @@ mod tests {
         let stats = Default::default();
         ActionGraph {
             layers: vec![
-                Layer { index: 0, removed: vec![], goal: Some(2), movement: stats },
-                Layer { index: 1, removed: vec!["chair1".into()], goal: Some(5), movement: stats },
+                Layer { index: 0, removed: vec![], goal: Some(2), movement: stats, actions: vec![] },
+                Layer { index: 1, removed: vec!["chair1".into()], goal: Some(5), movement: stats, actions: vec![] },
             ],
             nodes: vec![
                 node(0.5, 0.5, 0, NodeKind::Start),
@@ -327,7 +327,7 @@ mod tests {
         s.robot.footprint = Footprint::new(Shape::Box([0.4, 0.3])).unwrap();
         let mut g = graph();
         for k in 2..5 {
-            g.layers.push(Layer { index: k, removed: vec![], goal: None, movement: Default::default() });
+            g.layers.push(Layer { index: k, removed: vec![], goal: None, movement: Default::default(), actions: vec![] });
         }
         let svg = plan_svg(&s, &w, &g, &[], None, &FigureOptions::default());
         well_formed(&svg);

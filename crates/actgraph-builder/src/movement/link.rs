@@ -15,9 +15,18 @@ pub fn link_candidates(
 ) -> Vec<(u32, f64)> {
     let mut order: Vec<(f64, u32)> =
         points.iter().enumerate().map(|(i, q)| ((q - p).norm_squared(), i as u32)).collect();
-    order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let by_distance = |a: &(f64, u32), b: &(f64, u32)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1));
+    // the k nearest first (a linear selection); the rest is sorted only if none of them is visible
+    let k = k.max(1);
+    if order.len() > k {
+        order.select_nth_unstable_by(k, by_distance);
+        order[..k].sort_unstable_by(by_distance);
+    } else {
+        order.sort_unstable_by(by_distance);
+    }
+    let mut rest_sorted = order.len() <= k;
     let mut out = Vec::new();
-    let (mut lo, mut hi) = (0usize, k.max(1));
+    let (mut lo, mut hi) = (0usize, k);
     while lo < order.len() {
         let end = hi.min(order.len());
         for &(d2, i) in &order[lo..end] {
@@ -27,6 +36,10 @@ pub fn link_candidates(
         }
         if !out.is_empty() {
             break;
+        }
+        if !rest_sorted {
+            order[k..].sort_unstable_by(by_distance);
+            rest_sorted = true;
         }
         lo = end;
         hi = end * 8;

@@ -30,12 +30,13 @@ fn two_layers() -> (ActionGraph, ObstacleSet) {
         target: Some("person1".into()),
         undirected: false,
     });
-    g.layers.push(Layer { index: 0, removed: vec![], goal: Some(goal0), movement: Default::default() });
+    g.layers.push(Layer { index: 0, removed: vec![], goal: Some(goal0), movement: Default::default(), actions: vec![] });
     g.layers.push(Layer {
         index: 1,
         removed: vec!["person1".into()],
         goal: Some(goal1),
         movement: Default::default(),
+        actions: vec![],
     });
     let set =
         ObstacleSet::new(vec![], Some(Aabb::new(Point::new(0.0, 0.0), Point::new(5.0, 1.0))), None, 1.0);
