@@ -22,8 +22,15 @@ struct Expectation {
     scene: String,
     #[serde(default)]
     description: String,
+    /// The dissertation's table the runs are compared with (`Table 2.10`).
+    #[serde(default)]
+    table: Option<String>,
     runs: Vec<Run>,
 }
+
+/// How far a cost may be from the dissertation's before it is a failure
+/// (unless the run names it in `known_deviations`).
+const DISSERTATION_TOLERANCE: f64 = 0.25;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -35,13 +42,28 @@ struct Run {
     /// Per strategy: `[min, max]` cost bounds, or null for no bound.
     #[serde(default)]
     cost_bounds: Vec<Option<[f64; 2]>>,
-    /// Per strategy: the dissertation's cost (for the table only).
+    /// Per strategy: the dissertation's cost; a cost more than 25 % away
+    /// from it breaks the run unless `known_deviations` explains it.
     #[serde(default)]
     dissertation: Vec<Option<f64>>,
+    /// Strategy id (as a string) -> why its cost is far from the dissertation's.
+    #[serde(default)]
+    known_deviations: std::collections::BTreeMap<String, String>,
+    /// The actions associated in the initial state, in order, as
+    /// `action target` or `action target -> influenced`.
+    #[serde(default)]
+    associated: Option<Vec<String>>,
+    /// Whether some kept execution position collides (true only for `association`).
+    #[serde(default)]
+    colliding_positions: Option<bool>,
+    /// Whether the best strategy changes the world.
+    #[serde(default)]
+    best_changes_state: Option<bool>,
 }
 
 struct Row {
     fixture: String,
+    table: String,
     method: String,
     strategy: usize,
     feasible: bool,
@@ -86,6 +108,33 @@ fn check_run(
     if planned.best != run.best {
         general.push(format!("best {:?}, expected {:?}", planned.best, run.best));
     }
+    let graph = &planned.built.graph;
+    if let Some(want) = &run.associated {
+        let got: Vec<String> = graph.layers.first().map_or_else(Vec::new, |l| {
+            l.actions
+                .iter()
+                .map(|a| match &a.influenced {
+                    Some(i) if *i != a.target => format!("{} {} -> {i}", a.action, a.target),
+                    _ => format!("{} {}", a.action, a.target),
+                })
+                .collect()
+        });
+        if got != *want {
+            general.push(format!("associated {got:?}, expected {want:?}"));
+        }
+    }
+    if let Some(want) = run.colliding_positions {
+        let n: usize = graph.layers.iter().flat_map(|l| &l.actions).map(|a| a.colliding).sum();
+        if (n > 0) != want {
+            general.push(format!("{n} colliding execution positions, expected {}", if want { "some" } else { "none" }));
+        }
+    }
+    if let Some(want) = run.best_changes_state {
+        let got = planned.best.is_some_and(|b| !planned.strategies[b - 1].state_changes.is_empty());
+        if got != want {
+            general.push(format!("best strategy changes the world: {got}, expected {want}"));
+        }
+    }
     let n = planned.strategies.len().max(run.strategies);
     for k in 0..n {
         let s = planned.strategies.get(k);
@@ -103,10 +152,20 @@ fn check_run(
         {
             problems.push(format!("cost {c:.3} outside [{lo:.3}, {hi:.3}]"));
         }
+        let dissertation = run.dissertation.get(k).copied().flatten();
+        if let (Some(c), Some(d)) = (cost, dissertation)
+            && (c - d).abs() > DISSERTATION_TOLERANCE * d
+            && !run.known_deviations.contains_key(&(k + 1).to_string())
+        {
+            problems.push(format!(
+                "cost {c:.2} is {:+.0} % from the dissertation's {d:.2} (more than 25 %, and not in known_deviations)",
+                100.0 * (c - d) / d
+            ));
+        }
         if let Some(s) = s {
             for st in s.steps.iter().filter(|st| st.action == "movement") {
                 let (Some(a), Some(b)) = (st.from, st.to) else { continue };
-                let set = planned.built.world.initial();
+                let set = &planned.built.obstacles[st.layer as usize];
                 let (a, b) =
                     (actgraph_geometry::Point::new(a[0], a[1]), actgraph_geometry::Point::new(b[0], b[1]));
                 // the report rounds to micrometres: allow that much
@@ -126,12 +185,13 @@ fn check_run(
         }
         rows.push(Row {
             fixture: fixture.clone(),
+            table: exp.table.clone().unwrap_or_default(),
             method: run.method.clone(),
             strategy: k + 1,
             feasible,
             cost,
             bounds,
-            dissertation: run.dissertation.get(k).copied().flatten(),
+            dissertation,
             problems,
         });
     }
@@ -198,23 +258,29 @@ pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
     bar.finish_and_clear();
 
     println!(
-        "{:<28} {:<12} {:>5} {:>9} {:>8} {:>17} {:>12}  status",
-        "fixture", "method", "strat", "feasible", "cost", "expected", "dissertation"
+        "{:<28} {:<10} {:<12} {:>5} {:>9} {:>8} {:>17} {:>12} {:>6}  status",
+        "fixture", "table", "method", "strat", "feasible", "cost", "expected", "dissertation", "dev"
     );
     let mut broken = 0;
     for r in &rows {
         let expected = r.bounds.map_or("-".to_string(), |[lo, hi]| format!("[{lo:.2}, {hi:.2}]"));
         let status = status_text(&r.problems);
         broken += usize::from(!r.problems.is_empty());
+        let dev = match (r.cost, r.dissertation) {
+            (Some(c), Some(d)) => format!("{:+.0}%", 100.0 * (c - d) / d),
+            _ => "-".to_string(),
+        };
         println!(
-            "{:<28} {:<12} {:>5} {:>9} {:>8} {:>17} {:>12}  {}",
+            "{:<28} {:<10} {:<12} {:>5} {:>9} {:>8} {:>17} {:>12} {:>6}  {}",
             r.fixture,
+            r.table,
             r.method,
             r.strategy,
             if r.feasible { "yes" } else { "no" },
             fmt_cost(r.cost),
             expected,
             r.dissertation.map_or("-".to_string(), |d| format!("{d:.2}")),
+            dev,
             status
         );
     }

@@ -13,8 +13,8 @@ pub(crate) fn subsystems() -> Result<SubsystemRegistry, CliError> {
 pub(crate) fn load(path: &Path) -> Result<Scene, CliError> {
     let registry = subsystems()?;
     let scene = load_scene(path, &LoadOptions { subsystems: &registry, check_positions: true })?;
-    if let Some(k) = &scene.knowledge {
-        actgraph_knowledge::load_knowledge(k, &scene.source)?;
-    }
+    // the knowledge is read and checked against the linked action plugins up
+    // front, so a wrong file is exit 2 whatever the command
+    actgraph_planner::scene_knowledge(&scene).map_err(crate::commands::common::pipeline_error)?;
     Ok(scene)
 }

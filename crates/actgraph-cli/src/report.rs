@@ -12,6 +12,14 @@ pub(crate) struct GraphCounts {
     pub(crate) world_states: usize,
     pub(crate) nodes: usize,
     pub(crate) edges: usize,
+    /// Execution positions kept, over all layers.
+    pub(crate) action_positions: usize,
+    /// Candidate execution positions dropped (footprint collides, or unreachable).
+    pub(crate) rejected_positions: usize,
+    /// Kept execution positions where the footprint collides (`association`).
+    pub(crate) colliding_positions: usize,
+    /// The actions associated in the initial state, with the layer each leads into.
+    pub(crate) associated: Vec<String>,
 }
 
 impl GraphCounts {
@@ -21,8 +29,22 @@ impl GraphCounts {
             world_states: g.layers.len(),
             nodes: g.nodes.len(),
             edges: g.edges.len(),
+            action_positions: g.layers.iter().flat_map(|l| &l.actions).map(|a| a.positions).sum(),
+            rejected_positions: g.layers.iter().flat_map(|l| &l.actions).map(|a| a.rejected).sum(),
+            colliding_positions: g.layers.iter().flat_map(|l| &l.actions).map(|a| a.colliding).sum(),
+            associated: g.layers.first().map(|l| l.actions.iter().map(describe_action).collect()).unwrap_or_default(),
         }
     }
+}
+
+/// `speech2 person2 -> chair1 (layer 3)`: an associated action, what it
+/// changes and where it leads.
+pub(crate) fn describe_action(a: &actgraph_builder::LayerAction) -> String {
+    let changes = match &a.influenced {
+        Some(i) if *i != a.target => format!(" -> {i}"),
+        _ => String::new(),
+    };
+    format!("{} {}{changes} ({} positions, layer {})", a.action, a.target, a.positions, a.leads_to)
 }
 
 /// `timing_ms`.

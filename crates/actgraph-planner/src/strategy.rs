@@ -64,6 +64,9 @@ pub struct Strategy {
     pub steps: Vec<Step>,
     /// The goal layer.
     pub layer: u32,
+    /// Whether the footprint fits at every node of the plan (false only
+    /// with `--method association`, whose execution positions are unchecked).
+    pub collision_free: bool,
 }
 
 fn xy(p: &Point) -> [f64; 2] {
@@ -105,6 +108,7 @@ pub fn plan_strategies(
             state_changes: layer.removed.iter().map(|r| format!("{r} removed")).collect(),
             steps: Vec::new(),
             layer: layer.index,
+            collision_free: true,
         };
         let Some(goal) = layer.goal else {
             out.push(infeasible);
@@ -126,6 +130,8 @@ pub fn plan_strategies(
             out.push(infeasible);
             continue;
         };
+        let collision_free =
+            !path.iter().any(|&(_, u, v)| g.nodes[u as usize].collides || g.nodes[v as usize].collides);
         let mut steps = Vec::new();
         let mut run: Vec<NodeId> = Vec::new();
         let mut run_layer = 0;
@@ -182,7 +188,7 @@ pub fn plan_strategies(
         }
         flush(&mut run, run_layer, &mut steps);
         let cost = round6(steps.iter().map(|s| s.cost).sum());
-        out.push(Strategy { id, feasible: true, cost: Some(cost), steps, ..infeasible });
+        out.push(Strategy { id, feasible: true, cost: Some(cost), steps, collision_free, ..infeasible });
     }
     out
 }

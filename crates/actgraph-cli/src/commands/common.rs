@@ -9,7 +9,11 @@ pub(crate) fn write_figure(path: &std::path::Path, bytes: &[u8]) -> Result<(), C
         .map_err(|e| CliError::Other(format!("{}: cannot write the figure: {e}", path.display())))
 }
 
-/// A pipeline error as bad input naming the scene file.
-pub(crate) fn pipeline_error(scene: &actgraph_scene::Scene, e: actgraph_planner::PipelineError) -> CliError {
-    CliError::BadInput(format!("{}: knowledge: {e}", scene.source.display()))
+/// A pipeline error: wrong knowledge is bad input (the message names the
+/// knowledge file and field), a broken plugin registry is an internal error.
+pub(crate) fn pipeline_error(e: actgraph_planner::PipelineError) -> CliError {
+    match e {
+        actgraph_planner::PipelineError::Knowledge(e) => CliError::BadInput(e.to_string()),
+        actgraph_planner::PipelineError::Plugins(m) => CliError::Other(format!("plugin registry: {m}")),
+    }
 }

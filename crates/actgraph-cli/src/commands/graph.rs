@@ -11,7 +11,7 @@ use std::path::Path;
 
 pub(crate) fn run(path: &Path, method: Method, json: bool, svg: Option<&Path>) -> Result<i32, CliError> {
     let scene = load(path)?;
-    let built = build(&scene, method, &MovementSettings::default()).map_err(|e| pipeline_error(&scene, e))?;
+    let built = build(&scene, method, &MovementSettings::default()).map_err(|e| pipeline_error(e))?;
     if let Some(svg_path) = svg {
         let sets = [built.world.initial()];
         let strategies =

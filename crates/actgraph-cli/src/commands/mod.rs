@@ -1,7 +1,7 @@
 //! One module per subcommand.
 
 mod approach;
-mod common;
+pub(crate) mod common;
 mod field;
 mod fit_model;
 mod graph;

@@ -25,7 +25,7 @@ pub(crate) fn run(
     }
     let planning = PlanSettings { shorten, ..Default::default() };
     let planned = plan_scene(&scene, method, &MovementSettings::default(), &planning)
-        .map_err(|e| pipeline_error(&scene, e))?;
+        .map_err(|e| pipeline_error(e))?;
     let (built, strategies, best, plan_time) =
         (&planned.built, &planned.strategies, planned.best, planned.plan_time);
 

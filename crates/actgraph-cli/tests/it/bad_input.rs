@@ -369,3 +369,41 @@ fn unknown_method_is_clap_s_error() {
     assert!(!run.stderr.contains("panicked"), "{run:#?}");
     assert!(!svg.exists());
 }
+
+#[test]
+fn inline_knowledge_naming_an_unknown_action_plugin() {
+    let dir = TempDir::new("unknown-action");
+    let scene = dir.write(
+        "inline.json",
+        scene_with(
+            r#", "knowledge": {"actions": [{"label": "dance", "target": "person", "appropriate_distance": 0.8, "cost": 0.3}]}"#,
+        ),
+    );
+    bad(s(&scene), "knowledge.actions[0].label", &["unknown action 'dance'", "known: manipulation, speech1, speech2"]);
+}
+
+#[test]
+fn affordance_naming_an_unknown_action_label() {
+    let dir = TempDir::new("unknown-affordance");
+    let scene = dir.write(
+        "inline.json",
+        scene_with(
+            r#", "knowledge": {"actions": [{"label": "speech1", "target": "person", "appropriate_distance": 0.5, "effect": "removed", "cost": 0.3}],
+                 "affordances": [{"action": "speech9", "requires": ["speech"], "object_set": {"label": "person"}}]}"#,
+        ),
+    );
+    bad(s(&scene), "knowledge.affordances[0].action", &["unknown action label 'speech9'", "known: speech1"]);
+}
+
+#[test]
+fn affordance_range_that_is_not_a_range() {
+    let dir = TempDir::new("bad-range");
+    let scene = dir.write(
+        "inline.json",
+        scene_with(
+            r#", "knowledge": {"actions": [{"label": "speech2", "target": "person", "appropriate_distance": 0.5, "influenced": "chair", "effect": "removed", "cost": 0.3}],
+                 "affordances": [{"action": "speech2", "object_set": {"label": "person", "near": {"label": "chair", "range": [2.0, "far"]}}}]}"#,
+        ),
+    );
+    bad(s(&scene), "knowledge.affordances[0].object_set.near.range[1]", &["invalid type"]);
+}

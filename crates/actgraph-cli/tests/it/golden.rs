@@ -54,3 +54,8 @@ fn golden_room_l5_n5() {
 fn golden_turtlebot3_world() {
     golden("fixtures/scenes/turtlebot3-world.json");
 }
+
+#[test]
+fn golden_astron_env1_robot4() {
+    golden("fixtures/scenes/astron-env1-robot4.json");
+}

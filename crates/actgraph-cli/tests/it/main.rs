@@ -4,6 +4,7 @@
 //! report, reports have the contract's fields, output is deterministic and
 //! the `graph --json` output of some scenes matches its golden file.
 
+mod actions;
 mod bad_input;
 mod common;
 mod determinism;

@@ -1,0 +1,84 @@
+//! `plan` with action knowledge: strategies through posterior layers, the
+//! methods of the dissertation's comparisons, exit 3 when no strategy
+//! reaches the goal, and the per-layer figure.
+
+use crate::common::{TempDir, actgraph, json_without_timing, s, stdout_of};
+
+#[test]
+fn speech_strategies_of_scenario_3_4() {
+    let out = stdout_of(&["plan", "fixtures/scenes/astron-exp3-3.4.json", "--json"], 0);
+    let r = json_without_timing(&out);
+    assert_eq!(r["method"], "full");
+    assert_eq!(r["graph"]["layers"], 4);
+    let strategies = r["strategies"].as_array().unwrap();
+    let feasible: Vec<bool> = strategies.iter().map(|s| s["feasible"].as_bool().unwrap()).collect();
+    assert_eq!(feasible, [false, true, true, false]);
+    assert_eq!(strategies[1]["state_changes"], serde_json::json!(["person1 removed"]));
+    assert_eq!(strategies[3]["state_changes"], serde_json::json!(["chair1 removed"]));
+    // the best strategy asks person1 to step aside, then moves on in layer 1
+    assert_eq!(r["best"], 2);
+    let steps = strategies[1]["steps"].as_array().unwrap();
+    let speech: Vec<&serde_json::Value> = steps.iter().filter(|s| s["action"] != "movement").collect();
+    assert_eq!(speech.len(), 1);
+    assert_eq!(speech[0]["action"], "speech1");
+    assert_eq!(speech[0]["target"], "person1");
+    assert_eq!(speech[0]["layer"], 0);
+    assert!(steps.last().unwrap()["layer"] == 1);
+    // costs add up
+    let sum: f64 = steps.iter().map(|s| s["cost"].as_f64().unwrap()).sum();
+    assert!((sum - strategies[1]["cost"].as_f64().unwrap()).abs() < 1e-4);
+}
+
+#[test]
+fn prior_only_cannot_pass_and_exits_3_with_a_report() {
+    let run = actgraph(["plan", "fixtures/scenes/astron-env1-robot4.json", "--method", "prior-only", "--json"]);
+    assert_eq!(run.code, Some(3), "{run:#?}");
+    let r: serde_json::Value = serde_json::from_str(&run.stdout).unwrap();
+    assert_eq!(r["best"], serde_json::Value::Null);
+    assert_eq!(r["strategies"].as_array().unwrap().len(), 1);
+    assert!(r["graph"]["action_positions"].as_u64().unwrap() > 0, "prior-only still has action positions");
+}
+
+#[test]
+fn namo_removes_the_person_on_the_shortest_path() {
+    let r = json_without_timing(&stdout_of(
+        &["plan", "fixtures/scenes/astron-env1-robot4.json", "--method", "namo", "--json"],
+        0,
+    ));
+    assert_eq!(r["graph"]["layers"], 2);
+    assert_eq!(r["strategies"][1]["state_changes"], serde_json::json!(["person1 removed"]));
+}
+
+#[test]
+fn association_keeps_colliding_positions_and_full_does_not() {
+    let count = |method: &str| {
+        let r = json_without_timing(&stdout_of(
+            &["plan", "fixtures/scenes/astron-env1-robot3.json", "--method", method, "--json"],
+            0,
+        ));
+        r["graph"]["colliding_positions"].as_u64().unwrap()
+    };
+    assert!(count("association") > 0);
+    assert_eq!(count("full"), 0);
+}
+
+#[test]
+fn text_output_prints_the_action_sequence() {
+    let out = stdout_of(&["plan", "fixtures/scenes/astron-exp3-3.3.json"], 0);
+    assert!(out.contains("strategy 5: cost"), "{out}");
+    assert!(out.contains("(chair2 removed)  <- best"), "{out}");
+    assert!(out.contains("-> manipulation to chair2 at ("), "{out}");
+    assert!(out.contains("  Start (-1.50, 0.50)") && out.contains("  Goal (1.50, 0.50)"), "{out}");
+}
+
+#[test]
+fn plan_svg_draws_one_panel_per_layer() {
+    let dir = TempDir::new("astron-svg");
+    let svg = dir.join("plan.svg");
+    stdout_of(&["plan", "fixtures/scenes/astron-exp3-3.3.json", "--svg", s(&svg)], 0);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    for k in 0..6 {
+        assert!(text.contains(&format!("layer {k}")), "panel of layer {k} missing");
+    }
+    assert!(text.contains("chair2 removed") && text.contains("action: manipulation"));
+}
