@@ -12,6 +12,7 @@ pub mod association;
 pub mod load;
 pub mod plugin;
 pub mod record;
+pub mod wdag;
 
 pub use affordance::{Affordance, NearCondition, ObjectSet, label_matches};
 pub use association::associate;
@@ -21,6 +22,7 @@ pub use plugin::{
     removed_by_record,
 };
 pub use record::{ActionKnowledge, Effect};
+pub use wdag::{WdagKnowledge, is_wdag_knowledge, load_wdag_knowledge};
 
 /// Re-exported so action plugins can `inventory::submit!` without naming the crate.
 pub use inventory;

@@ -15,12 +15,14 @@ pub mod model;
 pub mod raw;
 pub mod registry;
 pub mod ros_map;
+pub mod scene_graph;
 pub mod subsystem;
 pub mod world;
 
 pub use error::SceneError;
 pub use load::{LoadOptions, load_scene, parse_scene_str};
 pub use model::{Goal, HriSettings, KnowledgeSource, Object, Relation, Robot, Scene, Task};
+pub use scene_graph::{SceneGraphOptions, StateSet, WorldModel, WorldState};
 pub use subsystem::{Subsystem, SubsystemRegistration, SubsystemRegistry};
 pub use world::{WorldGeometry, WorldGeometryOptions};
 

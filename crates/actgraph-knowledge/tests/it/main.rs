@@ -1,5 +1,7 @@
 //! Integration tests of knowledge loading from files.
 
+mod wdag;
+
 use actgraph_knowledge::{Effect, load_knowledge};
 use actgraph_scene::KnowledgeSource;
 use std::path::{Path, PathBuf};

@@ -2,3 +2,4 @@
 
 mod load;
 mod ros_map;
+mod scene_graph;
