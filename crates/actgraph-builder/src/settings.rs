@@ -37,6 +37,17 @@ pub struct MovementSettings {
     /// earlier one are merged into it (eq. 2.3 gives one per reachable
     /// node, and nodes around an obstacle are dense).
     pub action_position_spacing: f64,
+    /// A posterior layer's movement graph is the prior one completed by a
+    /// local graph around the removed objects, in their boxes grown by the
+    /// footprint radius and this margin (metres).
+    pub patch_margin: f64,
+    /// When that window covers more than this fraction of the extent, the
+    /// posterior graph is built from scratch instead.
+    pub patch_max_fraction: f64,
+    /// Place the actions of posterior layers too. ASTRON expands one level
+    /// of state change, so they are never used by a plan; they only show in
+    /// figures (`graph --svg`).
+    pub posterior_actions: bool,
 }
 
 impl Default for MovementSettings {
@@ -54,6 +65,9 @@ impl Default for MovementSettings {
             link_k: 10,
             delaunay_shortcuts: true,
             action_position_spacing: 0.1,
+            patch_margin: 0.6,
+            patch_max_fraction: 0.5,
+            posterior_actions: false,
         }
     }
 }

@@ -120,6 +120,29 @@ impl ObstacleSet {
         s
     }
 
+    /// The part of the set inside `window`: the enabled obstacles that
+    /// reach into it, the map, and the window (cut to the bounds) as the
+    /// wall. Inside the window every clearance of the result is at most the
+    /// set's (the window wall is nearer than anything outside it), so what
+    /// is free in the result is free in the set: local graphs are built on it.
+    pub fn windowed(&self, window: &Aabb) -> Self {
+        let inside = self
+            .obstacles
+            .iter()
+            .zip(&self.enabled)
+            .filter(|(o, e)| **e && o.aabb.intersects(window))
+            .map(|(o, _)| o.clone())
+            .collect();
+        let wall = match self.bounds {
+            Some(b) => Aabb::new(
+                Point::new(b.min.x.max(window.min.x), b.min.y.max(window.min.y)),
+                Point::new(b.max.x.min(window.max.x), b.max.y.min(window.max.y)),
+            ),
+            None => *window,
+        };
+        Self::new(inside, Some(wall), self.grid.clone(), 0.0)
+    }
+
     /// The area the robot may occupy at most.
     pub fn extent(&self) -> Aabb {
         self.extent

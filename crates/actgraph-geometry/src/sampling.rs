@@ -3,7 +3,7 @@
 use crate::{ObstacleSet, PlacedShape, Point};
 
 /// Points on every obstacle boundary, the bounds rectangle and the map's
-/// blocked cells, spaced at most `spacing` apart along straight boundaries.
+/// blocked cells (those within the set's extent), spaced at most `spacing` apart along straight boundaries.
 ///
 /// * polygon edges and the bounds rectangle: `ceil(len / spacing)` equal pieces;
 /// * circles: `max(8, ceil(2 pi r / spacing))` points on the circle;
@@ -29,8 +29,11 @@ pub fn boundary_sites(set: &ObstacleSet, spacing: f64) -> Vec<Point> {
         sample_ring(&ring, spacing, &mut out);
     }
     if let Some(g) = set.grid() {
-        out.extend(g.grid().boundary_cell_centers());
-        out.extend(g.grid().edge_sites());
+        // map sites beyond the bounds wall are never nearer than the wall
+        // (a windowed set cuts a large map down to the window)
+        let keep = set.extent().inflated(2.0 * g.grid().resolution());
+        out.extend(g.grid().boundary_cell_centers().into_iter().filter(|p| keep.contains(p)));
+        out.extend(g.grid().edge_sites().into_iter().filter(|p| keep.contains(p)));
     }
     out
 }

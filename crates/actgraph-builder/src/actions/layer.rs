@@ -47,7 +47,8 @@ pub(crate) fn present<'a>(input: &ActionInput<'a>, removed: &[String]) -> Vec<&'
     input.scene.objects.iter().filter(|o| !removed.contains(&o.id)).collect()
 }
 
-/// Appends layer `index` (world state = initial minus `removed`) to `g`.
+/// Appends layer `index` (world state = initial minus `removed`) to `g`,
+/// with its actions when `actions` says how their positions are checked.
 pub(crate) fn add_layer(
     g: &mut ActionGraph,
     input: &ActionInput<'_>,
@@ -55,11 +56,15 @@ pub(crate) fn add_layer(
     removed: &[String],
     set: &ObstacleSet,
     mg: MovementGraph,
-    feasibility: Feasibility,
+    actions: Option<Feasibility>,
 ) -> Result<BuiltLayer, String> {
     let base = g.add_movement_layer(index, &mg);
     let goal = link_start_and_goal(g, index, base, &mg, set, input.scene, input.settings);
     let objects = present(input, removed);
+    let Some(feasibility) = actions else {
+        g.layers.push(Layer { index, removed: removed.to_vec(), goal, movement: mg.stats, actions: Vec::new() });
+        return Ok(BuiltLayer { base, movement: mg, actions: Vec::new() });
+    };
     let bindings = associate(input.knowledge, &input.capabilities, &objects, input.plugins)?;
     let mut targets: Vec<&Object> = Vec::new();
     for b in &bindings {

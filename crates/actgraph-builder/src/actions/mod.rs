@@ -6,9 +6,13 @@
 //! Geometry is shared, not rebuilt: every layer's obstacle set is the
 //! initial set with objects switched off ([`WorldGeometry::without`]), so
 //! the broad phase, the polygons and a map's distance transform are built
-//! once; the posterior layers' movement graphs are built in parallel. One
-//! level of state change is expanded, as in ASTRON; actions associated in
-//! a posterior layer are kept as self-loops (they are drawn, never expanded).
+//! once. A posterior layer's movement graph is the prior one completed by a
+//! local graph around the removed objects ([`patch_movement_graph`]; a full
+//! build only when the change covers much of the room), and the posterior
+//! layers are built in parallel. One level of state change is expanded, as
+//! in ASTRON; the actions of posterior layers are placed only with
+//! [`MovementSettings::posterior_actions`], as self-loops (drawn, never
+//! expanded).
 
 mod layer;
 mod namo;
@@ -18,7 +22,8 @@ use crate::build::build_geometric;
 use crate::graph::{ActionGraph, NodeKind};
 use crate::method::Method;
 use crate::settings::MovementSettings;
-use actgraph_geometry::ObstacleSet;
+use crate::movement::patch_movement_graph;
+use actgraph_geometry::{Aabb, ObstacleSet};
 use actgraph_knowledge::{ActionRegistry, Knowledge};
 use actgraph_scene::{Scene, WorldGeometry};
 use layer::{add_layer, movement_of};
@@ -67,7 +72,7 @@ pub fn build_action_graph(input: &ActionInput<'_>, method: Method) -> Result<Act
     let feasibility = if method == Method::Association { Feasibility::Unchecked } else { Feasibility::Checked };
     let mut g = ActionGraph::default();
     let mg0 = movement_of(input, &set0);
-    let prior = add_layer(&mut g, input, 0, &[], &set0, mg0, feasibility)?;
+    let prior = add_layer(&mut g, input, 0, &[], &set0, mg0, Some(feasibility))?;
     let namo = (method == Method::Namo).then(|| namo::namo_choice(input, &prior.actions)).flatten();
     // the distinct predicted states, in order of first appearance
     let mut states: Vec<Vec<String>> = Vec::new();
@@ -94,14 +99,24 @@ pub fn build_action_graph(input: &ActionInput<'_>, method: Method) -> Result<Act
         .iter()
         .map(|r| input.world.without(&r.iter().map(String::as_str).collect::<Vec<_>>()))
         .collect();
-    let movements: Vec<_> = sets.par_iter().map(|s| movement_of(input, s)).collect();
+    let footprint = &input.scene.robot.footprint;
+    let movements: Vec<_> = states
+        .par_iter()
+        .zip(&sets)
+        .map(|(removed, set)| {
+            let freed: Vec<Aabb> =
+                removed.iter().filter_map(|id| input.scene.object(id)).map(|o| o.shape.placed(&o.pose).aabb()).collect();
+            patch_movement_graph(&prior.movement, set, &freed, footprint, input.settings)
+                .unwrap_or_else(|| movement_of(input, set))
+        })
+        .collect();
     let mut layers = vec![prior];
+    let actions = if input.settings.posterior_actions { Some(feasibility) } else { None };
     for (k, (removed, mg)) in states.iter().zip(movements).enumerate() {
-        layers.push(add_layer(&mut g, input, k as u32 + 1, removed, &sets[k], mg, feasibility)?);
+        layers.push(add_layer(&mut g, input, k as u32 + 1, removed, &sets[k], mg, actions)?);
     }
     let mut obstacles = vec![set0];
     obstacles.extend(sets);
-    let footprint = &input.scene.robot.footprint;
     let mut expanded = vec![false; layers[0].actions.len()];
     for &(ai, to) in &leads {
         expanded[ai] = true;

@@ -5,12 +5,14 @@
 mod corners;
 mod gvd;
 mod link;
+mod patch;
 mod simplify;
 
 pub use crate::settings::MovementSettings;
 pub use corners::corner_nodes;
 pub use gvd::{Gvd, GvdStats, generalized_voronoi};
 pub use link::link_candidates;
+pub use patch::{patch_movement_graph, patch_window};
 pub use simplify::{Simplified, simplify};
 
 use actgraph_geometry::delaunay::triangulate;
@@ -52,6 +54,9 @@ pub struct MovementStats {
     pub delaunay_candidates: usize,
     /// Delaunay shortcuts added.
     pub shortcut_edges: usize,
+    /// Nodes taken over from the prior layer's graph (0: built from scratch;
+    /// see [`patch_movement_graph`]).
+    pub reused_nodes: usize,
 }
 
 /// The movement graph of one obstacle set.
