@@ -124,6 +124,8 @@ pub fn build_action_graph(input: &ActionInput<'_>, method: Method) -> Result<Act
         let a = &layers[0].actions[ai];
         for &(node, pose) in &a.nodes {
             let copy = g.add_node(pose.position(), to, NodeKind::ActionPosition);
+            // free by construction unless `association` left it unchecked
+            g.nodes[copy as usize].collides = !set.pose_free(&pose, footprint);
             for l in links_of(set, footprint, &target.movement.points, &pose, None, input.settings) {
                 g.add_link(copy, target.base + l);
             }

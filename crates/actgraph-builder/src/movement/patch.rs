@@ -62,12 +62,19 @@ pub fn patch_movement_graph(
         }));
     }
     let mut existing: BTreeSet<(u32, u32)> = g.edges.iter().map(|e| (e.0, e.1)).collect();
-    for &(a, b, kind) in &local.edges {
-        let (a, b) = (map[a as usize], map[b as usize]);
+    for &(la, lb, kind) in &local.edges {
+        let (a, b) = (map[la as usize], map[lb as usize]);
         let key = (a.min(b), a.max(b));
-        if a != b && existing.insert(key) {
-            g.edges.push((key.0, key.1, kind));
+        if a == b || existing.contains(&key) {
+            continue;
         }
+        // an end merged into a prior node moved a little: sweep the edge again
+        let moved = a < n0 || b < n0;
+        if moved && !set.sweep_free(&g.points[a as usize], &g.points[b as usize], footprint) {
+            continue;
+        }
+        existing.insert(key);
+        g.edges.push((key.0, key.1, kind));
     }
     // stitch the new nodes to their Delaunay neighbours
     let tri = triangulate(&g.points);

@@ -10,7 +10,9 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, OnceLock};
 
 // the plugin crates must be referenced or their registrations are dropped
+use actgraph_plugin_manipulation_actions as _;
 use actgraph_plugin_manipulator as _;
+use actgraph_plugin_speech_actions as _;
 use actgraph_plugin_mobile_base as _;
 use actgraph_plugin_speaker as _;
 
@@ -21,6 +23,7 @@ pub(crate) fn registry() -> &'static SubsystemRegistry {
         assert_eq!(actgraph_plugin_mobile_base::CAPABILITIES, &["locomotion"]);
         assert!(!actgraph_plugin_speaker::CAPABILITIES.is_empty());
         assert!(!actgraph_plugin_manipulator::CAPABILITIES.is_empty());
+        assert!(!actgraph_plugin_speech_actions::NAMES.is_empty() && !actgraph_plugin_manipulation_actions::NAMES.is_empty());
         SubsystemRegistry::from_inventory().expect("no duplicate plugins")
     })
 }

@@ -3,6 +3,7 @@
 //! exact shortest-path reference for the disc robot to judge path costs,
 //! and regression tests named after the bugs they pin.
 
+mod actions;
 mod common;
 mod exact_reference;
 mod invariants;
