@@ -120,6 +120,24 @@ impl ObstacleSet {
         s
     }
 
+    /// The same set with `extra` obstacles appended (enabled), e.g. the
+    /// keep-out zone of a prohibition as a disc. The existing obstacles
+    /// keep their ids and enabled flags; the broad phase is rebuilt over
+    /// the same extent (extras outside it are still found, the grid clamps).
+    pub fn with_extra(&self, extra: Vec<Obstacle>) -> Self {
+        if extra.is_empty() {
+            return self.clone();
+        }
+        let mut obstacles = self.obstacles.clone();
+        let mut enabled = self.enabled.clone();
+        enabled.extend(std::iter::repeat_n(true, extra.len()));
+        obstacles.extend(extra);
+        let boxes: Vec<Aabb> = obstacles.iter().map(|o| o.aabb).collect();
+        let cell = (self.extent.width().max(self.extent.height()) / 64.0).max(0.5);
+        let broad = UniformGrid::new(&self.extent, cell, &boxes);
+        Self { obstacles, enabled, bounds: self.bounds, grid: self.grid.clone(), broad, extent: self.extent }
+    }
+
     /// The part of the set inside `window`: the enabled obstacles that
     /// reach into it, the map, and the window (cut to the bounds) as the
     /// wall. Inside the window every clearance of the result is at most the
@@ -380,5 +398,19 @@ mod tests {
         let fp = Footprint::new(Shape::Box([0.45, 0.38])).unwrap();
         assert!(s.sweep_free(&Point::new(-1.5, 1.0), &Point::new(1.5, 1.0), &fp));
         assert!(!s.sweep_free(&Point::new(-1.5, 3.0), &Point::new(1.5, 3.0), &fp));
+    }
+
+    #[test]
+    fn extra_obstacles_block_and_keep_the_others() {
+        let s = room().without(&["chair1"]);
+        let p = Point::new(-1.5, 1.0);
+        assert!(s.disc_collision(&p, 0.2).is_none());
+        let zone =
+            Obstacle::new("zone", ObstacleKind::Object, PlacedShape::Circle { center: p, radius: 0.5 });
+        let z = s.with_extra(vec![zone]);
+        assert_eq!(z.disc_collision(&p, 0.2), Some(Collision::Obstacle("zone".into())));
+        // the disabled chair stays disabled, the table is still there
+        assert_eq!(z.obstacles().count(), s.obstacles().count() + 1);
+        assert!(z.disc_collision(&Point::new(0.0, 3.0), 0.1).is_some());
     }
 }

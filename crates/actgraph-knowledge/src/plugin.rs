@@ -12,11 +12,20 @@
 //! }
 //! ```
 //! and a binary must link the plugin crate (`use actgraph_plugin_speech_actions as _;`).
+//!
+//! The world-state-dependent action graph (Chapter 3) asks the plugin named
+//! by each WDAG record's label through three more methods, each with a
+//! default so Chapter 2 plugins need not know about them:
+//! [`ActionPlugin::wdag_execution_poses`] (the `N^p` poses around the
+//! target), [`ActionPlugin::wdag_allows`] (a veto on a match) and
+//! [`ActionPlugin::keep_out_discs`] (the zone of a prohibition).
 
 use crate::record::ActionKnowledge;
-use actgraph_geometry::{Point, Pose2};
+use crate::wdag::{ActionMatch, Prohibition, WdagAction};
+use actgraph_geometry::{PlacedShape, Point, Pose2};
 use actgraph_scene::Object;
 use actgraph_scene::registry::{NamedRegistry, Registration};
+use actgraph_scene::scene_graph::WorldState;
 use serde::Serialize;
 use std::fmt;
 
@@ -59,6 +68,68 @@ pub trait ActionPlugin: Send + Sync + fmt::Debug {
     fn execution_poses(&self, record: &ActionKnowledge, target: &Object, toward: &[Point]) -> Vec<Pose2>;
     /// Ids of the objects that leave the world when the binding is executed.
     fn removes(&self, record: &ActionKnowledge, binding: &Binding) -> Vec<String>;
+
+    /// WDAG: the candidate execution poses of `action` around its target
+    /// placed at `pose` with shape `shape` (the builder checks them for the
+    /// footprint and reachability). Default: [`evenly_spaced_poses`], `N^p`
+    /// poses at `d^a` from the target's outline, facing it.
+    fn wdag_execution_poses(&self, action: &WdagAction, pose: &Pose2, shape: &PlacedShape) -> Vec<Pose2> {
+        evenly_spaced_poses(pose, shape, action.appropriate_distance.unwrap_or(0.0), action.action_positions)
+    }
+
+    /// WDAG: whether a match of `action` in `state` may be executed (a
+    /// plugin's veto, e.g. an object too large for the arm). Default: yes.
+    fn wdag_allows(&self, action: &WdagAction, m: &ActionMatch, state: &WorldState) -> bool {
+        let _ = (action, m, state);
+        true
+    }
+
+    /// WDAG prohibitions: the discs `(centre, radius)` the robot's footprint
+    /// must stay out of around a protected object. Default: one disc
+    /// covering the keep-out zone ([`Prohibition::zone_disc`]).
+    fn keep_out_discs(&self, prohibition: &Prohibition) -> Vec<(Point, f64)> {
+        vec![prohibition.zone_disc()]
+    }
+}
+
+/// `n` poses around a target evenly spaced in angle, starting at the
+/// target's heading (`pose.yaw`, then `+ 2 pi k / n`): on each ray from the
+/// target's centre, the point whose distance to the target's **outline** is
+/// `distance` (for a disc: centre + radius + `distance`; for a box at the
+/// four face centres when `n = 4`), facing the target's centre. Measured
+/// from the outline, not the centre, because `d^a` of Table 3.1 (0.5 m) is
+/// smaller than half a table. For a convex shape the distance grows along
+/// the ray, so the point is found by bisection (to 1e-9 m).
+pub fn evenly_spaced_poses(pose: &Pose2, shape: &PlacedShape, distance: f64, n: u32) -> Vec<Pose2> {
+    let c = shape.center();
+    let reach = match shape {
+        PlacedShape::Circle { radius, .. } => *radius,
+        PlacedShape::Polygon { vertices } => vertices.iter().map(|v| (v - c).norm()).fold(0.0, f64::max),
+    };
+    let distance = distance.max(0.0);
+    (0..n.max(1))
+        .map(|k| {
+            let a = pose.yaw + std::f64::consts::TAU * f64::from(k) / f64::from(n.max(1));
+            let dir = actgraph_geometry::Vector::new(a.cos(), a.sin());
+            let t = match shape {
+                PlacedShape::Circle { radius, .. } => radius + distance,
+                PlacedShape::Polygon { .. } => {
+                    let (mut lo, mut hi) = (0.0, reach + distance + 1e-6);
+                    while hi - lo > 1e-9 {
+                        let mid = 0.5 * (lo + hi);
+                        if shape.distance_to_point(&(c + dir * mid)) < distance {
+                            lo = mid;
+                        } else {
+                            hi = mid;
+                        }
+                    }
+                    hi
+                }
+            };
+            let p = c + dir * t;
+            Pose2::new(p.x, p.y, (-dir.y).atan2(-dir.x))
+        })
+        .collect()
 }
 
 /// The binding the record describes: the influenced object is the target
@@ -167,7 +238,8 @@ impl ActionRegistry {
     ) -> Result<Self, String> {
         let entries =
             NamedRegistry::new(regs).map_err(|n| format!("action plugin '{n}' is registered twice"))?;
-        let plugins = entries.names().into_iter().map(|n| (n, (entries.get(n).expect("listed").construct)())).collect();
+        let plugins =
+            entries.names().into_iter().map(|n| (n, (entries.get(n).expect("listed").construct)())).collect();
         Ok(Self { entries, plugins })
     }
 
@@ -183,7 +255,10 @@ impl ActionRegistry {
 
     /// The plugin named `name`, or a message listing the known names.
     pub fn get(&self, name: &str) -> Result<&dyn ActionPlugin, String> {
-        self.plugins.get(name).map(|b| b.as_ref()).ok_or_else(|| self.entries.unknown("action", name, "action"))
+        self.plugins
+            .get(name)
+            .map(|b| b.as_ref())
+            .ok_or_else(|| self.entries.unknown("action", name, "action"))
     }
 }
 
@@ -213,7 +288,8 @@ mod tests {
     #[test]
     fn eq_2_3_puts_positions_on_the_line_to_the_reachable_node() {
         let t = Point::new(1.0, 1.0);
-        let ps = positions_eq_2_3(0.5, &t, &[Point::new(3.0, 1.0), Point::new(1.0, -2.0), Point::new(1.0, 1.0)]);
+        let ps =
+            positions_eq_2_3(0.5, &t, &[Point::new(3.0, 1.0), Point::new(1.0, -2.0), Point::new(1.0, 1.0)]);
         assert_eq!(ps.len(), 2);
         assert!((ps[0].position() - Point::new(1.5, 1.0)).norm() < 1e-12);
         assert!((ps[1].position() - Point::new(1.0, 0.5)).norm() < 1e-12);
@@ -223,9 +299,35 @@ mod tests {
     }
 
     #[test]
+    fn evenly_spaced_poses_keep_the_distance_from_the_outline() {
+        let pose = Pose2::new(1.0, 2.0, 0.0);
+        let table = Shape::Box([1.2, 0.6]).placed(&pose);
+        let ps = evenly_spaced_poses(&pose, &table, 0.5, 4);
+        let want = [(2.1, 2.0), (1.0, 2.8), (-0.1, 2.0), (1.0, 1.2)];
+        for (p, w) in ps.iter().zip(want) {
+            assert!((p.position() - Point::new(w.0, w.1)).norm() < 1e-6, "{p:?} vs {w:?}");
+            // facing the centre
+            let to_c = pose.position() - p.position();
+            let facing = actgraph_geometry::Vector::new(p.yaw.cos(), p.yaw.sin());
+            assert!((facing.dot(&to_c) - to_c.norm()).abs() < 1e-9);
+        }
+        for p in evenly_spaced_poses(&pose, &table, 0.5, 7) {
+            assert!((table.distance_to_point(&p.position()) - 0.5).abs() < 1e-6);
+        }
+        let disc = Shape::Circle(0.3).placed(&pose);
+        let ps = evenly_spaced_poses(&pose, &disc, 0.4, 3);
+        assert_eq!(ps.len(), 3);
+        assert!(ps.iter().all(|p| ((p.position() - pose.position()).norm() - 0.7).abs() < 1e-12));
+    }
+
+    #[test]
     fn binding_by_record_follows_the_influenced_label() {
         let person = object("p1", "person", 0.0, 0.0);
-        let (c1, c2, t1) = (object("c1", "chair", 1.0, 0.0), object("c2", "Chair", 0.0, 1.5), object("t1", "table", 1.0, 1.0));
+        let (c1, c2, t1) = (
+            object("c1", "chair", 1.0, 0.0),
+            object("c2", "Chair", 0.0, 1.5),
+            object("t1", "table", 1.0, 1.0),
+        );
         let r = record("chair", crate::Effect::Removed);
         let c = Candidate { record: &r, target: &person, near: vec![&c1, &c2, &t1] };
         let b = bind_by_record(&c);
