@@ -302,7 +302,7 @@ impl ObstacleSet {
         let region = Aabb::from_points(hull.iter()).expect("hull has points");
         let mut cands = Vec::new();
         self.candidates(&region, &mut cands);
-        cands.iter().all(|&i| !self.obstacles[i as usize].parry.hits_convex(&hull))
+        cands.iter().all(|&i| !self.obstacles[i as usize].parry.hits_convex(hull))
     }
 }
 
