@@ -5,9 +5,12 @@
 //!   non-zero when an expectation breaks.
 //! * `cargo xtask peer [--scenes DIR]`: runs the Python peer and actgraph
 //!   side by side on the same scenes and prints the timing ratio table.
+//! * `cargo xtask refine [--filter TEXT]`: the Clarabel action-position
+//!   refinement on the execution positions of the fixtures' best plans.
 
 mod hri_verify;
 mod peer;
+mod refine;
 mod tidy;
 mod verify;
 
@@ -40,6 +43,12 @@ enum Command {
     },
     /// Compare build / field timings with the Python peer, side by side.
     Peer(peer::PeerArgs),
+    /// Refine the execution positions of the fixtures' best plans (Clarabel).
+    Refine {
+        /// Only scenes whose file name contains this text.
+        #[arg(long)]
+        filter: Option<String>,
+    },
 }
 
 /// The workspace root (the folder above `xtask/`).
@@ -59,6 +68,7 @@ fn main() -> std::process::ExitCode {
     let result = match cli.command {
         Command::Verify { filter } => verify::run(&workspace_root(), filter.as_deref()),
         Command::Peer(args) => peer::run(&workspace_root(), &args),
+        Command::Refine { filter } => refine::run(&workspace_root(), filter.as_deref()),
     };
     match result {
         Ok(true) => std::process::ExitCode::SUCCESS,

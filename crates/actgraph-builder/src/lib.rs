@@ -11,6 +11,7 @@ pub mod build;
 pub mod graph;
 pub mod method;
 pub mod movement;
+pub mod refine;
 pub mod settings;
 
 pub use actions::{ActionBuild, ActionInput, build_action_graph};
@@ -18,4 +19,5 @@ pub use build::build_geometric;
 pub use graph::{ActionGraph, Edge, EdgeKind, Layer, LayerAction, Node, NodeId, NodeKind};
 pub use method::Method;
 pub use movement::{MovementGraph, build_movement_graph};
+pub use refine::{RefineProblem, RefineSettings, Refined, refine_position};
 pub use settings::MovementSettings;
