@@ -37,8 +37,9 @@ pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
             bar.inc(1);
             continue;
         };
-        let planned = plan_scene(&scene, Method::Full, &MovementSettings::default(), &PlanSettings::default())
-            .map_err(|e| anyhow::anyhow!("{e}"))?;
+        let planned =
+            plan_scene(&scene, Method::Full, &MovementSettings::default(), &PlanSettings::default())
+                .map_err(|e| anyhow::anyhow!("{e}"))?;
         let Some(best) = planned.best else {
             bar.inc(1);
             continue;
@@ -70,7 +71,12 @@ pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
             });
             let ok = r.outcome != "refined" || joins;
             broken += usize::from(!ok);
-            rows.push((path.file_stem().unwrap_or_default().to_string_lossy().to_string(), st.clone(), r, joins));
+            rows.push((
+                path.file_stem().unwrap_or_default().to_string_lossy().to_string(),
+                st.clone(),
+                r,
+                joins,
+            ));
         }
         bar.inc(1);
     }
@@ -96,6 +102,11 @@ pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
             if *joins { "" } else { ", BROKEN: no longer joins the plan" }
         );
     }
-    println!("{} refined, {} kept, {} broken", rows.iter().filter(|r| r.2.outcome == "refined").count(), rows.iter().filter(|r| r.2.outcome != "refined").count(), broken);
+    println!(
+        "{} refined, {} kept, {} broken",
+        rows.iter().filter(|r| r.2.outcome == "refined").count(),
+        rows.iter().filter(|r| r.2.outcome != "refined").count(),
+        broken
+    );
     Ok(broken == 0)
 }

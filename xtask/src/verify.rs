@@ -126,7 +126,10 @@ fn check_run(
     if let Some(want) = run.colliding_positions {
         let n: usize = graph.layers.iter().flat_map(|l| &l.actions).map(|a| a.colliding).sum();
         if (n > 0) != want {
-            general.push(format!("{n} colliding execution positions, expected {}", if want { "some" } else { "none" }));
+            general.push(format!(
+                "{n} colliding execution positions, expected {}",
+                if want { "some" } else { "none" }
+            ));
         }
     }
     if let Some(want) = run.best_changes_state {

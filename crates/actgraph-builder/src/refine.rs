@@ -249,7 +249,10 @@ pub fn refine_position(problem: &RefineProblem<'_>, settings: &RefineSettings) -
     let d = t - p;
     let pose = Pose2::new(p.x, p.y, d.y.atan2(d.x));
     if !set.pose_free(&pose, fp) {
-        return Refined { outcome: "kept: the refined position collides (non-convex obstacle)".into(), ..before };
+        return Refined {
+            outcome: "kept: the refined position collides (non-convex obstacle)".into(),
+            ..before
+        };
     }
     Refined {
         position: p,
@@ -272,13 +275,21 @@ mod tests {
 
     #[test]
     fn a_cramped_position_gains_clearance_within_the_distance_band() {
-        let person =
-            Obstacle::new("p", ObstacleKind::Object, PlacedShape::Circle { center: Point::new(2.0, 2.0), radius: 0.2 });
+        let person = Obstacle::new(
+            "p",
+            ObstacleKind::Object,
+            PlacedShape::Circle { center: Point::new(2.0, 2.0), radius: 0.2 },
+        );
         let shelf = Obstacle::new(
             "shelf",
             ObstacleKind::Object,
             PlacedShape::Polygon {
-                vertices: vec![Point::new(1.0, 1.0), Point::new(1.55, 1.0), Point::new(1.55, 1.8), Point::new(1.0, 1.8)],
+                vertices: vec![
+                    Point::new(1.0, 1.0),
+                    Point::new(1.55, 1.0),
+                    Point::new(1.55, 1.8),
+                    Point::new(1.0, 1.8),
+                ],
             },
         );
         let set = room(vec![person, shelf]);
@@ -300,7 +311,11 @@ mod tests {
 
     #[test]
     fn a_position_beside_a_person_turns_into_their_field_of_view() {
-        let person = Obstacle::new("p", ObstacleKind::Object, PlacedShape::Circle { center: Point::new(2.0, 2.0), radius: 0.2 });
+        let person = Obstacle::new(
+            "p",
+            ObstacleKind::Object,
+            PlacedShape::Circle { center: Point::new(2.0, 2.0), radius: 0.2 },
+        );
         let set = room(vec![person]);
         let fp = Footprint::circle(0.22).unwrap();
         // the person faces +x; the candidate is at 90 degrees (beside them)

@@ -20,6 +20,18 @@ pub(crate) struct GraphCounts {
     pub(crate) colliding_positions: usize,
     /// The actions associated in the initial state, with the layer each leads into.
     pub(crate) associated: Vec<String>,
+    /// WDAG: the bound on world states in force.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(crate) max_world_states: Option<usize>,
+    /// WDAG: whether a match was not expanded because of the bound.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(crate) bound_hit: Option<bool>,
+    /// WDAG: the layers whose world state satisfies the goal relations.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(crate) goal_layers: Option<Vec<u32>>,
+    /// WDAG: matches left out by a prohibition, over all layers (`speech person2`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(crate) prohibited: Option<Vec<String>>,
 }
 
 impl GraphCounts {
@@ -32,8 +44,32 @@ impl GraphCounts {
             action_positions: g.layers.iter().flat_map(|l| &l.actions).map(|a| a.positions).sum(),
             rejected_positions: g.layers.iter().flat_map(|l| &l.actions).map(|a| a.rejected).sum(),
             colliding_positions: g.layers.iter().flat_map(|l| &l.actions).map(|a| a.colliding).sum(),
-            associated: g.layers.first().map(|l| l.actions.iter().map(describe_action).collect()).unwrap_or_default(),
+            associated: g
+                .layers
+                .first()
+                .map(|l| l.actions.iter().map(describe_action).collect())
+                .unwrap_or_default(),
+            max_world_states: None,
+            bound_hit: None,
+            goal_layers: None,
+            prohibited: None,
         }
+    }
+
+    /// The counts with the WDAG's extras (`world_states`, the bound, goal
+    /// layers, prohibited matches), when the graph is a WDAG.
+    pub(crate) fn with_wdag(mut self, info: Option<&actgraph_builder::WdagInfo>) -> Self {
+        if let Some(info) = info {
+            self.world_states = info.world_states;
+            self.max_world_states = Some(info.max_world_states);
+            self.bound_hit = Some(info.bound_hit);
+            self.goal_layers = Some(info.goal_layers.clone());
+            let mut p: Vec<String> = info.states.iter().flat_map(|s| s.prohibited.iter().cloned()).collect();
+            p.sort();
+            p.dedup();
+            self.prohibited = Some(p);
+        }
+        self
     }
 }
 
@@ -106,6 +142,9 @@ pub(crate) struct GraphReport<'a> {
     pub(crate) nodes: Vec<NodeOut>,
     pub(crate) edges: Vec<EdgeOut<'a>>,
     pub(crate) virtual_bounds: bool,
+    /// WDAG: every world state (changes from `W_0`, goal, prohibitions).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(crate) wdag: Option<&'a actgraph_builder::WdagInfo>,
     pub(crate) timing_ms: Timing,
 }
 
@@ -150,6 +189,7 @@ impl<'a> GraphReport<'a> {
             nodes,
             edges,
             virtual_bounds,
+            wdag: None,
             timing_ms: timing,
         }
     }

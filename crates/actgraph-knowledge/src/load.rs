@@ -118,18 +118,27 @@ impl Knowledge {
             if !crate::affordance::label_matches(&aff.object_set.label, &record.target) {
                 return Err(o.error(
                     f("object_set.label"),
-                    format!("'{}' is not the target label '{}' of action '{}'", aff.object_set.label, record.target, record.label),
+                    format!(
+                        "'{}' is not the target label '{}' of action '{}'",
+                        aff.object_set.label, record.target, record.label
+                    ),
                 ));
             }
             if let Some(near) = &aff.object_set.near {
                 let [lo, hi] = near.range;
                 if !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && lo <= hi) {
-                    return Err(o.error(f("object_set.near.range"), "must be [min, max] with 0 <= min <= max, finite"));
+                    return Err(o.error(
+                        f("object_set.near.range"),
+                        "must be [min, max] with 0 <= min <= max, finite",
+                    ));
                 }
             }
             if record.changes_state() && record.influenced != TARGET {
-                let names_it =
-                    aff.object_set.near.as_ref().is_some_and(|n| crate::affordance::label_matches(&n.label, &record.influenced));
+                let names_it = aff
+                    .object_set
+                    .near
+                    .as_ref()
+                    .is_some_and(|n| crate::affordance::label_matches(&n.label, &record.influenced));
                 if !names_it {
                     return Err(o.error(
                         f("object_set.near"),
@@ -222,8 +231,10 @@ mod tests {
 
     #[test]
     fn records_without_a_table_afford_themselves() {
-        let k = inline(serde_json::json!({"actions": [{"label": "manipulation", "requires": ["grasp"], "target": "chair",
-            "appropriate_distance": 0.6, "effect": "removed", "cost": 0.3}]}))
+        let k = inline(
+            serde_json::json!({"actions": [{"label": "manipulation", "requires": ["grasp"], "target": "chair",
+            "appropriate_distance": 0.6, "effect": "removed", "cost": 0.3}]}),
+        )
         .unwrap();
         let a = k.effective_affordances();
         assert_eq!(a[0].requires, ["grasp"]);

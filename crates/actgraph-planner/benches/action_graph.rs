@@ -57,7 +57,9 @@ fn benches(c: &mut Criterion) {
         });
     }
     let s = scene("astron-exp3-3.3");
-    g.bench_function("exp3-3.3/build", |b| b.iter(|| black_box(build(&s, Method::Full, &movement).expect("builds"))));
+    g.bench_function("exp3-3.3/build", |b| {
+        b.iter(|| black_box(build(&s, Method::Full, &movement).expect("builds")))
+    });
     let built = build(&s, Method::Full, &movement).expect("builds");
     let sets: Vec<_> = built.obstacles.iter().collect();
     g.bench_function("exp3-3.3/plan", |b| {

@@ -219,7 +219,13 @@ mod tests {
         ActionGraph {
             layers: vec![
                 Layer { index: 0, removed: vec![], goal: Some(2), movement: stats, actions: vec![] },
-                Layer { index: 1, removed: vec!["chair1".into()], goal: Some(5), movement: stats, actions: vec![] },
+                Layer {
+                    index: 1,
+                    removed: vec!["chair1".into()],
+                    goal: Some(5),
+                    movement: stats,
+                    actions: vec![],
+                },
             ],
             nodes: vec![
                 node(0.5, 0.5, 0, NodeKind::Start),
@@ -327,7 +333,13 @@ mod tests {
         s.robot.footprint = Footprint::new(Shape::Box([0.4, 0.3])).unwrap();
         let mut g = graph();
         for k in 2..5 {
-            g.layers.push(Layer { index: k, removed: vec![], goal: None, movement: Default::default(), actions: vec![] });
+            g.layers.push(Layer {
+                index: k,
+                removed: vec![],
+                goal: None,
+                movement: Default::default(),
+                actions: vec![],
+            });
         }
         let svg = plan_svg(&s, &w, &g, &[], None, &FigureOptions::default());
         well_formed(&svg);

@@ -64,11 +64,19 @@ mod tests {
             "label": "manipulation", "target": "chair", "appropriate_distance": 0.6, "effect": "removed", "cost": 0.3
         }))
         .unwrap();
-        let chair = Object { id: "c".into(), label: "chair".into(), pose: Pose2::new(0.0, 0.0, 0.0), shape: Shape::Circle(0.25) };
+        let chair = Object {
+            id: "c".into(),
+            label: "chair".into(),
+            pose: Pose2::new(0.0, 0.0, 0.0),
+            shape: Shape::Circle(0.25),
+        };
         let table = Object { shape: Shape::Box([1.2, 0.8]), ..chair.clone() };
         let b = RemoveObject.bind(&Candidate { record: &r, target: &chair, near: vec![] });
         assert_eq!(RemoveObject.removes(&r, &b[0]), ["c"]);
         assert!(RemoveObject.bind(&Candidate { record: &r, target: &table, near: vec![] }).is_empty());
-        assert_eq!(ActionRegistry::from_inventory().unwrap().get("manipulation").unwrap().name(), "manipulation");
+        assert_eq!(
+            ActionRegistry::from_inventory().unwrap().get("manipulation").unwrap().name(),
+            "manipulation"
+        );
     }
 }

@@ -62,7 +62,13 @@ pub(crate) fn add_layer(
     let goal = link_start_and_goal(g, index, base, &mg, set, input.scene, input.settings);
     let objects = present(input, removed);
     let Some(feasibility) = actions else {
-        g.layers.push(Layer { index, removed: removed.to_vec(), goal, movement: mg.stats, actions: Vec::new() });
+        g.layers.push(Layer {
+            index,
+            removed: removed.to_vec(),
+            goal,
+            movement: mg.stats,
+            actions: Vec::new(),
+        });
         return Ok(BuiltLayer { base, movement: mg, actions: Vec::new() });
     };
     let bindings = associate(input.knowledge, &input.capabilities, &objects, input.plugins)?;
@@ -104,7 +110,9 @@ pub(crate) fn add_layer(
                         summary.rejected += 1;
                         continue;
                     }
-                    Feasibility::Checked => links_of(set, footprint, &mg.points, &pose, Some(r), input.settings),
+                    Feasibility::Checked => {
+                        links_of(set, footprint, &mg.points, &pose, Some(r), input.settings)
+                    }
                     Feasibility::Unchecked => vec![r],
                 };
                 if links.is_empty() {
@@ -125,12 +133,6 @@ pub(crate) fn add_layer(
         actions.push(Executable { binding: b, removes, cost: record.cost, nodes, summary: summaries.len() });
         summaries.push(summary);
     }
-    g.layers.push(Layer {
-        index,
-        removed: removed.to_vec(),
-        goal,
-        movement: mg.stats,
-        actions: summaries,
-    });
+    g.layers.push(Layer { index, removed: removed.to_vec(), goal, movement: mg.stats, actions: summaries });
     Ok(BuiltLayer { base, movement: mg, actions })
 }

@@ -16,13 +16,13 @@
 
 mod layer;
 mod namo;
-mod positions;
+pub(crate) mod positions;
 
 use crate::build::build_geometric;
 use crate::graph::{ActionGraph, NodeKind};
 use crate::method::Method;
-use crate::settings::MovementSettings;
 use crate::movement::patch_movement_graph;
+use crate::settings::MovementSettings;
 use actgraph_geometry::{Aabb, ObstacleSet};
 use actgraph_knowledge::{ActionRegistry, Knowledge};
 use actgraph_scene::{Scene, WorldGeometry};
@@ -69,7 +69,8 @@ pub fn build_action_graph(input: &ActionInput<'_>, method: Method) -> Result<Act
         let graph = build_geometric(input.scene, input.world, input.settings);
         return Ok(ActionBuild { graph, obstacles: vec![set0] });
     }
-    let feasibility = if method == Method::Association { Feasibility::Unchecked } else { Feasibility::Checked };
+    let feasibility =
+        if method == Method::Association { Feasibility::Unchecked } else { Feasibility::Checked };
     let mut g = ActionGraph::default();
     let mg0 = movement_of(input, &set0);
     let prior = add_layer(&mut g, input, 0, &[], &set0, mg0, Some(feasibility))?;
@@ -104,8 +105,11 @@ pub fn build_action_graph(input: &ActionInput<'_>, method: Method) -> Result<Act
         .par_iter()
         .zip(&sets)
         .map(|(removed, set)| {
-            let freed: Vec<Aabb> =
-                removed.iter().filter_map(|id| input.scene.object(id)).map(|o| o.shape.placed(&o.pose).aabb()).collect();
+            let freed: Vec<Aabb> = removed
+                .iter()
+                .filter_map(|id| input.scene.object(id))
+                .map(|o| o.shape.placed(&o.pose).aabb())
+                .collect();
             patch_movement_graph(&prior.movement, set, &freed, footprint, input.settings)
                 .unwrap_or_else(|| movement_of(input, set))
         })

@@ -16,7 +16,9 @@ pub(crate) fn namo_choice(input: &ActionInput<'_>, prior: &[Executable]) -> Opti
     let goal = input.scene.task.goal.position?;
     let mut movable: Vec<&str> = prior
         .iter()
-        .filter(|a| a.binding.influenced.as_deref() == Some(a.binding.target.as_str()) && !a.removes.is_empty())
+        .filter(|a| {
+            a.binding.influenced.as_deref() == Some(a.binding.target.as_str()) && !a.removes.is_empty()
+        })
         .map(|a| a.binding.target.as_str())
         .collect();
     movable.sort_unstable();
@@ -36,14 +38,11 @@ pub(crate) fn namo_choice(input: &ActionInput<'_>, prior: &[Executable]) -> Opti
         })
         .collect();
     for w in path.windows(2) {
-        let hit = alone
-            .iter()
-            .filter(|(_, s)| !s.sweep_free(&w[0], &w[1], footprint))
-            .min_by(|a, b| {
-                let da = (input.scene.object(a.0).expect("scene object").pose.position() - w[0]).norm();
-                let db = (input.scene.object(b.0).expect("scene object").pose.position() - w[0]).norm();
-                da.total_cmp(&db)
-            });
+        let hit = alone.iter().filter(|(_, s)| !s.sweep_free(&w[0], &w[1], footprint)).min_by(|a, b| {
+            let da = (input.scene.object(a.0).expect("scene object").pose.position() - w[0]).norm();
+            let db = (input.scene.object(b.0).expect("scene object").pose.position() - w[0]).norm();
+            da.total_cmp(&db)
+        });
         if let Some((id, _)) = hit {
             return Some((*id).to_string());
         }

@@ -70,7 +70,8 @@ pub(crate) fn links_of(
     let can_turn = set.footprint_collision(&p, footprint).is_none();
     let mut out: Vec<u32> = Vec::new();
     if can_turn {
-        out = link_candidates(set, footprint, nodes, &p, settings.link_k).into_iter().map(|(i, _)| i).collect();
+        out =
+            link_candidates(set, footprint, nodes, &p, settings.link_k).into_iter().map(|(i, _)| i).collect();
     }
     if let Some(a) = approach
         && !out.contains(&a)
@@ -98,8 +99,13 @@ mod tests {
 
     #[test]
     fn neighbours_surround_the_target() {
-        let nodes =
-            [Point::new(0.0, 0.0), Point::new(2.0, 0.0), Point::new(2.0, 2.0), Point::new(0.0, 2.0), Point::new(5.0, 5.0)];
+        let nodes = [
+            Point::new(0.0, 0.0),
+            Point::new(2.0, 0.0),
+            Point::new(2.0, 2.0),
+            Point::new(0.0, 2.0),
+            Point::new(5.0, 5.0),
+        ];
         let nb = delaunay_neighbours(&nodes, &[Point::new(1.0, 1.0)]);
         assert_eq!(nb[0], vec![0, 1, 2, 3]);
     }
@@ -112,7 +118,12 @@ mod tests {
                 "wall",
                 ObstacleKind::Object,
                 PlacedShape::Polygon {
-                    vertices: vec![Point::new(1.0, -2.0), Point::new(1.2, -2.0), Point::new(1.2, 2.0), Point::new(1.0, 2.0)],
+                    vertices: vec![
+                        Point::new(1.0, -2.0),
+                        Point::new(1.2, -2.0),
+                        Point::new(1.2, 2.0),
+                        Point::new(1.0, 2.0),
+                    ],
                 },
             )],
             Some(Aabb::new(Point::new(-3.0, -3.0), Point::new(3.0, 3.0))),

@@ -20,7 +20,12 @@ const MERGE: f64 = 0.05;
 
 /// The window the local graph is built in: the freed boxes grown by the
 /// footprint radius and `settings.patch_margin`, cut to the set's extent.
-pub fn patch_window(set: &ObstacleSet, freed: &[Aabb], footprint: &Footprint, settings: &MovementSettings) -> Option<Aabb> {
+pub fn patch_window(
+    set: &ObstacleSet,
+    freed: &[Aabb],
+    footprint: &Footprint,
+    settings: &MovementSettings,
+) -> Option<Aabb> {
     let margin = footprint.radius() + settings.patch_margin.max(0.0);
     let w = freed.iter().map(|b| b.inflated(margin)).reduce(|a, b| a.union(&b))?;
     let e = set.extent();
@@ -114,12 +119,20 @@ mod tests {
                 name,
                 ObstacleKind::Object,
                 PlacedShape::Polygon {
-                    vertices: vec![Point::new(1.9, y0), Point::new(2.1, y0), Point::new(2.1, y1), Point::new(1.9, y1)],
+                    vertices: vec![
+                        Point::new(1.9, y0),
+                        Point::new(2.1, y0),
+                        Point::new(2.1, y1),
+                        Point::new(1.9, y1),
+                    ],
                 },
             )
         };
-        let chair =
-            Obstacle::new("chair", ObstacleKind::Object, PlacedShape::Circle { center: Point::new(2.0, 1.5), radius: 0.25 });
+        let chair = Obstacle::new(
+            "chair",
+            ObstacleKind::Object,
+            PlacedShape::Circle { center: Point::new(2.0, 1.5), radius: 0.25 },
+        );
         ObstacleSet::new(
             vec![wall("w1", 0.0, 1.2), wall("w2", 1.8, 3.0), chair],
             Some(Aabb::new(Point::new(0.0, 0.0), Point::new(4.0, 3.0))),
@@ -153,7 +166,12 @@ mod tests {
         }
         assert!(crossing, "some edge crosses the opened gap");
         // the prior graph cannot cross: the chair plugs the gap
-        assert!(prior.edges.iter().all(|&(a, b, _)| (prior.points[a as usize].x < 2.0) == (prior.points[b as usize].x < 2.0)));
+        assert!(
+            prior
+                .edges
+                .iter()
+                .all(|&(a, b, _)| (prior.points[a as usize].x < 2.0) == (prior.points[b as usize].x < 2.0))
+        );
     }
 
     #[test]

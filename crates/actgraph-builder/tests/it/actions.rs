@@ -6,7 +6,9 @@
 //! prior graph plan as well as rebuilt ones.
 
 use crate::common::{fixture, registry};
-use actgraph_builder::{ActionBuild, ActionInput, EdgeKind, Method, MovementSettings, NodeKind, build_action_graph};
+use actgraph_builder::{
+    ActionBuild, ActionInput, EdgeKind, Method, MovementSettings, NodeKind, build_action_graph,
+};
 use actgraph_geometry::{Point, Pose2};
 use actgraph_planner::{PlanSettings, plan_scene, plan_strategies, robot_capabilities, scene_knowledge};
 use actgraph_scene::{LoadOptions, Scene, WorldGeometry, WorldGeometryOptions, parse_scene_str};
@@ -26,7 +28,14 @@ fn build(scene: &Scene, method: Method, settings: &MovementSettings) -> ActionBu
     let (knowledge, plugins) = scene_knowledge(scene).expect("knowledge loads").expect("scene has knowledge");
     let capabilities = robot_capabilities(scene).expect("subsystems known");
     let world = WorldGeometry::new(scene, &WorldGeometryOptions::default());
-    let input = ActionInput { scene, world: &world, knowledge: &knowledge, plugins: &plugins, capabilities, settings };
+    let input = ActionInput {
+        scene,
+        world: &world,
+        knowledge: &knowledge,
+        plugins: &plugins,
+        capabilities,
+        settings,
+    };
     build_action_graph(&input, method).expect("plugins linked")
 }
 
@@ -38,7 +47,10 @@ fn check_invariants(scene: &Scene, b: &ActionBuild, what: &str) {
     for (k, layer) in g.layers.iter().enumerate() {
         assert_eq!(layer.index as usize, k, "{what}");
         for id in &layer.removed {
-            assert!(b.obstacles[0].obstacles().any(|o| o.name == *id), "{what}: {id} is an obstacle at first");
+            assert!(
+                b.obstacles[0].obstacles().any(|o| o.name == *id),
+                "{what}: {id} is an obstacle at first"
+            );
             assert!(!b.obstacles[k].obstacles().any(|o| o.name == *id), "{what}: {id} is gone in layer {k}");
         }
     }
@@ -56,8 +68,12 @@ fn check_invariants(scene: &Scene, b: &ActionBuild, what: &str) {
                         .iter()
                         .find(|s| s.action == e.action && s.target == target && s.leads_to == z.layer)
                         .unwrap_or_else(|| panic!("{what}: edge {i} has no associated action leading there"));
-                    let influenced = summary.influenced.as_deref().expect("a state change influences something");
-                    assert!(g.layers[z.layer as usize].removed.iter().any(|r| r == influenced), "{what}: edge {i}");
+                    let influenced =
+                        summary.influenced.as_deref().expect("a state change influences something");
+                    assert!(
+                        g.layers[z.layer as usize].removed.iter().any(|r| r == influenced),
+                        "{what}: edge {i}"
+                    );
                 }
             }
             _ => {
@@ -107,10 +123,13 @@ fn astron_fixtures_keep_the_invariants_with_every_method() {
             let b = build(&scene, m, &settings);
             check_invariants(&scene, &b, &format!("{name} {}", m.name()));
             let state_changes = b.graph.edges.iter().filter(|e| {
-                e.kind == EdgeKind::Action && b.graph.nodes[e.from as usize].layer != b.graph.nodes[e.to as usize].layer
+                e.kind == EdgeKind::Action
+                    && b.graph.nodes[e.from as usize].layer != b.graph.nodes[e.to as usize].layer
             });
             match m {
-                Method::PriorOnly => assert_eq!(state_changes.count(), 0, "{name}: prior-only has no posterior layers"),
+                Method::PriorOnly => {
+                    assert_eq!(state_changes.count(), 0, "{name}: prior-only has no posterior layers")
+                }
                 Method::Namo => assert!(b.graph.layers.len() <= 2, "{name}: NAMO expands one removal"),
                 _ => {}
             }
@@ -137,7 +156,8 @@ fn patched_posterior_layers_plan_as_well_as_rebuilt_ones() {
     let rebuilt = MovementSettings { patch_max_fraction: 0.0, ..Default::default() };
     for name in FIXTURES {
         let scene = fixture(name);
-        let a = plan_scene(&scene, Method::Full, &MovementSettings::default(), &PlanSettings::default()).unwrap();
+        let a =
+            plan_scene(&scene, Method::Full, &MovementSettings::default(), &PlanSettings::default()).unwrap();
         let b = plan_scene(&scene, Method::Full, &rebuilt, &PlanSettings::default()).unwrap();
         assert!(
             a.built.graph.layers.iter().skip(1).all(|l| l.movement.reused_nodes > 0),
@@ -147,7 +167,11 @@ fn patched_posterior_layers_plan_as_well_as_rebuilt_ones() {
         for (s, t) in a.strategies.iter().zip(&b.strategies) {
             assert_eq!(s.feasible, t.feasible, "{name}: strategy {}", s.id);
             if let (Some(x), Some(y)) = (s.cost, t.cost) {
-                assert!((x - y).abs() <= 0.02 * y, "{name}: strategy {}: patched {x:.3}, rebuilt {y:.3}", s.id);
+                assert!(
+                    (x - y).abs() <= 0.02 * y,
+                    "{name}: strategy {}: patched {x:.3}, rebuilt {y:.3}",
+                    s.id
+                );
             }
         }
     }
@@ -179,7 +203,9 @@ fn room_json(gaps: &[(f64, bool)], people: &[(f64, f64)], open_end: bool) -> Str
         }
     }
     for (i, (x, y)) in people.iter().enumerate() {
-        objects.push(format!(r#"{{"id": "person{i}", "label": "person", "pose": [{x}, {y}, 0.0], "shape": {{"circle": 0.2}}}}"#));
+        objects.push(format!(
+            r#"{{"id": "person{i}", "label": "person", "pose": [{x}, {y}, 0.0], "shape": {{"circle": 0.2}}}}"#
+        ));
     }
     format!(
         r#"{{"name": "random-room", "bounds": {{"min": [-2.0, 0.0], "max": [2.0, 6.0]}}, "objects": [{}],

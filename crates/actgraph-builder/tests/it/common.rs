@@ -12,9 +12,9 @@ use std::sync::{Arc, OnceLock};
 // the plugin crates must be referenced or their registrations are dropped
 use actgraph_plugin_manipulation_actions as _;
 use actgraph_plugin_manipulator as _;
-use actgraph_plugin_speech_actions as _;
 use actgraph_plugin_mobile_base as _;
 use actgraph_plugin_speaker as _;
+use actgraph_plugin_speech_actions as _;
 
 /// The registry of every linked subsystem plugin.
 pub(crate) fn registry() -> &'static SubsystemRegistry {
@@ -23,7 +23,10 @@ pub(crate) fn registry() -> &'static SubsystemRegistry {
         assert_eq!(actgraph_plugin_mobile_base::CAPABILITIES, &["locomotion"]);
         assert!(!actgraph_plugin_speaker::CAPABILITIES.is_empty());
         assert!(!actgraph_plugin_manipulator::CAPABILITIES.is_empty());
-        assert!(!actgraph_plugin_speech_actions::NAMES.is_empty() && !actgraph_plugin_manipulation_actions::NAMES.is_empty());
+        assert!(
+            !actgraph_plugin_speech_actions::NAMES.is_empty()
+                && !actgraph_plugin_manipulation_actions::NAMES.is_empty()
+        );
         SubsystemRegistry::from_inventory().expect("no duplicate plugins")
     })
 }

@@ -11,7 +11,7 @@ use std::path::Path;
 
 pub(crate) fn run(path: &Path, method: Method, json: bool, svg: Option<&Path>) -> Result<i32, CliError> {
     let scene = load(path)?;
-    let built = build(&scene, method, &MovementSettings::default()).map_err(|e| pipeline_error(e))?;
+    let built = build(&scene, method, &MovementSettings::default()).map_err(pipeline_error)?;
     if let Some(svg_path) = svg {
         let sets = [built.world.initial()];
         let strategies =
@@ -22,13 +22,15 @@ pub(crate) fn run(path: &Path, method: Method, json: bool, svg: Option<&Path>) -
     }
     let g = &built.graph;
     if json {
-        let report = GraphReport::new(
+        let mut report = GraphReport::new(
             &scene.name,
             method.name(),
             g,
             built.world.has_virtual_bounds(),
             Timing { build: ms(built.build_time), plan: None },
         );
+        report.graph = report.graph.with_wdag(built.wdag.as_ref());
+        report.wdag = built.wdag.as_ref();
         crate::output::emit_json(&report);
     } else {
         use std::fmt::Write as _;

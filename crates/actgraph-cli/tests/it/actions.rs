@@ -31,7 +31,8 @@ fn speech_strategies_of_scenario_3_4() {
 
 #[test]
 fn prior_only_cannot_pass_and_exits_3_with_a_report() {
-    let run = actgraph(["plan", "fixtures/scenes/astron-env1-robot4.json", "--method", "prior-only", "--json"]);
+    let run =
+        actgraph(["plan", "fixtures/scenes/astron-env1-robot4.json", "--method", "prior-only", "--json"]);
     assert_eq!(run.code, Some(3), "{run:#?}");
     let r: serde_json::Value = serde_json::from_str(&run.stdout).unwrap();
     assert_eq!(r["best"], serde_json::Value::Null);

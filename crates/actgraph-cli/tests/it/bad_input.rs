@@ -379,7 +379,11 @@ fn inline_knowledge_naming_an_unknown_action_plugin() {
             r#", "knowledge": {"actions": [{"label": "dance", "target": "person", "appropriate_distance": 0.8, "cost": 0.3}]}"#,
         ),
     );
-    bad(s(&scene), "knowledge.actions[0].label", &["unknown action 'dance'", "known: manipulation, speech1, speech2"]);
+    bad(
+        s(&scene),
+        "knowledge.actions[0].label",
+        &["unknown action 'dance'", "known: manipulation, speech1, speech2"],
+    );
 }
 
 #[test]

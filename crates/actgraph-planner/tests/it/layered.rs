@@ -30,7 +30,13 @@ fn two_layers() -> (ActionGraph, ObstacleSet) {
         target: Some("person1".into()),
         undirected: false,
     });
-    g.layers.push(Layer { index: 0, removed: vec![], goal: Some(goal0), movement: Default::default(), actions: vec![] });
+    g.layers.push(Layer {
+        index: 0,
+        removed: vec![],
+        goal: Some(goal0),
+        movement: Default::default(),
+        actions: vec![],
+    });
     g.layers.push(Layer {
         index: 1,
         removed: vec!["person1".into()],

@@ -159,7 +159,13 @@ fn two_layer_graph(scene: &Scene, world: &WorldGeometry) -> ActionGraph {
         target: Some("person1".into()),
         undirected: false,
     });
-    g.layers.push(Layer { index: 1, removed: vec!["person1".into()], goal: Some(g1), movement: mg.stats, actions: Vec::new() });
+    g.layers.push(Layer {
+        index: 1,
+        removed: vec!["person1".into()],
+        goal: Some(g1),
+        movement: mg.stats,
+        actions: Vec::new(),
+    });
     g
 }
 
