@@ -14,9 +14,15 @@
 //! The multimodal potential field is compared the same way: the peer's
 //! `baseline.py field SCENE --json` (`timing_ms.field`) against ours from
 //! the parsed scene to the minima (`HriSetup::new`, the model tables, the
-//! obstacle potential, `evaluate`, the plain and the footprint-free
-//! minimum). Its target (issue 5: at least 10x) is shown but does not
-//! decide the exit code; `--no-field` leaves it out.
+//! obstacle potential, the evaluation, the plain and the footprint-free
+//! minimum), twice per repeat: on one core (`ObstaclePotential::compute`,
+//! `evaluate`) and as the CLI runs it (`HriSetup::obstacle_potential` and
+//! `evaluate_parallel`: rows on both cores for grids of 32 768 cells or
+//! more). The peer's numpy runs on one core. Its target (issue 5: at least
+//! 10x) is judged on the one-core time, shown but does not decide the exit
+//! code; `--no-field` leaves it out. The minima are compared by position
+//! and by value: our field at the peer's minimum cell against our minimum
+//! (0 when the two cells tie in our field).
 //!
 //! The peer runs in a virtual environment (default `target/peer-venv`),
 //! created with `python3 -m venv` and `pip install -r requirements.txt`
@@ -27,7 +33,7 @@
 //! hands the job to it.
 
 use actgraph_builder::{Method, MovementSettings};
-use actgraph_hri::field::evaluate_parallel;
+use actgraph_hri::field::{Field, ObstaclePotential, evaluate, evaluate_parallel};
 use actgraph_hri::{HriSetup, ModelRegistry};
 use actgraph_planner::{PlanSettings, best_strategy, build, plan_strategies};
 use actgraph_scene::{LoadOptions, Scene, SubsystemRegistry, load_scene, parse_scene_str};
@@ -75,18 +81,29 @@ struct FieldRow {
     /// Grid `[width, height]` (ours; the peer's shape is `[ny, nx]`).
     cells: [usize; 2],
     peer_ms: f64,
+    /// Ours on one core.
     ours_ms: f64,
     /// Of `ours_ms` (the same run): `HriSetup::new` (models, people, the
     /// world geometry with a map's distance transform), the model tables,
     /// the obstacle potential, the evaluation with the minima.
     ours_parts_ms: [f64; 4],
-    /// Peer over ours.
+    /// Ours as the CLI runs it (both cores for large grids).
+    ours_cli_ms: f64,
+    /// Peer over ours on one core (the judged ratio).
     ratio: f64,
+    /// Peer over ours as the CLI runs it.
+    ratio_cli: f64,
     pass: bool,
     /// Distance between the two minima (m).
     minimum_offset: Option<f64>,
     peer_minimum: Option<[f64; 2]>,
     ours_minimum: [f64; 2],
+    peer_minimum_value: Option<f64>,
+    ours_minimum_value: f64,
+    /// Our field at the peer's minimum cell less our minimum (0: a tie).
+    ours_at_peer_minimum_gap: Option<f64>,
+    /// How a map entered our obstacle term (`None`, `Exact`, `Estimate`).
+    map_term: String,
 }
 
 /// What the peer reported (minimum times over the runs).
@@ -512,20 +529,29 @@ struct OurField {
     total_ms: f64,
     parts_ms: [f64; 4],
     cells: [usize; 2],
-    minimum: [f64; 2],
+    field: Field,
+    map_term: String,
 }
 
-/// Our field from the parsed scene to the minima.
-fn field_ours(scene: &Scene, models: &ModelRegistry) -> Result<OurField, String> {
+/// Our field from the parsed scene to the minima, on one core or as the
+/// CLI runs it.
+fn field_ours(scene: &Scene, models: &ModelRegistry, one_core: bool) -> Result<OurField, String> {
     let t0 = Instant::now();
     let setup = HriSetup::new(scene, models).map_err(|e| format!("ours: {e}"))?;
     let t1 = Instant::now();
     let kernel = setup.kernel();
     let t2 = Instant::now();
-    let po = setup.obstacle_potential();
+    let po = if one_core {
+        ObstaclePotential::compute(&setup.obstacles, setup.walls, &setup.grid, &setup.knowledge.obstacle)
+    } else {
+        setup.obstacle_potential()
+    };
     let t3 = Instant::now();
-    let field = evaluate_parallel(&po, &kernel, &setup.people, setup.w_s);
-    let m = field.min_position();
+    let field = if one_core {
+        evaluate(&po, &kernel, &setup.people, setup.w_s)
+    } else {
+        evaluate_parallel(&po, &kernel, &setup.people, setup.w_s)
+    };
     let free = field.min_where_clear(&po, setup.footprint_radius);
     let t4 = Instant::now();
     std::hint::black_box(free);
@@ -534,7 +560,8 @@ fn field_ours(scene: &Scene, models: &ModelRegistry) -> Result<OurField, String>
         total_ms: ms(t4 - t0),
         parts_ms: parts,
         cells: [setup.grid.width, setup.grid.height],
-        minimum: [m.x, m.y],
+        field,
+        map_term: format!("{:?}", po.map_term()),
     })
 }
 
@@ -549,10 +576,11 @@ fn compare_field(
     let (repeat, bar) = (side.repeat, side.bar);
     let mut peer_ms = f64::INFINITY;
     let mut ours_ms = f64::INFINITY;
+    let mut ours_cli_ms = f64::INFINITY;
     let mut ours_parts_ms = [f64::NAN; 4];
     let mut peer_min = None;
-    let mut ours_min = [f64::NAN; 2];
-    let mut cells = [0; 2];
+    let mut peer_value = None;
+    let mut ours = None;
     for r in 0..repeat {
         bar.set_message(format!("{name}: peer field {}/{repeat}", r + 1));
         let v = run_peer(side, "field", path)?;
@@ -561,25 +589,40 @@ fn compare_field(
             (Some(x), Some(y)) => Some([x, y]),
             _ => None,
         };
+        peer_value = num(&v, "/minimum/value");
         bar.set_message(format!("{name}: ours field {}/{repeat}", r + 1));
-        let f = field_ours(scene, models)?;
+        let f = field_ours(scene, models, true)?;
         if f.total_ms < ours_ms {
             (ours_ms, ours_parts_ms) = (f.total_ms, f.parts_ms);
         }
-        (cells, ours_min) = (f.cells, f.minimum);
+        ours_cli_ms = ours_cli_ms.min(field_ours(scene, models, false)?.total_ms);
+        ours = Some(f);
         bar.inc(1);
     }
+    let ours = ours.ok_or("no run")?;
+    let f = &ours.field;
+    let m = f.min_position();
+    let gap = peer_min.map(|p| {
+        let (ix, iy) = f.grid.cell_of(&actgraph_geometry::Point::new(p[0], p[1]));
+        f64::from(f.values[iy * f.grid.width + ix]) - f64::from(f.min_value())
+    });
     let ratio = peer_ms / ours_ms;
     Ok(FieldRow {
-        cells,
+        cells: ours.cells,
         peer_ms,
         ours_ms,
         ours_parts_ms,
+        ours_cli_ms,
         ratio,
+        ratio_cli: peer_ms / ours_cli_ms,
         pass: ratio >= FIELD_TARGET_RATIO,
-        minimum_offset: peer_min.map(|p| (p[0] - ours_min[0]).hypot(p[1] - ours_min[1])),
+        minimum_offset: peer_min.map(|p| (p[0] - m.x).hypot(p[1] - m.y)),
         peer_minimum: peer_min,
-        ours_minimum: ours_min,
+        ours_minimum: [m.x, m.y],
+        peer_minimum_value: peer_value,
+        ours_minimum_value: f64::from(f.min_value()),
+        ours_at_peer_minimum_gap: gap,
+        map_term: ours.map_term.clone(),
     })
 }
 
@@ -635,17 +678,17 @@ fn print_tables(rows: &[Row], skipped: &[Skipped], repeat: u32, with_field: bool
     if with_field {
         println!();
         println!(
-            "Potential field, minimum of {repeat} runs (peer: timing_ms.field; ours: parsed scene to the minima)"
+            "Potential field, minimum of {repeat} runs (peer: timing_ms.field, numpy on one core; ours: parsed scene to the minima, on one core and as the CLI runs it)"
         );
         println!();
         println!(
-            "| scene | grid | peer field ms | ours field ms | ours: setup / tables / obstacles / potential ms | ratio | target | result | minima apart (m) |"
+            "| scene | grid | peer field ms | ours 1 core ms | ours: setup / tables / obstacles / potential ms | ratio (1 core) | ours CLI ms | ratio (CLI) | target | result | minima apart (m) | peer / ours minimum value | ours at peer's minimum - ours minimum |"
         );
-        println!("|---|---:|---:|---:|---:|---:|---:|---|---:|");
+        println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|");
         for r in rows {
             let Some(f) = &r.field else { continue };
             println!(
-                "| {} | {}x{} | {:.1} | {:.3} | {:.2} / {:.2} / {:.2} / {:.2} | {:.1}x | >= {FIELD_TARGET_RATIO}x | {} | {} |",
+                "| {} | {}x{} | {:.1} | {:.3} | {:.2} / {:.2} / {:.2} / {:.2} | {:.1}x | {:.3} | {:.1}x | >= {FIELD_TARGET_RATIO}x | {} | {} | {} / {:.6} | {} |",
                 r.scene,
                 f.cells[0],
                 f.cells[1],
@@ -656,9 +699,27 @@ fn print_tables(rows: &[Row], skipped: &[Skipped], repeat: u32, with_field: bool
                 f.ours_parts_ms[2],
                 f.ours_parts_ms[3],
                 f.ratio,
+                f.ours_cli_ms,
+                f.ratio_cli,
                 if f.pass { "pass" } else { "FAIL" },
-                opt(f.minimum_offset, 3)
+                opt(f.minimum_offset, 3),
+                opt(f.peer_minimum_value, 6),
+                f.ours_minimum_value,
+                f.ours_at_peer_minimum_gap.map_or_else(|| "none".to_string(), |g| format!("{g:.1e}")),
             );
+        }
+        let maps: Vec<String> = rows
+            .iter()
+            .filter_map(|r| {
+                r.field
+                    .as_ref()
+                    .filter(|f| f.map_term != "None")
+                    .map(|f| format!("{} {}", r.scene, f.map_term))
+            })
+            .collect();
+        if !maps.is_empty() {
+            println!();
+            println!("map distances in our obstacle term: {}", maps.join(", "));
         }
     }
     println!();

@@ -8,8 +8,9 @@
 //! cross product, all in `f32` over contiguous rows.
 
 use crate::ReliabilityModel;
-use crate::settings::ObstacleSettings;
-use actgraph_geometry::{Aabb, ObstacleSet, PlacedShape, Point};
+use actgraph_geometry::{Aabb, Point};
+
+pub use crate::obstacle::{MapTerm, ObstaclePotential};
 
 /// The grid of candidate robot positions: cell centres
 /// `x_i = min.x + (i + 0.5) res`, rows = y (row-major from the bottom row).
@@ -64,171 +65,6 @@ impl FieldGrid {
     /// Length of the grid's diagonal (m).
     pub fn diagonal(&self) -> f64 {
         self.resolution * ((self.width * self.width + self.height * self.height) as f64).sqrt()
-    }
-}
-
-/// The obstacle shape potential `P^O` and the clearance of every cell
-/// centre (distance to the nearest obstacle, wall or blocked map cell, 0
-/// inside, capped at the cutoff). Computed once per map and world state.
-#[derive(Debug, Clone)]
-pub struct ObstaclePotential {
-    grid: FieldGrid,
-    clearance: Vec<f32>,
-    potential: Vec<f32>,
-}
-
-/// A polygon edge prepared for many distance queries.
-#[derive(Debug, Clone, Copy)]
-struct Edge {
-    ax: f32,
-    ay: f32,
-    ex: f32,
-    ey: f32,
-    inv_l2: f32,
-    by: f32,
-    slope: f32,
-}
-
-fn edges(vertices: &[Point], out: &mut Vec<Edge>) {
-    out.clear();
-    let n = vertices.len();
-    for k in 0..n {
-        let (a, b) = (vertices[k], vertices[(k + 1) % n]);
-        let (ex, ey) = ((b.x - a.x) as f32, (b.y - a.y) as f32);
-        let l2 = ex * ex + ey * ey;
-        out.push(Edge {
-            ax: a.x as f32,
-            ay: a.y as f32,
-            ex,
-            ey,
-            inv_l2: if l2 > 0.0 { 1.0 / l2 } else { 0.0 },
-            by: b.y as f32,
-            slope: if ey != 0.0 { ex / ey } else { 0.0 },
-        });
-    }
-}
-
-/// Unsigned distance from `(x, y)` to a polygon and whether it is inside
-/// (even-odd), in `f32`.
-#[inline]
-fn polygon_distance(x: f32, y: f32, es: &[Edge]) -> (f32, bool) {
-    let mut d2 = f32::INFINITY;
-    let mut inside = false;
-    for e in es {
-        let t = (((x - e.ax) * e.ex + (y - e.ay) * e.ey) * e.inv_l2).clamp(0.0, 1.0);
-        let (dx, dy) = (x - (e.ax + t * e.ex), y - (e.ay + t * e.ey));
-        d2 = d2.min(dx * dx + dy * dy);
-        inside ^= ((e.ay > y) != (e.by > y)) & (x < e.ax + (y - e.ay) * e.slope);
-    }
-    (d2.sqrt(), inside)
-}
-
-/// `exp(-d / decay)` on `[0, cutoff]` by table.
-fn obstacle_table(decay: f64, cutoff: f64) -> (f32, Vec<f32>) {
-    let step = (decay / 200.0).min(cutoff / 16.0);
-    let n = (cutoff / step).ceil() as usize + 2;
-    (
-        (1.0 / step) as f32,
-        (0..n)
-            .map(|i| if i as f64 * step >= cutoff { 0.0 } else { (-(i as f64) * step / decay).exp() as f32 })
-            .collect(),
-    )
-}
-
-impl ObstaclePotential {
-    /// Computes clearance and `P^O` over `grid`. `walls` says whether the
-    /// set's bounds are a real wall (virtual bounds add no wall term).
-    pub fn compute(set: &ObstacleSet, walls: bool, grid: &FieldGrid, s: &ObstacleSettings) -> Self {
-        let cutoff = s.cutoff as f32;
-        let mut clr = vec![cutoff; grid.len()];
-        let (w, res) = (grid.width, grid.resolution);
-        let xs: Vec<f32> = (0..w).map(|i| (grid.min[0] + (i as f64 + 0.5) * res) as f32).collect();
-        let ys: Vec<f32> = (0..grid.height).map(|j| (grid.min[1] + (j as f64 + 0.5) * res) as f32).collect();
-        if walls && let Some(b) = set.bounds() {
-            let (x0, x1, y0, y1) = (b.min.x as f32, b.max.x as f32, b.min.y as f32, b.max.y as f32);
-            for (j, &y) in ys.iter().enumerate() {
-                let wy = (y - y0).min(y1 - y);
-                for (c, &x) in clr[j * w..(j + 1) * w].iter_mut().zip(&xs) {
-                    *c = c.min((x - x0).min(x1 - x).min(wy).max(0.0));
-                }
-            }
-        }
-        // The cells within `cutoff` of an obstacle's box.
-        let window = |a: &Aabb| {
-            let lo = |v: f64, m: f64, n: usize| (((v - m) / res).floor().max(0.0) as usize).min(n);
-            let hi = |v: f64, m: f64, n: usize| (((v - m) / res).ceil().max(0.0) as usize).min(n);
-            let c = s.cutoff;
-            (
-                lo(a.min.x - c, grid.min[0], w),
-                hi(a.max.x + c, grid.min[0], w),
-                lo(a.min.y - c, grid.min[1], grid.height),
-                hi(a.max.y + c, grid.min[1], grid.height),
-            )
-        };
-        let mut es: Vec<Edge> = Vec::new();
-        for o in set.obstacles() {
-            let (i0, i1, j0, j1) = window(&o.aabb);
-            match &o.shape {
-                PlacedShape::Circle { center, radius } => {
-                    let (cx, cy, r) = (center.x as f32, center.y as f32, *radius as f32);
-                    for j in j0..j1 {
-                        let dy = ys[j] - cy;
-                        let row = &mut clr[j * w + i0..j * w + i1];
-                        for (c, &x) in row.iter_mut().zip(&xs[i0..i1]) {
-                            let dx = x - cx;
-                            *c = c.min(((dx * dx + dy * dy).sqrt() - r).max(0.0));
-                        }
-                    }
-                }
-                PlacedShape::Polygon { vertices } => {
-                    edges(vertices, &mut es);
-                    for j in j0..j1 {
-                        let y = ys[j];
-                        let row = &mut clr[j * w + i0..j * w + i1];
-                        for (c, &x) in row.iter_mut().zip(&xs[i0..i1]) {
-                            let (d, inside) = polygon_distance(x, y, &es);
-                            *c = c.min(if inside { 0.0 } else { d });
-                        }
-                    }
-                }
-            }
-        }
-        if let Some(g) = set.grid() {
-            for (k, c) in clr.iter_mut().enumerate() {
-                if *c > 0.0 {
-                    // the transform's estimate (within a map cell): exact
-                    // queries with a 1.5 m reach cost ~100x more per cell
-                    *c = c.min(g.clearance_estimate(&grid.center_of(k)) as f32);
-                }
-            }
-        }
-        let (inv, table) = obstacle_table(s.decay, s.cutoff);
-        let last = table.len() - 2;
-        let potential = clr
-            .iter()
-            .map(|&d| {
-                let t = d * inv;
-                let i = (t as usize).min(last);
-                let f = (t - i as f32).min(1.0);
-                if d >= cutoff { 0.0 } else { table[i] + f * (table[i + 1] - table[i]) }
-            })
-            .collect();
-        Self { grid: *grid, clearance: clr, potential }
-    }
-
-    /// The grid.
-    pub fn grid(&self) -> &FieldGrid {
-        &self.grid
-    }
-
-    /// Clearance of each cell centre (m, capped at the cutoff).
-    pub fn clearance(&self) -> &[f32] {
-        &self.clearance
-    }
-
-    /// `P^O` of each cell (1 inside an obstacle).
-    pub fn potential(&self) -> &[f32] {
-        &self.potential
     }
 }
 
@@ -458,17 +294,34 @@ fn person_row_general(
     }
 }
 
-/// Scratch rows for [`person_row_fast`]: the table position and the angle
-/// of every cell of a row.
+/// `floor(t)` as an integer and as a float for `0 <= t < 2^22`, without a
+/// float-to-int conversion (Rust's saturating `as` does not vectorise on
+/// x86-64's baseline SSE2): `t - 1/2` rounded to an integer by adding
+/// `1.5 * 2^23`, read from the sum's mantissa bits. At an integer `t` it
+/// may give `t - 1`; the fraction `t - floor` is then 1, still exact for
+/// linear interpolation.
+#[inline(always)]
+fn floor_index(t: f32) -> (i32, f32) {
+    const MAGIC: f32 = 12_582_912.0;
+    let r = (t - 0.5) + MAGIC;
+    ((r.to_bits() as i32).wrapping_sub(0x4B40_0000), r - MAGIC)
+}
+
+/// Scratch rows for [`person_row_fast`]: per cell of a row, the radial
+/// table index and fraction and the weighted angle factor (or the angle
+/// table index and fraction).
 #[derive(Debug, Default)]
 struct RowScratch {
-    t: Vec<f32>,
-    phi: Vec<f32>,
+    idx: Vec<i32>,
+    frac: Vec<f32>,
+    ang: Vec<f32>,
+    aidx: Vec<i32>,
 }
 
 /// Adds one person's terms to a row: the fast path. Two passes: the first
-/// (distance, angle) has no table look-ups and vectorises; the second does
-/// the look-ups.
+/// (distance, angle, table positions, the weighted angle factor) has no
+/// table look-ups and vectorises; the second does the look-ups, one 16-byte
+/// read per cell.
 #[allow(clippy::too_many_arguments)]
 fn person_row_fast(
     k: &FastKernel,
@@ -478,40 +331,71 @@ fn person_row_fast(
     y: f32,
     wimg: f32,
     wv: f32,
-    scratch: &mut RowScratch,
+    s: &mut RowScratch,
 ) {
     let (px, py, fx, fy) = p;
     let dy = y - py;
     let dy2 = dy * dy;
-    let last = k.radial.len() - 1;
+    let lastf = (k.radial.len() - 1) as f32;
     let inv = k.inv_step;
     let n = row.len();
-    scratch.t.resize(n, 0.0);
-    scratch.phi.resize(n, 0.0);
-    for ((t, phi), &x) in scratch.t.iter_mut().zip(scratch.phi.iter_mut()).zip(xs) {
+    s.idx.resize(n, 0);
+    s.frac.resize(n, 0.0);
+    s.ang.resize(n, 0.0);
+    let position = |x: f32| {
         let dx = x - px;
-        *t = (dx * dx + dy2).sqrt() * inv;
-        *phi = fast_atan2_pos((dx * fy - dy * fx).abs(), dx * fx + dy * fy);
-    }
+        let t = (dx * dx + dy2).sqrt() * inv;
+        // beyond the table: index last, fraction 1 (its end value); the
+        // index is taken below last + 1 so that floor_index cannot round down there
+        let (i, fl) = floor_index(t.min(lastf + 0.75));
+        let f = t.min(lastf + 1.0) - fl;
+        let phi = fast_atan2_pos((dx * fy - dy * fx).abs(), dx * fx + dy * fy);
+        (i, f, phi)
+    };
     match k.affine {
         Some((a0, a1)) => {
-            for ((v, &t), &phi) in row.iter_mut().zip(&scratch.t).zip(&scratch.phi) {
-                let i = (t as usize).min(last);
-                let f = (t - i as f32).min(1.0);
-                let e = k.radial[i];
-                *v -= wimg * (e[0] + f * e[1]) * (a0 + a1 * phi) + wv * (e[2] + f * e[3]);
+            let (b0, b1) = (wimg * a0, wimg * a1);
+            for (((i, f), a), &x) in s.idx.iter_mut().zip(s.frac.iter_mut()).zip(s.ang.iter_mut()).zip(xs) {
+                let (ii, ff, phi) = position(x);
+                (*i, *f, *a) = (ii, ff, b0 + b1 * phi);
+            }
+            // four cells at a time, so that the arithmetic runs on vectors
+            // (the four 16-byte reads transposed)
+            let quad = |v: &mut [f32], i: &[i32], f: &[f32], a: &[f32]| {
+                let e = [0, 1, 2, 3].map(|l| k.radial[i[l] as usize]);
+                for l in 0..4 {
+                    v[l] -= a[l] * (e[l][0] + f[l] * e[l][1]) + wv * (e[l][2] + f[l] * e[l][3]);
+                }
+            };
+            let mut vq = row.chunks_exact_mut(4);
+            let (mut iq, mut fq, mut aq) =
+                (s.idx.chunks_exact(4), s.frac.chunks_exact(4), s.ang.chunks_exact(4));
+            for (((v, i), f), a) in (&mut vq).zip(&mut iq).zip(&mut fq).zip(&mut aq) {
+                quad(v, i, f, a);
+            }
+            for (((v, &i), &f), &a) in
+                vq.into_remainder().iter_mut().zip(iq.remainder()).zip(fq.remainder()).zip(aq.remainder())
+            {
+                let e = k.radial[i as usize];
+                *v -= a * (e[0] + f * e[1]) + wv * (e[2] + f * e[3]);
             }
         }
         None => {
-            let alast = k.angular.len() - 1;
-            for ((v, &t), &phi) in row.iter_mut().zip(&scratch.t).zip(&scratch.phi) {
-                let i = (t as usize).min(last);
-                let f = (t - i as f32).min(1.0);
-                let e = k.radial[i];
-                let ta = phi * k.inv_angle_step;
-                let j = (ta as usize).min(alast);
-                let g = ta - j as f32;
-                let ea = k.angular[j];
+            s.aidx.resize(n, 0);
+            let alastf = (k.angular.len() - 1) as f32;
+            let ia = k.inv_angle_step;
+            for ((((i, f), g), j), &x) in
+                s.idx.iter_mut().zip(s.frac.iter_mut()).zip(s.ang.iter_mut()).zip(s.aidx.iter_mut()).zip(xs)
+            {
+                let (ii, ff, phi) = position(x);
+                let ta = phi * ia;
+                let (jj, fl) = floor_index(ta.min(alastf + 0.75));
+                (*i, *f, *g, *j) = (ii, ff, ta.min(alastf + 1.0) - fl, jj);
+            }
+            for ((((v, &i), &f), &g), &j) in row.iter_mut().zip(&s.idx).zip(&s.frac).zip(&s.ang).zip(&s.aidx)
+            {
+                let e = k.radial[i as usize];
+                let ea = k.angular[j as usize];
                 *v -= wimg * (e[0] + f * e[1]) * (ea[0] + g * ea[1]) + wv * (e[2] + f * e[3]);
             }
         }
@@ -555,14 +439,75 @@ impl Field {
 
     /// The first minimum among cells whose clearance is at least `r`.
     pub fn min_where_clear(&self, obstacles: &ObstaclePotential, r: f64) -> Option<usize> {
-        let r = r as f32;
-        let mut best: Option<(usize, f32)> = None;
-        for (k, (&v, &c)) in self.values.iter().zip(obstacles.clearance()).enumerate() {
-            if c >= r && best.is_none_or(|(_, b)| v < b) {
-                best = Some((k, v));
+        first_min(&self.values, Some((obstacles.clearance(), r as f32))).map(|(k, _)| k)
+    }
+}
+
+/// Lanes of the minimum searches: per-lane minima need no reassociation,
+/// so the search vectorises.
+const LANES: usize = 8;
+/// Cells per block of the minimum search.
+const BLOCK: usize = 512;
+
+/// The smallest value in `values` (among the cells with clearance `>= r`
+/// when `clear` is given), by lanes; infinity when there is none.
+#[inline]
+fn block_min(values: &[f32], clear: Option<(&[f32], f32)>) -> f32 {
+    let mut acc = [f32::INFINITY; LANES];
+    let vc = values.chunks_exact(LANES);
+    let vr = vc.remainder();
+    match clear {
+        None => {
+            for ch in vc {
+                for (a, &v) in acc.iter_mut().zip(ch) {
+                    *a = if v < *a { v } else { *a };
+                }
+            }
+            for (a, &v) in acc.iter_mut().zip(vr) {
+                *a = if v < *a { v } else { *a };
             }
         }
-        best.map(|(k, _)| k)
+        Some((c, r)) => {
+            let cc = c.chunks_exact(LANES);
+            let cr = cc.remainder();
+            for (ch, cl) in vc.zip(cc) {
+                for ((a, &v), &c) in acc.iter_mut().zip(ch).zip(cl) {
+                    *a = if c >= r && v < *a { v } else { *a };
+                }
+            }
+            for ((a, &v), &c) in acc.iter_mut().zip(vr).zip(cr) {
+                *a = if c >= r && v < *a { v } else { *a };
+            }
+        }
+    }
+    acc.iter().fold(f32::INFINITY, |a, &b| if b < a { b } else { a })
+}
+
+/// The first minimum of `values` (row-major index and value), among the
+/// cells whose clearance is at least `r` when `clear` is given: the
+/// minimum of each block of cells by lanes, then the first cell with the
+/// smallest value in the first block that has it.
+fn first_min(values: &[f32], clear: Option<(&[f32], f32)>) -> Option<(usize, f32)> {
+    let mut best: Option<(usize, f32)> = None;
+    for (b, ch) in values.chunks(BLOCK).enumerate() {
+        let o = b * BLOCK;
+        let m = block_min(ch, clear.map(|(c, r)| (&c[o..o + ch.len()], r)));
+        if best.is_none_or(|(_, v)| m < v) {
+            best = Some((b, m));
+        }
+    }
+    let (b, m) = best?;
+    let o = b * BLOCK;
+    let ch = &values[o..(o + BLOCK).min(values.len())];
+    let k = match clear {
+        // (infinity: no finite value; the first cell that qualifies)
+        None => ch.iter().position(|&v| v == m || m == f32::INFINITY),
+        Some((c, r)) => ch.iter().zip(&c[o..]).position(|(&v, &c)| c >= r && (v == m || m == f32::INFINITY)),
+    };
+    match k {
+        Some(k) => Some((o + k, ch[k])),
+        // no clear cell in the first block of infinities: look further
+        None => clear.and_then(|(c, r)| c.iter().position(|&c| c >= r).map(|k| (k, values[k]))),
     }
 }
 
@@ -577,6 +522,43 @@ fn weights(people: &[FieldPerson], w_s: f64) -> (f64, Vec<f32>) {
     (r_ave * w_s, img)
 }
 
+/// What every row of one evaluation shares.
+struct Eval<'a> {
+    kernel: &'a FieldKernel,
+    xs: Vec<f32>,
+    /// Position and facing vector of each person, and the image weight.
+    people: Vec<((f32, f32, f32, f32), f32)>,
+    wv: f32,
+    y0: f64,
+    res: f64,
+}
+
+impl<'a> Eval<'a> {
+    fn new(grid: &FieldGrid, kernel: &'a FieldKernel, people: &[FieldPerson], w_s: f64) -> Self {
+        let (wv, wi) = weights(people, w_s);
+        let xs = (0..grid.width).map(|i| (grid.min[0] + (i as f64 + 0.5) * grid.resolution) as f32).collect();
+        let people = people
+            .iter()
+            .zip(wi)
+            .map(|(p, w)| {
+                ((p.position.x as f32, p.position.y as f32, p.facing.cos() as f32, p.facing.sin() as f32), w)
+            })
+            .collect();
+        Self { kernel, xs, people, wv: wv as f32, y0: grid.min[1], res: grid.resolution }
+    }
+
+    /// Adds the people's terms to row `j` (which holds `P^O`).
+    fn row(&self, j: usize, row: &mut [f32], scratch: &mut RowScratch) {
+        let y = (self.y0 + (j as f64 + 0.5) * self.res) as f32;
+        for &(p, wimg) in &self.people {
+            match &self.kernel.fast {
+                Some(k) => person_row_fast(k, row, &self.xs, p, y, wimg, self.wv, scratch),
+                None => person_row_general(self.kernel, row, &self.xs, p, y, wimg, self.wv),
+            }
+        }
+    }
+}
+
 /// Evaluates eq. 4.11 over the grid into `out` (reused between calls):
 /// `P = sum_i [(1 - r_ave w_s) P^I_i + r_ave w_s P^V_i] + P^O`, with
 /// `P^I_i = -(1 - r_held,i) r^I(d_i, phi_i)` and `P^V_i = -r^v(d_i)`.
@@ -588,35 +570,15 @@ pub fn evaluate_into(
     mut out: Vec<f32>,
 ) -> Field {
     let grid = *obstacles.grid();
-    let (wv, wi) = weights(people, w_s);
-    let wv = wv as f32;
-    let (w, res) = (grid.width, grid.resolution);
+    let e = Eval::new(&grid, kernel, people, w_s);
     out.clear();
     out.extend_from_slice(obstacles.potential());
-    let xs: Vec<f32> = (0..w).map(|i| (grid.min[0] + (i as f64 + 0.5) * res) as f32).collect();
-    // Person-relative coordinates and facing vectors in f32.
-    let ps: Vec<(f32, f32, f32, f32)> = people
-        .iter()
-        .map(|p| (p.position.x as f32, p.position.y as f32, p.facing.cos() as f32, p.facing.sin() as f32))
-        .collect();
-    let mut best = (0usize, f32::INFINITY);
     let mut scratch = RowScratch::default();
-    for j in 0..grid.height {
-        let y = (grid.min[1] + (j as f64 + 0.5) * res) as f32;
-        let row = &mut out[j * w..(j + 1) * w];
-        for (&p, &wimg) in ps.iter().zip(&wi) {
-            match &kernel.fast {
-                Some(k) => person_row_fast(k, row, &xs, p, y, wimg, wv, &mut scratch),
-                None => person_row_general(kernel, row, &xs, p, y, wimg, wv),
-            }
-        }
-        for (i, &v) in row.iter().enumerate() {
-            if v < best.1 {
-                best = (j * w + i, v);
-            }
-        }
+    for (j, row) in out.chunks_mut(grid.width).enumerate() {
+        e.row(j, row, &mut scratch);
     }
-    Field { grid, values: out, min_index: best.0 }
+    let min_index = first_min(&out, None).map_or(0, |(k, _)| k);
+    Field { grid, values: out, min_index }
 }
 
 /// Grids with at least this many cells are evaluated on all cores by
@@ -637,42 +599,28 @@ pub fn evaluate_parallel(
     if grid.len() < PARALLEL_MIN_CELLS {
         return evaluate(obstacles, kernel, people, w_s);
     }
-    let (wv, wi) = weights(people, w_s);
-    let wv = wv as f32;
-    let (w, res) = (grid.width, grid.resolution);
+    let e = Eval::new(&grid, kernel, people, w_s);
     let mut out = obstacles.potential().to_vec();
-    let xs: Vec<f32> = (0..w).map(|i| (grid.min[0] + (i as f64 + 0.5) * res) as f32).collect();
-    let ps: Vec<(f32, f32, f32, f32)> = people
-        .iter()
-        .map(|p| (p.position.x as f32, p.position.y as f32, p.facing.cos() as f32, p.facing.sin() as f32))
-        .collect();
-    let row_min: Vec<(usize, f32)> = out
-        .par_chunks_mut(w)
+    let w = grid.width;
+    // blocks of rows: the first minimum of each, then the first of those
+    let rows_per_block = (PARALLEL_MIN_CELLS / 4).div_ceil(w).max(1);
+    let block_min: Vec<Option<(usize, f32)>> = out
+        .par_chunks_mut(w * rows_per_block)
         .enumerate()
-        .map_init(RowScratch::default, |scratch, (j, row)| {
-            let y = (grid.min[1] + (j as f64 + 0.5) * res) as f32;
-            for (&p, &wimg) in ps.iter().zip(&wi) {
-                match &kernel.fast {
-                    Some(k) => person_row_fast(k, row, &xs, p, y, wimg, wv, scratch),
-                    None => person_row_general(kernel, row, &xs, p, y, wimg, wv),
-                }
+        .map_init(RowScratch::default, |scratch, (b, block)| {
+            for (r, row) in block.chunks_mut(w).enumerate() {
+                e.row(b * rows_per_block + r, row, scratch);
             }
-            let mut best = (0usize, f32::INFINITY);
-            for (i, &v) in row.iter().enumerate() {
-                if v < best.1 {
-                    best = (j * w + i, v);
-                }
-            }
-            best
+            first_min(block, None).map(|(k, v)| (b * rows_per_block * w + k, v))
         })
         .collect();
-    let mut best = (0usize, f32::INFINITY);
-    for &(k, v) in &row_min {
-        if v < best.1 {
-            best = (k, v);
+    let mut best: Option<(usize, f32)> = None;
+    for m in block_min.into_iter().flatten() {
+        if best.is_none_or(|(_, v)| m.1 < v) {
+            best = Some(m);
         }
     }
-    Field { grid, values: out, min_index: best.0 }
+    Field { grid, values: out, min_index: best.map_or(0, |(k, _)| k) }
 }
 
 /// [`evaluate_into`] with a fresh buffer.
@@ -716,7 +664,8 @@ pub fn evaluate_exact(
 mod parallel_tests {
     use super::*;
     use crate::model::testing::{PeerImage, PeerVoice};
-    use actgraph_geometry::Aabb;
+    use crate::settings::ObstacleSettings;
+    use actgraph_geometry::{Aabb, ObstacleSet};
 
     #[test]
     fn parallel_evaluation_is_identical() {
@@ -749,7 +698,8 @@ mod parallel_tests {
 mod tests {
     use super::*;
     use crate::model::testing::{PeerImage, PeerVoice};
-    use actgraph_geometry::{Obstacle, ObstacleKind};
+    use crate::settings::ObstacleSettings;
+    use actgraph_geometry::{Obstacle, ObstacleKind, ObstacleSet, PlacedShape};
 
     fn person(id: &str, x: f64, y: f64, yaw: f64, held: f64) -> FieldPerson {
         FieldPerson { id: id.into(), position: Point::new(x, y), facing: yaw, held }
@@ -767,6 +717,81 @@ mod tests {
         }
         assert!(worst < 2e-5, "{worst}");
         assert_eq!(fast_atan2_pos(0.0, 0.0), 0.0);
+    }
+
+    #[test]
+    fn first_min_is_the_first_minimum_of_a_plain_scan() {
+        let naive = |v: &[f32], c: Option<(&[f32], f32)>| {
+            let mut best: Option<(usize, f32)> = None;
+            for (k, &x) in v.iter().enumerate() {
+                if c.is_none_or(|(c, r)| c[k] >= r) && best.is_none_or(|(_, b)| x < b) {
+                    best = Some((k, x));
+                }
+            }
+            best
+        };
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 40) as f32 / (1u64 << 24) as f32
+        };
+        for n in [1usize, 7, 8, 511, 512, 513, 5000] {
+            // few distinct values: many ties
+            let v: Vec<f32> = (0..n).map(|_| (next() * 6.0).floor() - 3.0).collect();
+            let c: Vec<f32> = (0..n).map(|_| next()).collect();
+            assert_eq!(first_min(&v, None), naive(&v, None), "{n}");
+            for r in [0.0, 0.5, 0.99, 2.0] {
+                assert_eq!(first_min(&v, Some((&c, r))), naive(&v, Some((&c, r))), "{n} {r}");
+            }
+            let inf = vec![f32::INFINITY; n];
+            assert_eq!(first_min(&inf, None), Some((0, f32::INFINITY)));
+            assert_eq!(first_min(&inf, Some((&c, 0.5))), naive(&inf, Some((&c, 0.5))), "{n}");
+        }
+    }
+
+    #[test]
+    fn floor_index_is_floor_or_one_below_at_integers() {
+        for k in 0..200_000u32 {
+            let t = k as f32 * 0.037;
+            let (i, f) = floor_index(t);
+            assert_eq!(i as f32, f);
+            assert!(t - f >= 0.0 && t - f <= 1.0, "{t} {i}");
+            assert!(i as f32 == t.floor() || (t == t.floor() && i as f32 == t - 1.0), "{t} {i}");
+        }
+    }
+
+    /// A separable model whose angle factor is not affine: the fast path
+    /// with the angle table.
+    #[derive(Debug)]
+    struct CosAngle;
+    impl ReliabilityModel for CosAngle {
+        fn name(&self) -> &str {
+            "cos"
+        }
+        fn evaluate(&self, d: f64, phi: f64) -> f64 {
+            PeerImage.evaluate(d, 0.0) * (0.6 + 0.4 * phi.cos())
+        }
+        fn parameters(&self) -> Vec<crate::Parameter> {
+            Vec::new()
+        }
+        fn with_parameters(&self, _: &[f64]) -> Result<Box<dyn ReliabilityModel>, crate::ModelError> {
+            Ok(Box::new(CosAngle))
+        }
+    }
+
+    #[test]
+    fn separable_angle_tables_match_the_exact_formula() {
+        let (set, grid) = room();
+        let po = ObstaclePotential::compute(&set, true, &grid, &ObstacleSettings::default());
+        let kernel = FieldKernel::new(&CosAngle, &PeerVoice, grid.diagonal());
+        assert!(kernel.is_fast() && kernel.fast.as_ref().is_some_and(|k| k.affine.is_none()));
+        let people = [person("a", 3.0, 3.0, 0.4, 0.3), person("b", 0.2, 4.9, -2.0, 0.6)];
+        let f = evaluate(&po, &kernel, &people, 0.5);
+        for k in (0..grid.len()).step_by(7) {
+            let p = grid.center_of(k);
+            let e = evaluate_exact(&CosAngle, &PeerVoice, &people, 0.5, f64::from(po.potential()[k]), &p);
+            assert!((f64::from(f.values[k]) - e).abs() < 2e-4, "{p}: {} vs {e}", f.values[k]);
+        }
     }
 
     #[test]

@@ -24,6 +24,7 @@ pub mod field;
 pub mod figure;
 pub mod fit;
 pub mod model;
+mod obstacle;
 pub mod person;
 pub mod plan;
 pub mod rng;

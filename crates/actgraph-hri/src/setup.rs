@@ -166,15 +166,25 @@ impl HriSetup {
         })
     }
 
-    /// The obstacle potential over the grid (once per map).
+    /// The obstacle potential over the grid (once per map; rows on all
+    /// cores for grids of [`crate::field::PARALLEL_MIN_CELLS`] cells or
+    /// more, the same result as [`ObstaclePotential::compute`]).
     pub fn obstacle_potential(&self) -> ObstaclePotential {
-        ObstaclePotential::compute(&self.obstacles, self.walls, &self.grid, &self.knowledge.obstacle)
+        ObstaclePotential::compute_parallel(&self.obstacles, self.walls, &self.grid, &self.knowledge.obstacle)
     }
 
-    /// The model tables covering the grid and the people.
+    /// The model tables covering every distance from a person to a cell
+    /// centre (the farthest grid corner from any person; the approach loop
+    /// keeps the people where they are).
     pub fn kernel(&self) -> FieldKernel {
-        let corner = actgraph_geometry::Point::new(self.grid.min[0], self.grid.min[1]);
-        let far = self.people.iter().map(|p| (p.position - corner).norm()).fold(0.0, f64::max);
-        FieldKernel::new(self.image.as_ref(), self.voice.as_ref(), self.grid.diagonal() + far)
+        let g = &self.grid;
+        let (w, h) = (g.width - 1, g.height - 1);
+        let corners = [g.center(0, 0), g.center(w, 0), g.center(0, h), g.center(w, h)];
+        let far = self
+            .people
+            .iter()
+            .flat_map(|p| corners.iter().map(move |c| (*c - p.position).norm()))
+            .fold(0.0, f64::max);
+        FieldKernel::new(self.image.as_ref(), self.voice.as_ref(), far)
     }
 }
