@@ -257,7 +257,15 @@ mod tests {
             layer,
         };
         vec![
-            Strategy { id: 1, feasible: false, cost: None, state_changes: vec![], steps: vec![], layer: 0 },
+            Strategy {
+                id: 1,
+                feasible: false,
+                cost: None,
+                state_changes: vec![],
+                steps: vec![],
+                layer: 0,
+                collision_free: true,
+            },
             Strategy {
                 id: 2,
                 feasible: true,
@@ -278,6 +286,7 @@ mod tests {
                     mv([2.0, 1.6], [3.5, 2.5], 1),
                 ],
                 layer: 1,
+                collision_free: true,
             },
         ]
     }
