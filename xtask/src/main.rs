@@ -21,10 +21,11 @@ use actgraph_plugin_expression_reliability as _;
 use actgraph_plugin_image_reliability as _;
 use actgraph_plugin_manipulation_actions as _;
 use actgraph_plugin_manipulator as _;
-use actgraph_plugin_speech_actions as _;
 use actgraph_plugin_mobile_base as _;
 use actgraph_plugin_speaker as _;
+use actgraph_plugin_speech_actions as _;
 use actgraph_plugin_voice_reliability as _;
+use actgraph_plugin_wdag_actions as _;
 
 #[derive(Debug, Parser)]
 #[command(name = "xtask", about = "actgraph's long jobs")]
@@ -63,6 +64,7 @@ fn main() -> std::process::ExitCode {
         actgraph_plugin_manipulator::CAPABILITIES,
         actgraph_plugin_speech_actions::NAMES,
         actgraph_plugin_manipulation_actions::NAMES,
+        actgraph_plugin_wdag_actions::NAMES,
     );
     let cli = Cli::parse();
     let result = match cli.command {

@@ -13,6 +13,7 @@ pub mod method;
 pub mod movement;
 pub mod refine;
 pub mod settings;
+pub mod wdag;
 
 pub use actions::{ActionBuild, ActionInput, build_action_graph};
 pub use build::build_geometric;
@@ -21,3 +22,4 @@ pub use method::Method;
 pub use movement::{MovementGraph, build_movement_graph};
 pub use refine::{RefineProblem, RefineSettings, Refined, refine_position};
 pub use settings::MovementSettings;
+pub use wdag::{WdagBuild, WdagInfo, WdagInput, WdagSettings, build_wdag};

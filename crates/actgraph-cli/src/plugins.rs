@@ -10,6 +10,7 @@ use actgraph_plugin_mobile_base as _;
 use actgraph_plugin_speaker as _;
 use actgraph_plugin_speech_actions as _;
 use actgraph_plugin_voice_reliability as _;
+use actgraph_plugin_wdag_actions as _;
 
 /// Makes sure the plugin crates above are linked (their registrations are
 /// reached through one public item each).
@@ -20,6 +21,7 @@ pub(crate) fn link_builtin_plugins() {
         actgraph_plugin_manipulator::CAPABILITIES,
         actgraph_plugin_speech_actions::NAMES,
         actgraph_plugin_manipulation_actions::NAMES,
+        actgraph_plugin_wdag_actions::NAMES,
         actgraph_plugin_image_reliability::NAME,
         actgraph_plugin_voice_reliability::NAME,
         actgraph_plugin_expression_reliability::NAME,

@@ -12,6 +12,9 @@ pub mod search;
 pub mod shorten;
 pub mod strategy;
 
-pub use pipeline::{Built, PipelineError, Planned, build, plan_scene, robot_capabilities, scene_knowledge};
+pub use pipeline::{
+    Built, PipelineError, Planned, build, build_with, plan_scene, plan_scene_with, robot_capabilities,
+    scene_knowledge, scene_wdag_knowledge,
+};
 pub use search::{SearchGraph, ShortestPaths};
 pub use strategy::{PlanSettings, Step, Strategy, best_strategy, plan_strategies};

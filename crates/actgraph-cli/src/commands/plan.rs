@@ -17,15 +17,15 @@ pub(crate) fn run(
     shorten: bool,
 ) -> Result<i32, CliError> {
     let scene = load(path)?;
-    if scene.task.goal.position.is_none() {
+    if scene.task.goal.position.is_none() && scene.task.goal.relations.is_empty() {
         return Err(CliError::BadInput(format!(
-            "{}: task.goal.position: plan needs a goal position (relation goals need the action layers)",
+            "{}: task.goal: plan needs a goal position or goal relations",
             path.display()
         )));
     }
     let planning = PlanSettings { shorten, ..Default::default() };
-    let planned = plan_scene(&scene, method, &MovementSettings::default(), &planning)
-        .map_err(|e| pipeline_error(e))?;
+    let planned =
+        plan_scene(&scene, method, &MovementSettings::default(), &planning).map_err(pipeline_error)?;
     let (built, strategies, best, plan_time) =
         (&planned.built, &planned.strategies, planned.best, planned.plan_time);
 
@@ -45,7 +45,7 @@ pub(crate) fn run(
         let report = PlanReport {
             scene: &scene.name,
             method: method.name(),
-            graph: GraphCounts::of(&built.graph),
+            graph: GraphCounts::of(&built.graph).with_wdag(built.wdag.as_ref()),
             strategies,
             best,
             timing_ms: Timing { build: ms(built.build_time), plan: Some(ms(plan_time)) },

@@ -134,6 +134,25 @@ pub fn load_wdag_knowledge(source: &KnowledgeSource, scene: &Path) -> Result<Wda
     }
 }
 
+/// Whether the knowledge a scene names is WDAG knowledge
+/// ([`is_wdag_knowledge`]); a file that cannot be read or parsed is not
+/// (the Chapter 2 loader then reports what is wrong with it).
+pub fn is_wdag_source(source: &KnowledgeSource) -> bool {
+    match source {
+        KnowledgeSource::Inline(v) => is_wdag_knowledge(v),
+        KnowledgeSource::File(p) => {
+            let Ok(text) = std::fs::read_to_string(p) else { return false };
+            let value: Option<Value> =
+                if matches!(p.extension().and_then(|e| e.to_str()), Some("yaml" | "yml")) {
+                    serde_yaml_ng::from_str(&text).ok()
+                } else {
+                    serde_json::from_str(&text).ok()
+                };
+            value.is_some_and(|v| is_wdag_knowledge(&v))
+        }
+    }
+}
+
 /// Imports one record of the dissertation's matrix format (Fig. 4.12).
 pub fn import_matrix_record(value: &Value, file: &Path) -> Result<WdagAction, SceneError> {
     matrix::import(value, &Ctx { file, prefix: String::new() })

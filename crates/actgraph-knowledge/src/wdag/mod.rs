@@ -42,5 +42,6 @@ pub use action::{
 };
 pub use associate::{ActionMatch, Association, Prohibition, ProhibitionOptions};
 pub use load::{
-    import_matrix_record, is_wdag_knowledge, load_wdag_file, load_wdag_knowledge, parse_wdag_knowledge,
+    import_matrix_record, is_wdag_knowledge, is_wdag_source, load_wdag_file, load_wdag_knowledge,
+    parse_wdag_knowledge,
 };
