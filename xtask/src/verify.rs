@@ -59,6 +59,23 @@ struct Run {
     /// Whether the best strategy changes the world.
     #[serde(default)]
     best_changes_state: Option<bool>,
+    /// WDAG: the best strategy's non-movement steps, as `action target`.
+    #[serde(default)]
+    best_steps: Option<Vec<String>>,
+    /// WDAG: `[min, max]` number of world states.
+    #[serde(default)]
+    world_states: Option<[usize; 2]>,
+    /// WDAG: whether the bound on world states is hit.
+    #[serde(default)]
+    bound_hit: Option<bool>,
+    /// WDAG: the matches left out by prohibitions (`speech person2`), sorted.
+    #[serde(default)]
+    prohibited: Option<Vec<String>>,
+    /// Object id -> metres: every movement step of every feasible strategy
+    /// keeps the robot's centre at least this far from the object's shape,
+    /// and no action edge of the graph targets the object.
+    #[serde(default)]
+    keep_away: std::collections::BTreeMap<String, f64>,
 }
 
 struct Row {
@@ -136,6 +153,74 @@ fn check_run(
         let got = planned.best.is_some_and(|b| !planned.strategies[b - 1].state_changes.is_empty());
         if got != want {
             general.push(format!("best strategy changes the world: {got}, expected {want}"));
+        }
+    }
+    if let Some(want) = &run.best_steps {
+        let got: Vec<String> = planned.best.map_or_else(Vec::new, |b| {
+            planned.strategies[b - 1]
+                .steps
+                .iter()
+                .filter(|st| st.action != "movement")
+                .map(|st| format!("{} {}", st.action, st.target.as_deref().unwrap_or("-")))
+                .collect()
+        });
+        if got != *want {
+            general.push(format!("best steps {got:?}, expected {want:?}"));
+        }
+    }
+    let wdag = planned.built.wdag.as_ref();
+    if let Some([lo, hi]) = run.world_states {
+        let n = wdag.map_or(graph.layers.len(), |w| w.world_states);
+        if n < lo || n > hi {
+            general.push(format!("{n} world states, expected [{lo}, {hi}]"));
+        }
+    }
+    if let Some(want) = run.bound_hit {
+        let got = wdag.is_some_and(|w| w.bound_hit);
+        if got != want {
+            general.push(format!("bound hit {got}, expected {want}"));
+        }
+    }
+    if let Some(want) = &run.prohibited {
+        let mut got: Vec<String> =
+            wdag.map_or_else(Vec::new, |w| w.states.iter().flat_map(|s| s.prohibited.clone()).collect());
+        got.sort();
+        got.dedup();
+        if got != *want {
+            general.push(format!("prohibited {got:?}, expected {want:?}"));
+        }
+    }
+    for (id, d) in &run.keep_away {
+        let Some(o) = scene.object(id) else {
+            general.push(format!("keep_away names '{id}', which is no object"));
+            continue;
+        };
+        if graph.edges.iter().any(|e| e.target.as_deref() == Some(id.as_str())) {
+            general.push(format!("an action edge targets {id}"));
+        }
+        let alone = actgraph_geometry::ObstacleSet::new(
+            vec![actgraph_geometry::Obstacle::new(
+                id.clone(),
+                actgraph_geometry::ObstacleKind::Object,
+                o.shape.placed(&o.pose),
+            )],
+            None,
+            None,
+            1.0,
+        );
+        for s in planned.strategies.iter().filter(|s| s.feasible) {
+            for st in &s.steps {
+                let (Some(a), Some(b)) = (st.from, st.to) else { continue };
+                let (a, b) =
+                    (actgraph_geometry::Point::new(a[0], a[1]), actgraph_geometry::Point::new(b[0], b[1]));
+                if !alone.capsule_free(&a, &b, d - 1e-5) {
+                    let near = alone.clearance(&a, 10.0).min(alone.clearance(&b, 10.0));
+                    general.push(format!(
+                        "strategy {}: movement ({:.2}, {:.2}) -> ({:.2}, {:.2}) comes nearer than {d} m to {id} (ends {near:.3} m away)",
+                        s.id, a.x, a.y, b.x, b.y
+                    ));
+                }
+            }
         }
     }
     let n = planned.strategies.len().max(run.strategies);
