@@ -240,6 +240,8 @@ pub fn build_wdag(input: &WdagInput<'_>) -> Result<WdagBuild, String> {
     let mut entries: Vec<Vec<NodeId>> = vec![Vec::new(); states.len()];
     entries[0].push(g.start);
     let mut dropped = 0usize;
+    // links of an arrival pose per obstacle configuration (None: the footprint does not fit)
+    let mut arrival_links: BTreeMap<(usize, [u64; 3]), Option<Vec<u32>>> = BTreeMap::new();
     for (from, pose, to, label, target, cost) in pending {
         let k = to as usize;
         let geo = &geos[geo_of[k]];
@@ -247,12 +249,17 @@ pub fn build_wdag(input: &WdagInput<'_>) -> Result<WdagBuild, String> {
         let node = match at_pos.get(&key) {
             Some(&n) => n,
             None => {
-                if !geo.set.pose_free(&pose, fp) {
+                let links = arrival_links.entry((geo_of[k], bits3(&pose))).or_insert_with(|| {
+                    geo.set
+                        .pose_free(&pose, fp)
+                        .then(|| links_of(&geo.set, fp, &geo.mg.points, &pose, None, settings))
+                });
+                let Some(links) = links else {
                     dropped += 1;
                     continue;
-                }
+                };
                 let n = g.add_node(pose.position(), to, NodeKind::ActionPosition);
-                for l in links_of(&geo.set, fp, &geo.mg.points, &pose, None, settings) {
+                for l in links.iter() {
                     g.add_link(n, bases[k] + l);
                 }
                 at_pos.insert(key, n);

@@ -9,3 +9,4 @@ mod exact_reference;
 mod invariants;
 mod reference;
 mod regressions;
+mod wdag;
