@@ -10,3 +10,4 @@ mod common;
 mod determinism;
 mod golden;
 mod outcome;
+mod wdag;
