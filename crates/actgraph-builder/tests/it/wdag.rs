@@ -72,7 +72,7 @@ fn room(bottles: usize, chair: [f64; 2], person: [f64; 2], desk: bool) -> Scene 
         &text,
         false,
         Path::new("wdag-room.json"),
-        &LoadOptions { subsystems: &reg, check_positions: false },
+        &LoadOptions { subsystems: reg, check_positions: false },
     )
     .expect("scene loads")
 }
