@@ -18,8 +18,8 @@ pub use affordance::{Affordance, NearCondition, ObjectSet, label_matches};
 pub use association::associate;
 pub use load::{Knowledge, Origin, load_knowledge};
 pub use plugin::{
-    ActionPlugin, ActionRegistration, ActionRegistry, Binding, Candidate, bind_by_record, evenly_spaced_poses,
-    positions_eq_2_3, removed_by_record,
+    ActionPlugin, ActionRegistration, ActionRegistry, Binding, Candidate, bind_by_record,
+    evenly_spaced_poses, positions_eq_2_3, removed_by_record,
 };
 pub use record::{ActionKnowledge, Effect};
 pub use wdag::{WdagKnowledge, is_wdag_knowledge, load_wdag_knowledge};

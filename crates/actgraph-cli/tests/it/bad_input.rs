@@ -382,7 +382,10 @@ fn inline_knowledge_naming_an_unknown_action_plugin() {
     bad(
         s(&scene),
         "knowledge.actions[0].label",
-        &["unknown action 'dance'", "known: dont_disturb, handover, manipulation, pick_up, place, push, speech, speech1, speech2"],
+        &[
+            "unknown action 'dance'",
+            "known: dont_disturb, handover, manipulation, pick_up, place, push, speech, speech1, speech2",
+        ],
     );
 }
 

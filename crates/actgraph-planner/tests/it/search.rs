@@ -9,7 +9,12 @@ use proptest::prelude::*;
 fn random_graph(n: usize, edges: &[(usize, usize, f64)]) -> ActionGraph {
     let mut g = ActionGraph::default();
     for i in 0..n {
-        g.nodes.push(Node { position: Point::new(i as f64, 0.0), layer: 0, kind: NodeKind::Gvd, collides: false });
+        g.nodes.push(Node {
+            position: Point::new(i as f64, 0.0),
+            layer: 0,
+            kind: NodeKind::Gvd,
+            collides: false,
+        });
     }
     for &(a, b, c) in edges {
         g.edges.push(Edge {
