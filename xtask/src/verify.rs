@@ -127,15 +127,10 @@ fn check_run(
     }
     let graph = &planned.built.graph;
     if let Some(want) = &run.associated {
-        let got: Vec<String> = graph.layers.first().map_or_else(Vec::new, |l| {
-            l.actions
-                .iter()
-                .map(|a| match &a.influenced {
-                    Some(i) if *i != a.target => format!("{} {} -> {i}", a.action, a.target),
-                    _ => format!("{} {}", a.action, a.target),
-                })
-                .collect()
-        });
+        let got: Vec<String> = graph
+            .layers
+            .first()
+            .map_or_else(Vec::new, |l| l.actions.iter().map(|a| a.binding_text()).collect());
         if got != *want {
             general.push(format!("associated {got:?}, expected {want:?}"));
         }

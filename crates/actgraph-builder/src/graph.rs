@@ -129,6 +129,17 @@ pub struct LayerAction {
     pub leads_to: u32,
 }
 
+impl LayerAction {
+    /// `action target`, or `action target -> influenced` when it changes
+    /// another object (`speech2 person2 -> chair1`).
+    pub fn binding_text(&self) -> String {
+        match &self.influenced {
+            Some(i) if *i != self.target => format!("{} {} -> {i}", self.action, self.target),
+            _ => format!("{} {}", self.action, self.target),
+        }
+    }
+}
+
 /// The whole layered graph.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct ActionGraph {

@@ -76,11 +76,7 @@ impl GraphCounts {
 /// `speech2 person2 -> chair1 (layer 3)`: an associated action, what it
 /// changes and where it leads.
 pub(crate) fn describe_action(a: &actgraph_builder::LayerAction) -> String {
-    let changes = match &a.influenced {
-        Some(i) if *i != a.target => format!(" -> {i}"),
-        _ => String::new(),
-    };
-    format!("{} {}{changes} ({} positions, layer {})", a.action, a.target, a.positions, a.leads_to)
+    format!("{} ({} positions, layer {})", a.binding_text(), a.positions, a.leads_to)
 }
 
 /// `timing_ms`.

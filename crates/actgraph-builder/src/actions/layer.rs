@@ -60,7 +60,6 @@ pub(crate) fn add_layer(
 ) -> Result<BuiltLayer, String> {
     let base = g.add_movement_layer(index, &mg);
     let goal = link_start_and_goal(g, index, base, &mg, set, input.scene, input.settings);
-    let objects = present(input, removed);
     let Some(feasibility) = actions else {
         g.layers.push(Layer {
             index,
@@ -71,6 +70,7 @@ pub(crate) fn add_layer(
         });
         return Ok(BuiltLayer { base, movement: mg, actions: Vec::new() });
     };
+    let objects = present(input, removed);
     let bindings = associate(input.knowledge, &input.capabilities, &objects, input.plugins)?;
     let mut targets: Vec<&Object> = Vec::new();
     for b in &bindings {
