@@ -37,6 +37,12 @@ pub struct MovementSettings {
     /// earlier one are merged into it (eq. 2.3 gives one per reachable
     /// node, and nodes around an obstacle are dense).
     pub action_position_spacing: f64,
+    /// When the footprint does not fit at an eq. 2.3 execution pose, the
+    /// pose is turned about its target (keeping its distance and facing the
+    /// target) by up to this arc length (metres) each way, in steps of
+    /// `action_position_spacing`, and the nearest free pose is used. 0 keeps
+    /// the dissertation's rule (reject the pose).
+    pub position_slide: f64,
     /// A posterior layer's movement graph is the prior one completed by a
     /// local graph around the removed objects, in their boxes grown by the
     /// footprint radius and this margin (metres).
@@ -65,6 +71,7 @@ impl Default for MovementSettings {
             link_k: 10,
             delaunay_shortcuts: true,
             action_position_spacing: 0.1,
+            position_slide: 0.5,
             patch_margin: 0.6,
             patch_max_fraction: 0.5,
             posterior_actions: false,

@@ -3,7 +3,7 @@
 //! associated with the state and their execution positions.
 
 use super::ActionInput;
-use super::positions::{Feasibility, delaunay_neighbours, links_of};
+use super::positions::{Feasibility, delaunay_neighbours, links_of, nearest_free_on_arc};
 use crate::build::link_start_and_goal;
 use crate::graph::{ActionGraph, Layer, LayerAction, NodeId, NodeKind};
 use crate::movement::{MovementGraph, build_movement_graph};
@@ -100,11 +100,27 @@ pub(crate) fn add_layer(
         let mut nodes: Vec<(NodeId, Pose2)> = Vec::new();
         for &r in &neighbours[ti] {
             for pose in plugin.execution_poses(record, targets[ti], &[mg.points[r as usize]]) {
+                let (pose, free) = match feasibility {
+                    Feasibility::Checked => {
+                        let slid = nearest_free_on_arc(
+                            set,
+                            footprint,
+                            &target_points[ti],
+                            &pose,
+                            spacing,
+                            input.settings.position_slide,
+                        );
+                        match slid {
+                            Some(q) => (q, true),
+                            None => (pose, false),
+                        }
+                    }
+                    Feasibility::Unchecked => (pose, set.pose_free(&pose, footprint)),
+                };
                 let p = pose.position();
                 if nodes.iter().any(|(n, _)| (g.nodes[*n as usize].position - p).norm() < spacing) {
                     continue;
                 }
-                let free = set.pose_free(&pose, footprint);
                 let links = match feasibility {
                     Feasibility::Checked if !free => {
                         summary.rejected += 1;

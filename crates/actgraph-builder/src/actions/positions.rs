@@ -7,40 +7,77 @@ use crate::movement::link_candidates;
 use crate::settings::MovementSettings;
 use actgraph_geometry::delaunay::triangulate;
 use actgraph_geometry::{Footprint, ObstacleSet, Point, Pose2};
-use std::collections::BTreeMap;
 
 /// For each target position (by index into `targets`), the indices of the
 /// movement nodes adjacent to it in the Delaunay triangulation of
-/// `nodes ∪ targets`, in ascending order.
+/// `nodes ∪ {target}`, in ascending order.
+///
+/// Each target is triangulated with the nodes on its own: were all targets
+/// inserted at once, a target between another one and the graph (a person
+/// in front of a chair) would take its place as the Delaunay neighbour and
+/// hide the nodes on that side.
 pub(crate) fn delaunay_neighbours(nodes: &[Point], targets: &[Point]) -> Vec<Vec<u32>> {
-    let mut out = vec![Vec::new(); targets.len()];
-    if nodes.is_empty() || targets.is_empty() {
-        return out;
-    }
     let n = nodes.len() as u32;
-    let mut all = nodes.to_vec();
-    all.extend_from_slice(targets);
-    let tri = triangulate(&all);
-    let mut adj: BTreeMap<u32, Vec<u32>> = BTreeMap::new();
-    for [a, b] in tri.edges {
-        match (a < n, b < n) {
-            (true, false) => adj.entry(b - n).or_default().push(a),
-            (false, true) => adj.entry(a - n).or_default().push(b),
-            _ => {}
-        }
-    }
-    for (t, mut v) in adj {
-        v.sort_unstable();
-        v.dedup();
-        out[t as usize] = v;
-    }
-    if all.len() < 3 {
+    if n < 2 {
         // no triangulation: every node neighbours every target
-        for v in &mut out {
-            *v = (0..n).collect();
-        }
+        return vec![(0..n).collect(); targets.len()];
     }
-    out
+    let mut all = nodes.to_vec();
+    all.push(Point::origin());
+    targets
+        .iter()
+        .map(|t| {
+            all[n as usize] = *t;
+            let tri = triangulate(&all);
+            let mut v: Vec<u32> = tri
+                .edges
+                .iter()
+                .filter_map(|&[a, b]| match (a == n, b == n) {
+                    (true, false) => Some(b),
+                    (false, true) => Some(a),
+                    _ => None,
+                })
+                .collect();
+            if v.is_empty() {
+                // collinear nodes and target: every node is a neighbour
+                v = (0..n).collect();
+            }
+            v.sort_unstable();
+            v.dedup();
+            v
+        })
+        .collect()
+}
+
+/// The nearest free pose on the circle about `target` through `pose`: the
+/// pose itself when the footprint fits there, otherwise the pose turned
+/// about the target by the smallest multiple of `step` (metres of arc, each
+/// way alternately) up to `max_arc` at which it fits. The turned pose keeps
+/// its distance to the target and faces it. None when none fits.
+pub(crate) fn nearest_free_on_arc(
+    set: &ObstacleSet,
+    footprint: &Footprint,
+    target: &Point,
+    pose: &Pose2,
+    step: f64,
+    max_arc: f64,
+) -> Option<Pose2> {
+    if set.pose_free(pose, footprint) {
+        return Some(*pose);
+    }
+    let p = pose.position();
+    let radius = (p - target).norm();
+    if radius < 1e-9 || step <= 0.0 {
+        return None;
+    }
+    let bearing = (p.y - target.y).atan2(p.x - target.x);
+    let dtheta = step / radius;
+    let steps = ((max_arc / step).floor() as usize).min((std::f64::consts::PI / dtheta) as usize);
+    (1..=steps).flat_map(|k| [k as f64 * dtheta, -(k as f64) * dtheta]).find_map(|turn| {
+        let a = bearing + turn;
+        let q = Pose2::new(target.x + radius * a.cos(), target.y + radius * a.sin(), pose.yaw + turn);
+        set.pose_free(&q, footprint).then_some(q)
+    })
 }
 
 /// How the links of an execution position are found.
@@ -108,6 +145,38 @@ mod tests {
         ];
         let nb = delaunay_neighbours(&nodes, &[Point::new(1.0, 1.0)]);
         assert_eq!(nb[0], vec![0, 1, 2, 3]);
+    }
+
+    fn square_room(obstacles: Vec<Obstacle>) -> ObstacleSet {
+        ObstacleSet::new(obstacles, Some(Aabb::new(Point::new(-3.0, -3.0), Point::new(3.0, 3.0))), None, 1.0)
+    }
+
+    #[test]
+    fn a_blocked_pose_slides_round_its_target_to_the_nearest_free_one() {
+        // a person disc right where eq. 2.3 puts the pose, 1 m south of the target
+        let person = Obstacle::new(
+            "person",
+            ObstacleKind::Object,
+            PlacedShape::Circle { center: Point::new(0.0, -1.0), radius: 0.2 },
+        );
+        let set = square_room(vec![person]);
+        let fp = Footprint::new(actgraph_geometry::Shape::Circle(0.2)).unwrap();
+        let target = Point::origin();
+        let pose = Pose2::new(0.0, -1.0, std::f64::consts::FRAC_PI_2);
+        let q = nearest_free_on_arc(&set, &fp, &target, &pose, 0.05, 1.0).expect("free beside the person");
+        let qp = q.position();
+        assert!(((qp - target).norm() - 1.0).abs() < 1e-9, "keeps the distance");
+        assert!(set.pose_free(&q, &fp));
+        // the first free pose: the discs just clear each other (0.4 m), to within one step
+        let gap = (qp - Point::new(0.0, -1.0)).norm();
+        assert!((0.4..0.46).contains(&gap), "nearest: {gap}");
+        // still faces the target
+        let facing = Point::new(q.yaw.cos(), q.yaw.sin()).coords.dot(&(target - qp).normalize());
+        assert!(facing > 1.0 - 1e-9);
+        // no slide allowed: rejected; a free pose is kept as it is
+        assert!(nearest_free_on_arc(&set, &fp, &target, &pose, 0.05, 0.0).is_none());
+        let free = Pose2::new(1.0, 0.0, std::f64::consts::PI);
+        assert_eq!(nearest_free_on_arc(&set, &fp, &target, &free, 0.05, 1.0), Some(free));
     }
 
     #[test]

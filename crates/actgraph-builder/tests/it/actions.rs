@@ -6,6 +6,7 @@
 //! prior graph plan as well as rebuilt ones.
 
 use crate::common::{fixture, registry};
+use crate::reference::Reference;
 use actgraph_builder::{
     ActionBuild, ActionInput, EdgeKind, Method, MovementSettings, NodeKind, build_action_graph,
 };
@@ -227,7 +228,7 @@ fn gap_strategy() -> impl Strategy<Value = Vec<(f64, bool)>> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 24, .. ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 96, .. ProptestConfig::default() })]
 
     #[test]
     fn random_rooms_keep_the_invariants_and_plan_collision_free(
@@ -257,13 +258,33 @@ proptest! {
                     "strategy {} step {a:?} -> {z:?} collides in layer {}", s.id, st.layer);
             }
         }
-        // a gap with a chair and no way round: removing the chair must open a way
-        let open_gap = gaps.iter().any(|g| !g.1);
-        if !open_end && !open_gap {
-            prop_assert!(!strategies[0].feasible, "the tables close the room");
+        // the exact reference (the disc robot's free space) says whether the
+        // initial world has a way; 1 cm either side of the radius absorbs
+        // tangent cases
+        let reachable = |without: &[&str], r: f64| {
+            let shapes: Vec<_> = scene
+                .objects
+                .iter()
+                .filter(|o| !without.contains(&o.id.as_str()))
+                .map(|o| o.shape.placed(&o.pose))
+                .collect();
+            let goal = scene.task.goal.position.expect("a goal position");
+            Reference::new(&shapes, &scene.bounds.expect("bounds"), r)
+                .shortest(&scene.robot.pose.position(), &goal)
+                .is_some()
+        };
+        if reachable(&[], r + 0.01) {
+            prop_assert!(strategies[0].feasible, "the reference has a way, the plan has none");
+        }
+        if !reachable(&[], r - 0.01) {
+            prop_assert!(!strategies[0].feasible, "the reference has no way, the plan has one");
+        }
+        // a closed row whose chairs stand clear of the people: removing a
+        // chair must open a way (its execution positions cannot all be taken)
+        let clear = people.iter().all(|p| gaps.iter().all(|g| (Point::new(p.0, p.1) - Point::new(g.0, 3.0)).norm() > 1.0));
+        let chairs: Vec<String> = gaps.iter().enumerate().filter(|(_, g)| g.1).map(|(i, _)| format!("chair{i}")).collect();
+        if !reachable(&[], r - 0.01) && clear && chairs.iter().any(|c| reachable(&[c.as_str()], r + 0.01)) {
             prop_assert!(strategies.iter().skip(1).any(|s| s.feasible), "manipulating a chair opens a gap");
-        } else {
-            prop_assert!(strategies[0].feasible, "a gap or the end is open");
         }
     }
 }
