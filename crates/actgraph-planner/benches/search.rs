@@ -24,7 +24,8 @@
 //!   4 positions in front of gap k into layer k + 1, cost 2) removes, plus
 //!   self-loop actions in place. Full `dijkstra` from the start, the goal
 //!   query to the last layer's goal, `shortest_paths_to` every layer's goal
-//!   (what one search per plan needs), and 64 fixed random pairs.
+//!   (what one search per plan needs), the same as one goal query per goal,
+//!   and 64 fixed random pairs.
 //!
 //! Every query's cost is checked against the full Dijkstra before anything
 //! is timed.
@@ -411,6 +412,13 @@ fn bench_layers(c: &mut Criterion) {
         assert_eq!(scratch.cost(t), Some(c), "multi-goal query, goal {t}");
     }
     let all_goals = scratch.expanded();
+    let per_goal: Vec<usize> = goals
+        .iter()
+        .map(|&t| {
+            sg.shortest_path(start, t, &mut scratch);
+            scratch.expanded()
+        })
+        .collect();
     let pairs = random_pairs(g.nodes.len(), LAYER_POINTS, 0x1a7e);
     let mean = check_queries(&sg, &pairs);
     check_queries(&sg, &[(start, last)]);
@@ -423,8 +431,8 @@ fn bench_layers(c: &mut Criterion) {
         .count();
     eprintln!(
         "layers10k: {} nodes, {} edges, heuristic weight {}; goal costs per layer {costs:.3?}; \
-         nodes expanded: goal query {} ({actions} actions on its path), every layer's goal {all_goals}, \
-         random pairs {mean:.0} on average",
+         nodes expanded: goal query {} ({actions} actions on its path), every layer's goal {all_goals} \
+         (one query per goal: {per_goal:?}), random pairs {mean:.0} on average",
         g.nodes.len(),
         g.edges.len(),
         sg.heuristic_weight(),
@@ -440,6 +448,14 @@ fn bench_layers(c: &mut Criterion) {
     });
     group.bench_function("shortest_paths_to_every_goal", |b| {
         b.iter(|| sg.shortest_paths_to(black_box(start), black_box(&goals), &mut scratch))
+    });
+    group.bench_function("one_query_per_goal", |b| {
+        b.iter(|| {
+            goals
+                .iter()
+                .map(|&t| sg.shortest_path(black_box(start), t, &mut scratch).unwrap_or(0.0))
+                .sum::<f64>()
+        })
     });
     let mut k = 0;
     group.bench_function("shortest_path_random64", |b| {

@@ -7,6 +7,7 @@
 //! rendering or the command line.
 
 pub mod any_angle;
+mod exit_bound;
 pub mod pipeline;
 pub mod search;
 pub mod shorten;

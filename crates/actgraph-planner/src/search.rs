@@ -56,6 +56,19 @@
 //! early by more than that rounding. Costs must be >= 0 (and not NaN), as for
 //! any Dijkstra.
 //!
+//! # The exit bound (used by default)
+//!
+//! `L` pays the actions still ahead but not the way to where they are
+//! taken: from the start, a goal behind three actions looks as near as its
+//! straight line plus three action costs, and A\* fans out over the first
+//! layer. The goal queries therefore use the sharper bound of
+//! [`crate::exit_bound`]: in a layer other than the goal's, the straight
+//! line to one of the layer's *exits* (the tails of the arcs that leave it:
+//! execution positions) plus a lower bound from that exit on, found per
+//! query by a small Dijkstra over the arcs between layers. It is consistent
+//! and dominates `L`; the bound by layers is kept for graphs where that
+//! small Dijkstra would cost more than a pass over the arcs.
+//!
 //! # Layout
 //!
 //! Costs stay `f64` throughout; indices are `u32`. The open list is an
@@ -70,6 +83,7 @@
 //! (binary-heap) version, so [`SearchGraph::dijkstra`] settles nodes in the
 //! same order as before and picks the same predecessors.
 
+use crate::exit_bound::{ExitArcs, ExitBound};
 use actgraph_builder::{ActionGraph, NodeId};
 use actgraph_geometry::Point;
 use petgraph::csr::Csr;
@@ -141,6 +155,8 @@ pub struct SearchGraph {
     /// Per dense layer `b`: the layers `a` with an arc `a -> b`, and the
     /// cheapest such arc's cost minus `w` times its length.
     layer_in: Vec<Vec<(u32, f64)>>,
+    /// The arcs between layers, for the exit bound.
+    exits: ExitArcs,
     heuristic_weight: f64,
 }
 
@@ -148,6 +164,12 @@ impl SearchGraph {
     /// Builds the CSR graph and measures what the heuristic needs (see the
     /// module documentation).
     pub fn new(g: &ActionGraph) -> Self {
+        Self::with_exit_budget(g, None)
+    }
+
+    /// [`SearchGraph::new`] with the budget of the exit bound's relaxation
+    /// set (None: a pass over the arcs, see [`crate::exit_bound`]'s docs).
+    fn with_exit_budget(g: &ActionGraph, budget: Option<usize>) -> Self {
         let mut arcs: Vec<(u32, u32, Arc)> = Vec::with_capacity(g.edges.len() * 2);
         for (i, e) in g.edges.iter().enumerate() {
             let a = Arc { cost: e.cost, edge: i as u32 };
@@ -172,6 +194,7 @@ impl SearchGraph {
             .collect();
         let layer_count = layers.len();
         let mut layer_in: Vec<Vec<(u32, f64)>> = vec![Vec::new(); layer_count];
+        let mut between = Vec::new();
         for u in 0..n as u32 {
             let a = layer_of[u as usize];
             for (&v, arc) in csr.neighbors_slice(u).iter().zip(csr.edges_slice(u)) {
@@ -179,6 +202,7 @@ impl SearchGraph {
                 if a == b {
                     continue;
                 }
+                between.push((positions[u as usize], positions[v as usize], arc.cost, a, b));
                 let len = (positions[v as usize] - positions[u as usize]).norm();
                 let reduced = if heuristic_weight > 0.0 {
                     (arc.cost - heuristic_weight * len).max(0.0)
@@ -192,7 +216,9 @@ impl SearchGraph {
                 }
             }
         }
-        Self { csr, reverse, positions, layer_of, layer_count, layer_in, heuristic_weight }
+        // one query's relaxation should cost no more than a pass over the arcs
+        let exits = ExitArcs::new(layer_count, between, budget.unwrap_or(4096 + csr.edge_count()));
+        Self { csr, reverse, positions, layer_of, layer_count, layer_in, exits, heuristic_weight }
     }
 
     /// The arcs leaving `node` as `(head, weight)`.
@@ -327,21 +353,33 @@ impl SearchGraph {
             remaining += usize::from(!goals[..i].contains(&t));
         }
         let stop_at_goals = !goals.is_empty();
-        // per goal: its position and its row of layer bounds
-        let lc = self.layer_count;
-        s.goal_pos.extend(goals.iter().map(|&t| self.positions[t as usize]));
-        s.bounds.resize(goals.len() * lc, 0.0);
-        for (i, &t) in goals.iter().enumerate() {
-            self.layer_bounds(self.layer_of[t as usize], &mut s.bounds[i * lc..(i + 1) * lc]);
+        let (w, lc) = (self.heuristic_weight, self.layer_count);
+        let exit_bound = stop_at_goals && self.exits.usable();
+        if exit_bound {
+            s.exit_bound.prepare(
+                &self.exits,
+                w,
+                goals.iter().map(|&t| (self.layer_of[t as usize], self.positions[t as usize])),
+            );
+        } else {
+            // per goal: its position and its row of layer bounds
+            s.goal_pos.extend(goals.iter().map(|&t| self.positions[t as usize]));
+            s.bounds.resize(goals.len() * lc, 0.0);
+            for (i, &t) in goals.iter().enumerate() {
+                self.layer_bounds(self.layer_of[t as usize], &mut s.bounds[i * lc..(i + 1) * lc]);
+            }
         }
-        let w = self.heuristic_weight;
-        let (goal_pos, bounds): (&[Point], &[f64]) = (&s.goal_pos, &s.bounds);
+        let (goal_pos, bounds, through_exits): (&[Point], &[f64], &ExitBound) =
+            (&s.goal_pos, &s.bounds, &s.exit_bound);
         // the heuristic of a node, computed once per node and query
         let h = |v: u32| -> f64 {
             if !stop_at_goals {
                 return 0.0;
             }
             let (p, layer) = (self.positions[v as usize], self.layer_of[v as usize] as usize);
+            if exit_bound {
+                return through_exits.at(layer, &p);
+            }
             let mut best = f64::INFINITY;
             for (gp, row) in goal_pos.iter().zip(bounds.chunks_exact(lc)) {
                 let l = row[layer];
@@ -554,6 +592,8 @@ pub struct SearchScratch {
     goal_pos: Vec<Point>,
     /// Per goal, the layer bounds `L(·, layer(goal))`.
     bounds: Vec<f64>,
+    /// The exit bound of the current query.
+    exit_bound: ExitBound,
     /// Current search; labels with an older mark are stale. Fresh labels
     /// (mark 0) are stale for every generation >= 1.
     generation: u32,
@@ -580,6 +620,7 @@ impl SearchScratch {
             heap: QuadHeap::default(),
             goal_pos: Vec::new(),
             bounds: Vec::new(),
+            exit_bound: ExitBound::default(),
             generation: 0,
             source: NONE,
             expanded: 0,
@@ -793,12 +834,14 @@ mod tests {
             sources in prop::collection::vec(0usize..160, 1..4),
         ) {
             let g = layered(&points, layers, &moves, &actions);
-            let sg = SearchGraph::new(&g);
+            // with the exit bound, and with the bound by layers alone
+            for sg in [SearchGraph::new(&g), SearchGraph::with_exit_budget(&g, Some(0))] {
             // movement costs >= length, actions of length zero: the heuristic is full strength
             prop_assert_eq!(sg.heuristic_weight(), 1.0);
             let n = g.nodes.len() as u32;
             let mut scratch = SearchScratch::new();
-            for source in sources {
+            for source in &sources {
+                let source = *source;
                 let source = source as u32 % n;
                 let full = sg.dijkstra(source);
                 for goal in 0..n {
@@ -809,6 +852,7 @@ mod tests {
                         prop_assert!(scratch.expanded() <= n as usize + 8);
                     }
                 }
+            }
             }
         }
 
@@ -858,7 +902,7 @@ mod tests {
             goals in prop::collection::vec(0usize..160, 0..6),
         ) {
             let g = layered(&points, layers, &moves, &actions);
-            let sg = SearchGraph::new(&g);
+            for sg in [SearchGraph::new(&g), SearchGraph::with_exit_budget(&g, Some(0))] {
             let n = g.nodes.len();
             let goals: Vec<u32> = goals.iter().map(|&t| (t % n) as u32).collect();
             let full = sg.dijkstra(0);
@@ -878,6 +922,7 @@ mod tests {
                 for t in 0..n as u32 {
                     prop_assert!(same_cost(scratch.cost(t), full.cost(t)));
                 }
+            }
             }
         }
 
