@@ -219,7 +219,16 @@ pub struct FieldKernel {
     /// radial: one interleaved radial table `(R_I, dR_I, R_v, dR_v)` per
     /// step and the angle factor as an affine function or a table.
     fast: Option<FastKernel>,
+    /// Beyond this distance from a person (metres) both of their terms stay
+    /// below [`TERM_CUTOFF`] and are left out (infinite: never).
+    reach: f32,
 }
+
+/// A person's terms are left out where `r^I max|A| + r^v` stays below this
+/// for good (eq. 4.11's weights are at most 1): the same order as the
+/// obstacle potential's cut-off (`exp(-15) = 3e-7`), far below the tables'
+/// own interpolation error.
+pub const TERM_CUTOFF: f32 = 3e-7;
 
 #[derive(Debug, Clone)]
 struct FastKernel {
@@ -264,7 +273,31 @@ impl FieldKernel {
                 angular: ang.windows(2).map(|w| [w[0], w[1] - w[0]]).collect(),
             }
         });
-        Self { image, voice, fast }
+        let reach = fast.as_ref().map_or(f32::INFINITY, |k| {
+            let amax = match k.affine {
+                Some((a0, a1)) => a0.abs().max((a0 + a1 * std::f32::consts::PI).abs()),
+                None => k.angular.iter().fold(0.0f32, |m, a| m.max(a[0].abs())),
+            };
+            match k.radial.iter().rposition(|e| e[0].abs() * amax + e[2].abs() >= TERM_CUTOFF) {
+                // still above at the end of the table: no cut-off
+                Some(i) if i + 1 >= k.radial.len() => f32::INFINITY,
+                // the interval after the last entry above the cut-off still interpolates to it
+                Some(i) => (i + 2) as f32 / k.inv_step,
+                None => 0.0,
+            }
+        });
+        Self { image, voice, fast, reach }
+    }
+
+    /// The same tables without the cut-off of far terms ([`TERM_CUTOFF`]).
+    pub fn without_cutoff(mut self) -> Self {
+        self.reach = f32::INFINITY;
+        self
+    }
+
+    /// The distance beyond which a person's terms are left out.
+    pub fn reach(&self) -> f32 {
+        self.reach
     }
 
     /// Whether the fast path (interleaved radial tables) is used.
@@ -318,10 +351,13 @@ struct RowScratch {
     aidx: Vec<i32>,
 }
 
-/// Adds one person's terms to a row: the fast path. Two passes: the first
-/// (distance, angle, table positions, the weighted angle factor) has no
-/// table look-ups and vectorises; the second does the look-ups, one 16-byte
-/// read per cell.
+/// Adds one person's terms to a row: the fast path. With an affine angle
+/// factor, one pass over blocks of 8 cells: distance, angle, table
+/// positions and the weighted angle factor on vectors (no table look-ups,
+/// no float-to-int conversion), then the 8 16-byte table reads, then the
+/// arithmetic on vectors again. With a tabulated angle factor, two passes
+/// over the row through the scratch: the same first part, then the two
+/// look-ups per cell.
 #[allow(clippy::too_many_arguments)]
 fn person_row_fast(
     k: &FastKernel,
@@ -355,29 +391,27 @@ fn person_row_fast(
     match k.affine {
         Some((a0, a1)) => {
             let (b0, b1) = (wimg * a0, wimg * a1);
-            for (((i, f), a), &x) in s.idx.iter_mut().zip(s.frac.iter_mut()).zip(s.ang.iter_mut()).zip(xs) {
-                let (ii, ff, phi) = position(x);
-                (*i, *f, *a) = (ii, ff, b0 + b1 * phi);
-            }
-            // four cells at a time, so that the arithmetic runs on vectors
-            // (the four 16-byte reads transposed)
-            let quad = |v: &mut [f32], i: &[i32], f: &[f32], a: &[f32]| {
-                let e = [0, 1, 2, 3].map(|l| k.radial[i[l] as usize]);
-                for l in 0..4 {
+            let last = k.radial.len() - 1;
+            // one pass, LANES cells at a time: the positions on vectors, then
+            // the LANES 16-byte reads, then the arithmetic on vectors again
+            const LANES: usize = 8;
+            let mut vq = row.chunks_exact_mut(LANES);
+            let mut xq = xs.chunks_exact(LANES);
+            for (v, x) in (&mut vq).zip(&mut xq) {
+                let (mut i, mut f, mut a) = ([0i32; LANES], [0f32; LANES], [0f32; LANES]);
+                for l in 0..LANES {
+                    let (ii, ff, phi) = position(x[l]);
+                    (i[l], f[l], a[l]) = (ii, ff, b0 + b1 * phi);
+                }
+                let e: [[f32; 4]; LANES] = std::array::from_fn(|l| k.radial[(i[l] as usize).min(last)]);
+                for l in 0..LANES {
                     v[l] -= a[l] * (e[l][0] + f[l] * e[l][1]) + wv * (e[l][2] + f[l] * e[l][3]);
                 }
-            };
-            let mut vq = row.chunks_exact_mut(4);
-            let (mut iq, mut fq, mut aq) =
-                (s.idx.chunks_exact(4), s.frac.chunks_exact(4), s.ang.chunks_exact(4));
-            for (((v, i), f), a) in (&mut vq).zip(&mut iq).zip(&mut fq).zip(&mut aq) {
-                quad(v, i, f, a);
             }
-            for (((v, &i), &f), &a) in
-                vq.into_remainder().iter_mut().zip(iq.remainder()).zip(fq.remainder()).zip(aq.remainder())
-            {
-                let e = k.radial[i as usize];
-                *v -= a * (e[0] + f * e[1]) + wv * (e[2] + f * e[3]);
+            for (v, &x) in vq.into_remainder().iter_mut().zip(xq.remainder()) {
+                let (i, f, phi) = position(x);
+                let e = k.radial[(i as usize).min(last)];
+                *v -= (b0 + b1 * phi) * (e[0] + f * e[1]) + wv * (e[2] + f * e[3]);
             }
         }
         None => {
@@ -547,15 +581,40 @@ impl<'a> Eval<'a> {
         Self { kernel, xs, people, wv: wv as f32, y0: grid.min[1], res: grid.resolution }
     }
 
-    /// Adds the people's terms to row `j` (which holds `P^O`).
+    /// Adds the people's terms to row `j` (which holds `P^O`), each within
+    /// its reach.
     fn row(&self, j: usize, row: &mut [f32], scratch: &mut RowScratch) {
         let y = (self.y0 + (j as f64 + 0.5) * self.res) as f32;
+        let reach = self.kernel.reach;
         for &(p, wimg) in &self.people {
+            let (lo, hi) = self.span(p.0, y - p.1, reach);
+            if lo >= hi {
+                continue;
+            }
+            let (row, xs) = (&mut row[lo..hi], &self.xs[lo..hi]);
             match &self.kernel.fast {
-                Some(k) => person_row_fast(k, row, &self.xs, p, y, wimg, self.wv, scratch),
-                None => person_row_general(self.kernel, row, &self.xs, p, y, wimg, self.wv),
+                Some(k) => person_row_fast(k, row, xs, p, y, wimg, self.wv, scratch),
+                None => person_row_general(self.kernel, row, xs, p, y, wimg, self.wv),
             }
         }
+    }
+
+    /// The cells `lo..hi` of a row `dy` from a person at `px` that may be
+    /// within `reach` of them (a cell more on either side).
+    fn span(&self, px: f32, dy: f32, reach: f32) -> (usize, usize) {
+        let n = self.xs.len();
+        if !reach.is_finite() {
+            return (0, n);
+        }
+        if dy.abs() >= reach {
+            return (0, 0);
+        }
+        let half = f64::from((reach * reach - dy * dy).sqrt());
+        let x0 = f64::from(self.xs[0]) - 0.5 * self.res;
+        let cell = |x: f64| ((x - x0) / self.res).floor();
+        let lo = (cell(f64::from(px) - half) - 1.0).clamp(0.0, n as f64) as usize;
+        let hi = (cell(f64::from(px) + half) + 2.0).clamp(0.0, n as f64) as usize;
+        (lo, hi)
     }
 }
 
@@ -878,6 +937,40 @@ mod tests {
         }
         let (ix, iy) = grid.cell_of(&Point::new(1.5, 1.25));
         assert_eq!(po.potential()[iy * grid.width + ix], 1.0);
+    }
+
+    #[test]
+    fn far_terms_below_the_cutoff_are_left_out_and_change_nothing_that_matters() {
+        let set = ObstacleSet::new(
+            vec![],
+            Some(Aabb::new(Point::new(0.0, 0.0), Point::new(40.0, 40.0))),
+            None,
+            1.0,
+        );
+        let grid = FieldGrid::over(&set.extent(), 0.1);
+        let po = ObstaclePotential::compute(&set, true, &grid, &ObstacleSettings::default());
+        let kernel = FieldKernel::new(&PeerImage, &PeerVoice, grid.diagonal());
+        // the peer's models fall below 3e-7 beyond about 20 m (the image term's tail)
+        assert!((15.0..25.0).contains(&kernel.reach()), "reach {}", kernel.reach());
+        let full = kernel.clone().without_cutoff();
+        assert_eq!(full.reach(), f32::INFINITY);
+        let people = [
+            person("a", 1.0, 1.0, 0.3, 0.2),
+            person("b", 39.0, 2.0, 2.0, 0.7),
+            person("c", 20.0, 20.0, -1.0, 0.5),
+            person("d", 5.0, 38.0, 3.0, 0.0),
+        ];
+        let cut = evaluate(&po, &kernel, &people, 0.5);
+        let all = evaluate(&po, &full, &people, 0.5);
+        let worst = cut.values.iter().zip(&all.values).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+        assert!(worst <= people.len() as f32 * (TERM_CUTOFF + 1e-7), "largest change {worst}");
+        assert!(worst > 0.0, "some far cells lost a term");
+        assert_eq!(cut.min_index, all.min_index);
+        // a person whose reach covers no cell of the row adds nothing to it
+        let e = Eval::new(&grid, &kernel, &people, 0.5);
+        assert_eq!(e.span(1.0, 30.0, kernel.reach()), (0, 0));
+        let (lo, hi) = e.span(1.0, 0.0, kernel.reach());
+        assert!(lo == 0 && hi < grid.width && hi as f32 * 0.1 > kernel.reach());
     }
 
     #[test]
