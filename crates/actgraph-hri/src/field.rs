@@ -340,9 +340,9 @@ fn floor_index(t: f32) -> (i32, f32) {
     ((r.to_bits() as i32).wrapping_sub(0x4B40_0000), r - MAGIC)
 }
 
-/// Scratch rows for [`person_row_fast`]: per cell of a row, the radial
-/// table index and fraction and the weighted angle factor (or the angle
-/// table index and fraction).
+/// Scratch rows for [`person_row_fast`] with a tabulated angle factor: per
+/// cell of a row, the radial table index and fraction and the angle table
+/// fraction and index (the affine path needs none).
 #[derive(Debug, Default)]
 struct RowScratch {
     idx: Vec<i32>,
@@ -375,9 +375,6 @@ fn person_row_fast(
     let lastf = (k.radial.len() - 1) as f32;
     let inv = k.inv_step;
     let n = row.len();
-    s.idx.resize(n, 0);
-    s.frac.resize(n, 0.0);
-    s.ang.resize(n, 0.0);
     let position = |x: f32| {
         let dx = x - px;
         let t = (dx * dx + dy2).sqrt() * inv;
@@ -415,6 +412,9 @@ fn person_row_fast(
             }
         }
         None => {
+            s.idx.resize(n, 0);
+            s.frac.resize(n, 0.0);
+            s.ang.resize(n, 0.0);
             s.aidx.resize(n, 0);
             let alastf = (k.angular.len() - 1) as f32;
             let ia = k.inv_angle_step;
@@ -726,14 +726,14 @@ mod parallel_tests {
     use crate::settings::ObstacleSettings;
     use actgraph_geometry::{Aabb, ObstacleSet};
 
+    /// A square room of `side` metres with nothing in it.
+    pub(super) fn open_room(side: f64) -> ObstacleSet {
+        ObstacleSet::new(vec![], Some(Aabb::new(Point::new(0.0, 0.0), Point::new(side, side))), None, 1.0)
+    }
+
     #[test]
     fn parallel_evaluation_is_identical() {
-        let set = ObstacleSet::new(
-            vec![],
-            Some(Aabb::new(Point::new(0.0, 0.0), Point::new(10.0, 10.0))),
-            None,
-            1.0,
-        );
+        let set = open_room(10.0);
         let grid = FieldGrid::over(&set.extent(), 0.05);
         assert!(grid.len() >= PARALLEL_MIN_CELLS);
         let po = ObstaclePotential::compute(&set, true, &grid, &ObstacleSettings::default());
@@ -941,12 +941,7 @@ mod tests {
 
     #[test]
     fn far_terms_below_the_cutoff_are_left_out_and_change_nothing_that_matters() {
-        let set = ObstacleSet::new(
-            vec![],
-            Some(Aabb::new(Point::new(0.0, 0.0), Point::new(40.0, 40.0))),
-            None,
-            1.0,
-        );
+        let set = super::parallel_tests::open_room(40.0);
         let grid = FieldGrid::over(&set.extent(), 0.1);
         let po = ObstaclePotential::compute(&set, true, &grid, &ObstacleSettings::default());
         let kernel = FieldKernel::new(&PeerImage, &PeerVoice, grid.diagonal());

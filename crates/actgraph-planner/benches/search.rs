@@ -372,14 +372,7 @@ fn bench_grid(c: &mut Criterion) {
     group.bench_function("shortest_path_off_diagonal", |b| {
         b.iter(|| sg.shortest_path(black_box(start), black_box(off_diagonal), &mut scratch))
     });
-    let mut k = 0;
-    group.bench_function("shortest_path_random64", |b| {
-        b.iter(|| {
-            k = (k + 1) % pairs.len();
-            let (s, t) = pairs[k];
-            sg.shortest_path(black_box(s), black_box(t), &mut scratch)
-        })
-    });
+    bench_random_pairs(&mut group, &sg, &pairs, &mut scratch);
     group.bench_function("petgraph_dijkstra", |b| {
         b.iter(|| petgraph::algo::dijkstra(&pg, black_box(NodeIndex::new(0)), Some(goal_ix), |e| *e.weight()))
     });
@@ -396,6 +389,23 @@ fn bench_grid(c: &mut Criterion) {
     });
     group.bench_function("searchgraph_new", |b| b.iter(|| SearchGraph::new(black_box(&g))));
     group.finish();
+}
+
+/// `shortest_path_random64`: one goal query per iteration, over `pairs` in turn.
+fn bench_random_pairs(
+    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    sg: &SearchGraph,
+    pairs: &[(u32, u32)],
+    scratch: &mut SearchScratch,
+) {
+    let mut k = 0;
+    group.bench_function("shortest_path_random64", |b| {
+        b.iter(|| {
+            k = (k + 1) % pairs.len();
+            let (s, t) = pairs[k];
+            sg.shortest_path(black_box(s), black_box(t), scratch)
+        })
+    });
 }
 
 fn bench_layers(c: &mut Criterion) {
@@ -457,14 +467,7 @@ fn bench_layers(c: &mut Criterion) {
                 .sum::<f64>()
         })
     });
-    let mut k = 0;
-    group.bench_function("shortest_path_random64", |b| {
-        b.iter(|| {
-            k = (k + 1) % pairs.len();
-            let (s, t) = pairs[k];
-            sg.shortest_path(black_box(s), black_box(t), &mut scratch)
-        })
-    });
+    bench_random_pairs(&mut group, &sg, &pairs, &mut scratch);
     group.finish();
 }
 

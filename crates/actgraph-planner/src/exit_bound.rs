@@ -100,8 +100,8 @@ pub(crate) struct ExitBound {
     goal_start: Vec<u32>,
     /// `D(e)` per arc of [`ExitArcs`].
     arc_bound: Vec<f64>,
-    /// `(tail, D)` of the arcs with a finite `D`, by layer, cheapest first.
-    exits: Vec<(Point, f64)>,
+    /// `(layer, D, tail)` of the arcs with a finite `D`, by layer, cheapest first.
+    exits: Vec<(u32, f64, Point)>,
     /// Per dense layer `a`, `exits[exit_start[a]..exit_start[a + 1]]`.
     exit_start: Vec<u32>,
     heap: BinaryHeap<Reverse<(u64, u32)>>,
@@ -166,19 +166,18 @@ impl ExitBound {
         }
         // the leaving arcs of each layer, cheapest first
         self.exits.clear();
-        let mut order: Vec<(u32, f64, Point)> = arcs
-            .arcs
-            .iter()
-            .zip(&self.arc_bound)
-            .filter(|(_, d)| d.is_finite())
-            .map(|(e, &d)| (e.from, d, e.tail))
-            .collect();
-        order.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        self.exits.extend(
+            arcs.arcs
+                .iter()
+                .zip(&self.arc_bound)
+                .filter(|(_, d)| d.is_finite())
+                .map(|(e, &d)| (e.from, d, e.tail)),
+        );
+        self.exits.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
         self.exit_start.clear();
         self.exit_start.resize(lc + 1, 0);
-        for &(layer, d, tail) in &order {
+        for &(layer, _, _) in &self.exits {
             self.exit_start[layer as usize + 1] += 1;
-            self.exits.push((tail, d));
         }
         for a in 0..lc {
             self.exit_start[a + 1] += self.exit_start[a];
@@ -195,7 +194,7 @@ impl ExitBound {
             best = best.min(self.dist(p, &g.1));
         }
         let (lo, hi) = (self.exit_start[layer] as usize, self.exit_start[layer + 1] as usize);
-        for (x, d) in &self.exits[lo..hi] {
+        for (_, d, x) in &self.exits[lo..hi] {
             if *d >= best {
                 break;
             }

@@ -6,7 +6,7 @@
 //! prior graph plan as well as rebuilt ones.
 
 use crate::common::{fixture, registry};
-use crate::reference::Reference;
+use crate::exact_reference::reference_without;
 use actgraph_builder::{
     ActionBuild, ActionInput, EdgeKind, Method, MovementSettings, NodeKind, build_action_graph,
 };
@@ -262,16 +262,8 @@ proptest! {
         // initial world has a way; 1 cm either side of the radius absorbs
         // tangent cases
         let reachable = |without: &[&str], r: f64| {
-            let shapes: Vec<_> = scene
-                .objects
-                .iter()
-                .filter(|o| !without.contains(&o.id.as_str()))
-                .map(|o| o.shape.placed(&o.pose))
-                .collect();
             let goal = scene.task.goal.position.expect("a goal position");
-            Reference::new(&shapes, &scene.bounds.expect("bounds"), r)
-                .shortest(&scene.robot.pose.position(), &goal)
-                .is_some()
+            reference_without(&scene, without, r).shortest(&scene.robot.pose.position(), &goal).is_some()
         };
         if reachable(&[], r + 0.01) {
             prop_assert!(strategies[0].feasible, "the reference has a way, the plan has none");

@@ -17,16 +17,22 @@ const MAX_EXCESS: f64 = 0.05;
 /// The reference of a scene with bounds: every object except carried or
 /// supported ones, and every plain polygon, grown by the footprint radius.
 fn reference_of(scene: &Scene) -> Reference {
+    reference_without(scene, &[], scene.robot.footprint.radius())
+}
+
+/// [`reference_of`] without the objects `without` (a predicted world),
+/// grown by `r`.
+pub(crate) fn reference_without(scene: &Scene, without: &[&str], r: f64) -> Reference {
     let skip = scene.carried_or_supported();
     let mut shapes: Vec<PlacedShape> = scene
         .objects
         .iter()
-        .filter(|o| !skip.contains(&o.id.as_str()))
+        .filter(|o| !skip.contains(&o.id.as_str()) && !without.contains(&o.id.as_str()))
         .map(|o| o.shape.placed(&o.pose))
         .collect();
     shapes.extend(scene.obstacles.iter().map(|p| PlacedShape::Polygon { vertices: p.clone() }));
     let bounds = scene.bounds.expect("the reference needs bounds");
-    Reference::new(&shapes, &bounds, scene.robot.footprint.radius())
+    Reference::new(&shapes, &bounds, r)
 }
 
 pub(crate) fn reference_cost(scene: &Scene) -> Option<f64> {
