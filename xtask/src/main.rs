@@ -17,15 +17,6 @@ mod verify;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 
-use actgraph_plugin_expression_reliability as _;
-use actgraph_plugin_image_reliability as _;
-use actgraph_plugin_manipulation_actions as _;
-use actgraph_plugin_manipulator as _;
-use actgraph_plugin_mobile_base as _;
-use actgraph_plugin_speaker as _;
-use actgraph_plugin_speech_actions as _;
-use actgraph_plugin_voice_reliability as _;
-use actgraph_plugin_wdag_actions as _;
 
 #[derive(Debug, Parser)]
 #[command(name = "xtask", about = "actgraph's long jobs")]
@@ -58,14 +49,12 @@ fn workspace_root() -> PathBuf {
 }
 
 fn main() -> std::process::ExitCode {
-    let _ = (
-        actgraph_plugin_mobile_base::CAPABILITIES,
-        actgraph_plugin_speaker::CAPABILITIES,
-        actgraph_plugin_manipulator::CAPABILITIES,
-        actgraph_plugin_speech_actions::NAMES,
-        actgraph_plugin_manipulation_actions::NAMES,
-        actgraph_plugin_wdag_actions::NAMES,
-    );
+    // the built-in plugins, linked through the facade (the registries the
+    // verify and peer steps build from inventory find them)
+    if let Err(e) = actgraph::Plugins::builtin() {
+        eprintln!("xtask: plugins: {e}");
+        return std::process::ExitCode::FAILURE;
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Verify { filter } => verify::run(&workspace_root(), filter.as_deref()),

@@ -35,7 +35,7 @@
 use actgraph_builder::{Method, MovementSettings};
 use actgraph_hri::field::{Field, ObstaclePotential, evaluate, evaluate_parallel};
 use actgraph_hri::{HriSetup, ModelRegistry};
-use actgraph_planner::{PlanSettings, best_strategy, build, plan_strategies};
+use actgraph_planner::{PlanSettings, best_strategy, plan_strategies};
 use actgraph_scene::{LoadOptions, Scene, SubsystemRegistry, load_scene, parse_scene_str};
 use anyhow::{Context, bail};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -44,9 +44,6 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-use actgraph_plugin_expression_reliability as _;
-use actgraph_plugin_image_reliability as _;
-use actgraph_plugin_voice_reliability as _;
 
 /// The build-time target: the peer's `timing_ms.build` over ours.
 const TARGET_RATIO: f64 = 20.0;
@@ -169,11 +166,6 @@ pub(crate) fn run(root: &Path, args: &PeerArgs) -> anyhow::Result<bool> {
     if cfg!(debug_assertions) {
         return rerun_release(root);
     }
-    let _ = (
-        actgraph_plugin_image_reliability::NAME,
-        actgraph_plugin_voice_reliability::NAME,
-        actgraph_plugin_expression_reliability::NAME,
-    );
     let peer = root.join("../shared/peers/python");
     let peer = std::fs::canonicalize(&peer).unwrap_or(peer);
     if !peer.join("baseline.py").is_file() {
@@ -380,6 +372,13 @@ fn scene_list(root: &Path, peer: &Path, dir: Option<&Path>) -> anyhow::Result<Ve
 /// Loads a scene for us. A JSON scene whose knowledge cannot be read is
 /// loaded without it (the geometric build never reads knowledge, and the
 /// peer ignores it too); the note says so.
+/// Our movement graph of a scene, as `actgraph graph --method geometric` builds it.
+fn ours_build(scene: &Scene, movement: &MovementSettings) -> Result<actgraph::Built, actgraph::Error> {
+    let mut planner = actgraph::Planner::builtin()?;
+    planner.movement = movement.clone();
+    planner.session(scene.clone())?.build(Method::Geometric)
+}
+
 fn load_ours(path: &Path, reg: &SubsystemRegistry) -> Result<(Scene, Option<String>), String> {
     let opts = LoadOptions { subsystems: reg, check_positions: true };
     match load_scene(path, &opts) {
@@ -481,7 +480,7 @@ fn compare(
             None => p,
         });
         bar.set_message(format!("{name}: ours build {}/{repeat}", r + 1));
-        let built = build(&scene, Method::Geometric, &movement).map_err(|e| format!("ours: {e}"))?;
+        let built = ours_build(&scene, &movement).map_err(|e| format!("ours: {e}"))?;
         best_build = best_build.min(ms(built.build_time));
         let t0 = Instant::now();
         let strategies =

@@ -6,17 +6,15 @@
 //! still joins the plan (the movement in and out sweeps free). Fails when a
 //! refined position collides or leaves the plan.
 
-use actgraph_builder::{Method, MovementSettings, RefineProblem, RefineSettings, refine_position};
+use actgraph_builder::{Method, RefineProblem, RefineSettings, refine_position};
 use actgraph_geometry::Point;
-use actgraph_planner::{PlanSettings, plan_scene, scene_knowledge};
-use actgraph_scene::{LoadOptions, SubsystemRegistry, load_scene};
 use anyhow::Context;
 use indicatif::ProgressBar;
 use std::path::Path;
 
 /// Runs the refinement; Ok(false) when a refined position breaks the plan.
 pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
-    let registry = SubsystemRegistry::from_inventory().map_err(|e| anyhow::anyhow!("{e}"))?;
+    let planner = actgraph::Planner::builtin()?;
     let dir = root.join("fixtures/scenes");
     let mut scenes: Vec<_> = std::fs::read_dir(&dir)
         .with_context(|| format!("reading {}", dir.display()))?
@@ -31,15 +29,13 @@ pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
     let mut broken = 0;
     for path in &scenes {
         bar.set_message(path.file_stem().unwrap_or_default().to_string_lossy().to_string());
-        let scene = load_scene(path, &LoadOptions { subsystems: &registry, check_positions: true })
-            .map_err(|e| anyhow::anyhow!("{e}"))?;
-        let Some((knowledge, _)) = scene_knowledge(&scene).map_err(|e| anyhow::anyhow!("{e}"))? else {
+        let session = planner.load(path).map_err(|e| anyhow::anyhow!("{e}"))?;
+        let scene = session.scene();
+        let Some(knowledge) = session.knowledge() else {
             bar.inc(1);
             continue;
         };
-        let planned =
-            plan_scene(&scene, Method::Full, &MovementSettings::default(), &PlanSettings::default())
-                .map_err(|e| anyhow::anyhow!("{e}"))?;
+        let planned = session.plan(Method::Full).map_err(|e| anyhow::anyhow!("{e}"))?;
         let Some(best) = planned.best else {
             bar.inc(1);
             continue;
@@ -55,7 +51,8 @@ pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
                 candidate: Point::new(at[0], at[1]),
                 target: object.pose.position(),
                 facing,
-                appropriate_distance: record.appropriate_distance,
+                // the record's d^a is from the target's outline; the program keeps a centre distance
+                appropriate_distance: record.appropriate_distance + object.shape.circumradius(),
                 obstacles: set,
                 footprint: &scene.robot.footprint,
             };

@@ -8,9 +8,8 @@
 //! side-by-side table. Every movement step of every feasible strategy is
 //! also re-checked for collisions.
 
-use actgraph_builder::{Method, MovementSettings};
-use actgraph_planner::{PlanSettings, plan_scene};
-use actgraph_scene::{LoadOptions, SubsystemRegistry, load_scene};
+use actgraph_builder::Method;
+use actgraph_scene::SubsystemRegistry;
 use anyhow::{Context, bail};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Deserialize;
@@ -109,13 +108,14 @@ fn check_run(
     registry: &SubsystemRegistry,
 ) -> anyhow::Result<Vec<Row>> {
     let scene_path = file.parent().expect("expectation in a folder").join(&exp.scene);
-    let scene = load_scene(&scene_path, &LoadOptions { subsystems: registry, check_positions: true })
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    let _ = registry;
+    let planner = actgraph::Planner::builtin()?;
+    let session = planner.load(&scene_path).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let scene = session.scene();
     let Some(method) = Method::from_name(&run.method) else {
         bail!("{}: unknown method '{}'", file.display(), run.method);
     };
-    let planned = plan_scene(&scene, method, &MovementSettings::default(), &PlanSettings::default())
-        .map_err(|e| anyhow::anyhow!("{}: {e}", scene_path.display()))?;
+    let planned = session.plan(method).map_err(|e| anyhow::anyhow!("{}: {e}", scene_path.display()))?;
     let fixture = file.file_stem().unwrap_or_default().to_string_lossy().to_string();
     let mut rows = Vec::new();
     let mut general = Vec::new();
@@ -163,7 +163,7 @@ fn check_run(
             general.push(format!("best steps {got:?}, expected {want:?}"));
         }
     }
-    let wdag = planned.built.wdag.as_ref();
+    let wdag = planned.built.states.as_ref();
     if let Some([lo, hi]) = run.world_states {
         let n = wdag.map_or(graph.layers.len(), |w| w.world_states);
         if n < lo || n > hi {

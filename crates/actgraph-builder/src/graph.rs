@@ -45,7 +45,23 @@ pub enum EdgeKind {
     Link,
     /// An action (non-movement).
     Action,
+    /// A zero-cost directed edge from an entry node of a goal layer into
+    /// its relation-only goal node (never a step of a plan).
+    Arrival,
 }
+
+impl EdgeKind {
+    /// Whether the edge is movement inside a layer (GVD, shortcut, link).
+    pub fn is_movement(self) -> bool {
+        matches!(self, EdgeKind::Gvd | EdgeKind::Shortcut | EdgeKind::Link)
+    }
+}
+
+/// The `action` text of movement edges (and of movement steps of a plan).
+pub const MOVEMENT: &str = "movement";
+
+/// The `action` text of arrival edges ([`EdgeKind::Arrival`]).
+pub const ARRIVAL: &str = "arrive";
 
 impl From<MoveEdgeKind> for EdgeKind {
     fn from(k: MoveEdgeKind) -> Self {
@@ -83,7 +99,7 @@ pub struct Edge {
     pub cost: f64,
     /// What it is.
     pub kind: EdgeKind,
-    /// The action label (`movement` for movement edges).
+    /// The action label ([`MOVEMENT`] for movement edges, [`ARRIVAL`] for arrivals).
     pub action: String,
     /// The action's target object, if any.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -172,7 +188,7 @@ impl ActionGraph {
                 to: base + b,
                 cost: (pb - pa).norm(),
                 kind: kind.into(),
-                action: "movement".into(),
+                action: MOVEMENT.into(),
                 target: None,
                 undirected: true,
             });
@@ -194,7 +210,7 @@ impl ActionGraph {
             to: b,
             cost,
             kind: EdgeKind::Link,
-            action: "movement".into(),
+            action: MOVEMENT.into(),
             target: None,
             undirected: true,
         });
@@ -209,6 +225,19 @@ impl ActionGraph {
             kind: EdgeKind::Action,
             action: action.to_string(),
             target: Some(target.to_string()),
+            undirected: false,
+        });
+    }
+
+    /// Adds a zero-cost directed arrival edge into a relation-only goal node.
+    pub fn add_arrival(&mut self, from: NodeId, goal: NodeId) {
+        self.edges.push(Edge {
+            from,
+            to: goal,
+            cost: 0.0,
+            kind: EdgeKind::Arrival,
+            action: ARRIVAL.to_string(),
+            target: None,
             undirected: false,
         });
     }

@@ -38,4 +38,4 @@ pub use footprint::Footprint;
 pub use grid::{CellState, GridClearance, OccupancyGrid};
 pub use obstacles::{Obstacle, ObstacleId, ObstacleKind, ObstacleSet};
 pub use pose::Pose2;
-pub use shape::{PlacedShape, Shape};
+pub use shape::{Disc, PlacedShape, Shape};

@@ -120,6 +120,27 @@ pub fn validate_polygon(pts: &[[f64; 2]]) -> Result<(), GeometryError> {
     Ok(())
 }
 
+/// A disc in the map frame: a keep-out zone, a size bound.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Disc {
+    /// Centre in the map frame.
+    pub center: Point,
+    /// Radius, metres.
+    pub radius: f64,
+}
+
+impl Disc {
+    /// A disc.
+    pub fn new(center: Point, radius: f64) -> Self {
+        Self { center, radius }
+    }
+
+    /// The disc as a placed shape.
+    pub fn to_shape(&self) -> PlacedShape {
+        PlacedShape::Circle { center: self.center, radius: self.radius }
+    }
+}
+
 /// A shape placed in the map frame: a disc, or a counter-clockwise polygon.
 #[derive(Debug, Clone, PartialEq)]
 pub enum PlacedShape {
@@ -165,6 +186,50 @@ impl PlacedShape {
         }
     }
 
+    /// The circumscribed radius about [`PlacedShape::center`]: the disc's
+    /// radius, or the largest distance from the vertex centroid to a
+    /// vertex. (parry's bounding sphere is centred on the bounding box, not
+    /// on this centre, so it is not used here: keep-out discs and size
+    /// limits are defined about the centre.)
+    pub fn circumradius(&self) -> f64 {
+        match self {
+            PlacedShape::Circle { radius, .. } => *radius,
+            PlacedShape::Polygon { vertices } => {
+                let c = self.center();
+                vertices.iter().map(|v| (v - c).norm()).fold(0.0, f64::max)
+            }
+        }
+    }
+
+    /// The disc about the centre that contains the shape, grown by `margin`.
+    pub fn enclosing_disc(&self, margin: f64) -> Disc {
+        Disc { center: self.center(), radius: self.circumradius() + margin }
+    }
+
+    /// How far from the centre, along the unit direction `dir`, a point is
+    /// `distance` from the outline (on the outside): `radius + distance` for
+    /// a disc; for a polygon found by bisection to 1e-9 m (exact for convex
+    /// shapes, where the distance grows along the ray).
+    pub fn ray_to_offset(&self, dir: &crate::Vector, distance: f64) -> f64 {
+        let distance = distance.max(0.0);
+        match self {
+            PlacedShape::Circle { radius, .. } => radius + distance,
+            PlacedShape::Polygon { .. } => {
+                let c = self.center();
+                let (mut lo, mut hi) = (0.0, self.circumradius() + distance + 1e-6);
+                while hi - lo > 1e-9 {
+                    let mid = 0.5 * (lo + hi);
+                    if self.distance_to_point(&(c + dir * mid)) < distance {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                hi
+            }
+        }
+    }
+
     /// A representative centre (disc centre or vertex centroid).
     pub fn center(&self) -> Point {
         match self {
@@ -202,6 +267,20 @@ mod tests {
         assert!(Shape::Polygon(vec![[0.0, 0.0], [1.0, 0.0]]).validate().is_err());
         assert!(Shape::Polygon(vec![[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]).validate().is_err());
         assert!(Shape::Polygon(vec![[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]).validate().is_err());
+    }
+
+    #[test]
+    fn circumradius_and_ray_offsets_are_about_the_centre() {
+        let b = Shape::Box([2.0, 1.0]).placed(&Pose2::new(1.0, 1.0, 0.3));
+        assert!((b.circumradius() - 1.25_f64.sqrt()).abs() < 1e-12);
+        let d = b.enclosing_disc(0.5);
+        assert!((d.radius - 1.25_f64.sqrt() - 0.5).abs() < 1e-12 && (d.center - Point::new(1.0, 1.0)).norm() < 1e-12);
+        let c = Shape::Circle(0.2).placed(&Pose2::new(0.0, 0.0, 0.0));
+        assert_eq!(c.circumradius(), 0.2);
+        assert_eq!(c.ray_to_offset(&crate::Vector::new(0.0, 1.0), 0.3), 0.5);
+        let dir = crate::Vector::new(0.3_f64.cos(), 0.3_f64.sin());
+        let t = b.ray_to_offset(&dir, 0.4);
+        assert!((b.distance_to_point(&(b.center() + dir * t)) - 0.4).abs() < 1e-6);
     }
 
     #[test]

@@ -13,7 +13,8 @@
 //! (`use actgraph_plugin_image_reliability as _;`), or the linker drops its
 //! registration.
 
-use actgraph_scene::registry::NamedRegistry;
+use actgraph_scene::registry::{Registration, Registry, RegistryError};
+use std::ops::Deref;
 use std::fmt;
 
 /// One named constant of a model.
@@ -127,27 +128,36 @@ impl fmt::Debug for ModelRegistration {
 
 inventory::collect!(ModelRegistration);
 
-/// Why the registry could not be built.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum RegistryError {
-    /// Two plugins registered the same name.
-    #[error("reliability model '{0}' is registered twice")]
-    Duplicate(String),
-}
-
-impl actgraph_scene::registry::Registration for ModelRegistration {
+impl Registration for ModelRegistration {
+    type Item = ModelConstructor;
     fn name(&self) -> &'static str {
         self.name
     }
+    fn description(&self) -> &'static str {
+        self.description
+    }
+    fn item(&self) -> ModelConstructor {
+        self.construct
+    }
 }
 
-/// The known reliability models by name.
-#[derive(Debug)]
-pub struct ModelRegistry {
-    entries: NamedRegistry<ModelRegistration>,
+/// The known reliability models by name ([`Registry`] of constructors).
+#[derive(Debug, Clone)]
+pub struct ModelRegistry(Registry<ModelConstructor>);
+
+impl Deref for ModelRegistry {
+    type Target = Registry<ModelConstructor>;
+    fn deref(&self) -> &Self::Target {
+        &self.0
+    }
 }
 
 impl ModelRegistry {
+    /// An empty registry.
+    pub fn empty() -> Self {
+        Self(Registry::new("reliability model"))
+    }
+
     /// Collects every linked registration; duplicate names are an error.
     pub fn from_inventory() -> Result<Self, RegistryError> {
         Self::from_registrations(inventory::iter::<ModelRegistration>)
@@ -157,18 +167,18 @@ impl ModelRegistry {
     pub fn from_registrations(
         regs: impl IntoIterator<Item = &'static ModelRegistration>,
     ) -> Result<Self, RegistryError> {
-        let entries = NamedRegistry::new(regs).map_err(|n| RegistryError::Duplicate(n.to_string()))?;
-        Ok(Self { entries })
+        Registry::collect("reliability model", regs).map(Self)
     }
 
-    /// Names in sorted order.
-    pub fn names(&self) -> Vec<&'static str> {
-        self.entries.names()
-    }
-
-    /// The one-line description of a model.
-    pub fn description(&self, name: &str) -> Option<&'static str> {
-        self.entries.get(name).map(|r| r.description)
+    /// Adds a model constructor under `name`; a name already registered is an error.
+    pub fn with(
+        mut self,
+        name: &'static str,
+        description: &'static str,
+        construct: ModelConstructor,
+    ) -> Result<Self, RegistryError> {
+        self.0.insert(name, description, construct)?;
+        Ok(self)
     }
 
     /// A model from its name and params. An unknown name is an error on
@@ -179,15 +189,12 @@ impl ModelRegistry {
         name: &str,
         params: &serde_json::Value,
     ) -> Result<Box<dyn ReliabilityModel>, ModelError> {
-        match self.entries.get(name) {
-            Some(r) => (r.construct)(params).map_err(|e| ModelError {
+        match self.get(name) {
+            Ok(construct) => construct(params).map_err(|e| ModelError {
                 field: if e.field.is_empty() { "params".into() } else { format!("params.{}", e.field) },
                 message: e.message,
             }),
-            None => Err(ModelError::new(
-                "model",
-                self.entries.unknown("reliability model", name, "reliability-model"),
-            )),
+            Err(e) => Err(ModelError::new("model", e.to_string())),
         }
     }
 }
@@ -258,7 +265,7 @@ mod tests {
     fn duplicates_are_rejected() {
         assert_eq!(
             ModelRegistry::from_registrations([&A, &B]).unwrap_err(),
-            RegistryError::Duplicate("voice".into())
+            RegistryError::Duplicate { kind: "reliability model", name: "voice".into() }
         );
     }
 

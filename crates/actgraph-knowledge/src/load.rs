@@ -3,16 +3,17 @@
 //! the field.
 
 use crate::affordance::{Affordance, ObjectSet};
-use crate::plugin::ActionRegistry;
 use crate::record::{ActionKnowledge, TARGET};
 use actgraph_scene::{KnowledgeSource, SceneError};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
-/// A knowledge file.
+/// A Chapter 2 knowledge file (the affordance table and action records),
+/// as written; [`AffordanceKnowledge::lower`] turns it into the one action
+/// model ([`crate::Knowledge`]).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Knowledge {
+pub struct AffordanceKnowledge {
     /// Free text naming the source (dissertation chapter, lab ...).
     #[serde(default)]
     pub description: String,
@@ -43,7 +44,7 @@ impl Origin {
     }
 }
 
-impl Knowledge {
+impl AffordanceKnowledge {
     /// The action record with this label.
     pub fn action(&self, label: &str) -> Option<&ActionKnowledge> {
         self.actions.iter().find(|a| a.label == label)
@@ -66,18 +67,6 @@ impl Knowledge {
                     .collect(),
             ),
         }
-    }
-
-    /// Checks that every record's plugin is linked; the error names the
-    /// record's field and lists the known plugins.
-    pub fn check_plugins(&self, plugins: &ActionRegistry) -> Result<(), SceneError> {
-        for (i, a) in self.actions.iter().enumerate() {
-            if let Err(msg) = plugins.get(a.plugin_name()) {
-                let field = if a.plugin.is_some() { "plugin" } else { "label" };
-                return Err(self.origin.error(format!("actions[{i}].{field}"), msg));
-            }
-        }
-        Ok(())
     }
 
     fn validate(&self) -> Result<(), SceneError> {
@@ -162,11 +151,14 @@ fn origin(source: &KnowledgeSource, scene: &Path) -> Origin {
     }
 }
 
-/// Loads and validates knowledge. Errors name the knowledge file (or the
-/// scene file with field `knowledge.*` for inline knowledge).
-pub fn load_knowledge(source: &KnowledgeSource, scene: &Path) -> Result<Knowledge, SceneError> {
+/// Loads and validates Chapter 2 knowledge. Errors name the knowledge file
+/// (or the scene file with field `knowledge.*` for inline knowledge).
+pub fn load_affordance_knowledge(
+    source: &KnowledgeSource,
+    scene: &Path,
+) -> Result<AffordanceKnowledge, SceneError> {
     let org = origin(source, scene);
-    let mut k: Knowledge = match source {
+    let mut k: AffordanceKnowledge = match source {
         KnowledgeSource::Inline(v) => serde_path_to_error::deserialize(v.clone())
             .map_err(|e| org.error(e.path().to_string(), e.into_inner().to_string()))?,
         KnowledgeSource::File(p) => {
@@ -194,8 +186,8 @@ pub fn load_knowledge(source: &KnowledgeSource, scene: &Path) -> Result<Knowledg
 mod tests {
     use super::*;
 
-    fn inline(v: serde_json::Value) -> Result<Knowledge, SceneError> {
-        load_knowledge(&KnowledgeSource::Inline(v), Path::new("s.json"))
+    fn inline(v: serde_json::Value) -> Result<AffordanceKnowledge, SceneError> {
+        load_affordance_knowledge(&KnowledgeSource::Inline(v), Path::new("s.json"))
     }
 
     #[test]

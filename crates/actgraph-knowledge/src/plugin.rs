@@ -1,196 +1,202 @@
 //! Action plugins: the [`ActionPlugin`] trait, the inventory registration
 //! record and the registry built from it.
 //!
-//! The knowledge says *what* an action is (target label, appropriate
-//! distance, influenced object, effect, cost); the plugin says how it binds
-//! to concrete objects, where it can be executed and what it changes. The
-//! builder asks the plugin named by each record ([`ActionKnowledge::plugin_name`])
-//! and has no special case for any action. A plugin crate registers with
-//! ```text
-//! actgraph_knowledge::inventory::submit! {
-//!     actgraph_knowledge::ActionRegistration::new("speech1", "ask a person to step aside", || Box::new(LetMeThrough))
-//! }
-//! ```
-//! and a binary must link the plugin crate (`use actgraph_plugin_speech_actions as _;`).
+//! The knowledge says *what* an action is (which objects it applies to,
+//! its appropriate distance, effect and cost); a plugin overrides only
+//! what is its own. Every method has a default that follows the record:
 //!
-//! The world-state-dependent action graph (Chapter 3) asks the plugin named
-//! by each WDAG record's label through three more methods, each with a
-//! default so Chapter 2 plugins need not know about them:
-//! [`ActionPlugin::wdag_execution_poses`] (the `N^p` poses around the
-//! target), [`ActionPlugin::wdag_allows`] (a veto on a match) and
-//! [`ActionPlugin::keep_out_discs`] (the zone of a prohibition).
+//! * [`ActionPlugin::allows`]: a veto on a match (the arm lifts only small
+//!   objects); default: yes;
+//! * [`ActionPlugin::execution_poses`]: where the robot stands; default:
+//!   the record's [`Placement`] (eq. 2.3, or `N^p` poses), at the
+//!   appropriate distance from the target's outline;
+//! * [`ActionPlugin::effect`]: the world-state change; default: the one
+//!   the record declares (removal, the effect pattern). Override it to move
+//!   an object (push aside, park) or to change its state and shape (a door
+//!   that opens);
+//! * [`ActionPlugin::keep_out_discs`]: the zone of a prohibition; default:
+//!   one disc about the protected object.
+//!
+//! The name and the description are declared once, in the registration:
+//! ```text
+//! actgraph_knowledge::register_action!("open_door", "open a closed door", OpenDoor);
+//! ```
+//! A binary links the plugin crate by naming it, or adds the plugin to its
+//! `Plugins` set by hand (`docs/writing-a-plugin.md`).
 
-use crate::record::ActionKnowledge;
-use crate::wdag::{ActionMatch, Prohibition, WdagAction};
-use actgraph_geometry::{PlacedShape, Point, Pose2};
-use actgraph_scene::Object;
-use actgraph_scene::registry::{NamedRegistry, Registration};
-use actgraph_scene::scene_graph::WorldState;
-use serde::Serialize;
+use crate::model::{Action, Match, Placement};
+use crate::wdag::Prohibition;
+use actgraph_geometry::{Disc, PlacedShape, Point, Pose2};
+use actgraph_scene::registry::{Registration, Registry, RegistryError};
+use actgraph_scene::scene_graph::{ObjectId, StateChange, WorldState};
+use std::borrow::Cow;
 use std::fmt;
+use std::ops::Deref;
+use std::sync::Arc;
 
-/// What association hands a plugin: an action record, an object of its
-/// object set, and the objects satisfying the affordance's `near` condition.
-#[derive(Debug, Clone)]
-pub struct Candidate<'a> {
-    /// The action record.
-    pub record: &'a ActionKnowledge,
-    /// The target object `o^t`.
-    pub target: &'a Object,
-    /// Objects that satisfy the affordance's spatial condition (empty
-    /// without one), nearest first.
-    pub near: Vec<&'a Object>,
+/// A match of an action in a world state, as a plugin sees it.
+#[derive(Debug, Clone, Copy)]
+pub struct MatchContext<'a> {
+    /// The action (lowered knowledge record).
+    pub action: &'a Action,
+    /// The world state the action would be executed in.
+    pub state: &'a WorldState,
+    /// The match: target, influenced object, role binding.
+    pub m: &'a Match,
 }
 
-/// An action bound to concrete objects of a world state.
-#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
-pub struct Binding {
-    /// The action label.
-    pub action: String,
-    /// The target object's id.
-    pub target: String,
-    /// The influenced object's id, when the action changes the world.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub influenced: Option<String>,
-}
-
-/// An action implementation.
-pub trait ActionPlugin: Send + Sync + fmt::Debug {
-    /// The registered name (knowledge records name it in `plugin`, or by label).
-    fn name(&self) -> &'static str;
-    /// One line about it, for listings.
-    fn description(&self) -> &'static str;
-    /// The bindings of one association candidate (none when the action
-    /// cannot apply to it).
-    fn bind(&self, candidate: &Candidate<'_>) -> Vec<Binding>;
-    /// Execution poses for `target`, one per reachable node position in
-    /// `toward` (the builder checks them for collisions and reachability).
-    fn execution_poses(&self, record: &ActionKnowledge, target: &Object, toward: &[Point]) -> Vec<Pose2>;
-    /// Ids of the objects that leave the world when the binding is executed.
-    fn removes(&self, record: &ActionKnowledge, binding: &Binding) -> Vec<String>;
-
-    /// WDAG: the candidate execution poses of `action` around its target
-    /// placed at `pose` with shape `shape` (the builder checks them for the
-    /// footprint and reachability). Default: [`evenly_spaced_poses`], `N^p`
-    /// poses at `d^a` from the target's outline, facing it.
-    fn wdag_execution_poses(&self, action: &WdagAction, pose: &Pose2, shape: &PlacedShape) -> Vec<Pose2> {
-        evenly_spaced_poses(pose, shape, action.appropriate_distance.unwrap_or(0.0), action.action_positions)
+impl MatchContext<'_> {
+    /// The target's id.
+    pub fn target(&self) -> ObjectId {
+        self.m.target
     }
 
-    /// WDAG: whether a match of `action` in `state` may be executed (a
-    /// plugin's veto, e.g. an object too large for the arm). Default: yes.
-    fn wdag_allows(&self, action: &WdagAction, m: &ActionMatch, state: &WorldState) -> bool {
-        let _ = (action, m, state);
+    /// The target's name (its scene id).
+    pub fn target_name(&self) -> &str {
+        self.state.model().name(self.m.target)
+    }
+
+    /// The target's shape placed in the map frame (None when it is at the
+    /// robot or removed).
+    pub fn target_shape(&self) -> Option<Cow<'_, PlacedShape>> {
+        self.state.placed_shape(self.m.target)
+    }
+
+    /// The target's pose (None when it is at the robot or removed).
+    pub fn target_pose(&self) -> Option<Pose2> {
+        self.state.pose(self.m.target)
+    }
+
+    /// Whether the target's circumscribed radius is at most `r` (objects
+    /// without a placed shape pass).
+    pub fn target_within(&self, r: f64) -> bool {
+        self.target_shape().is_none_or(|s| s.circumradius() <= r)
+    }
+}
+
+/// What the builder asks a plugin for: the execution poses of one match.
+#[derive(Debug, Clone, Copy)]
+pub struct PoseRequest<'a> {
+    /// The action.
+    pub action: &'a Action,
+    /// The world state.
+    pub state: &'a WorldState,
+    /// The target's id.
+    pub target: ObjectId,
+    /// The target's pose.
+    pub pose: Pose2,
+    /// The target's shape placed at its pose.
+    pub shape: &'a PlacedShape,
+    /// Positions of the movement nodes next to the target (its Delaunay
+    /// neighbours among the layer's nodes), for placements that aim at
+    /// reachable nodes; empty for [`Placement::Around`].
+    pub toward: &'a [Point],
+}
+
+/// One candidate execution pose.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExecutionPose {
+    /// Where the robot stands, facing the target.
+    pub pose: Pose2,
+    /// The index into [`PoseRequest::toward`] of the node the pose was
+    /// aimed at (eq. 2.3), if any: the builder links the pose to that node
+    /// first and may slide a blocked pose round the target.
+    pub via: Option<usize>,
+}
+
+/// An action implementation. Every method has a default that follows the
+/// knowledge record; a plugin overrides only what is its own.
+pub trait ActionPlugin: Send + Sync + fmt::Debug {
+    /// Whether a match may be executed (a veto). Default: yes.
+    fn allows(&self, ctx: &MatchContext<'_>) -> bool {
+        let _ = ctx;
         true
     }
 
-    /// WDAG prohibitions: the discs `(centre, radius)` the robot's footprint
-    /// must stay out of around a protected object. Default: one disc
-    /// covering the keep-out zone ([`Prohibition::zone_disc`]).
-    fn keep_out_discs(&self, prohibition: &Prohibition) -> Vec<(Point, f64)> {
+    /// Candidate execution poses of a match; the builder checks them for
+    /// the footprint and reachability. Default: [`default_execution_poses`].
+    fn execution_poses(&self, req: &PoseRequest<'_>) -> Vec<ExecutionPose> {
+        default_execution_poses(req)
+    }
+
+    /// The world-state change of executing a match. `declared` is what the
+    /// knowledge says (removal of the influenced object, the effect
+    /// pattern); the default returns it unchanged.
+    fn effect(&self, ctx: &MatchContext<'_>, declared: StateChange) -> StateChange {
+        let _ = ctx;
+        declared
+    }
+
+    /// For a prohibition: the discs the robot's footprint must stay out of
+    /// around the protected object. Default: one disc covering the
+    /// keep-out zone ([`Prohibition::zone_disc`]).
+    fn keep_out_discs(&self, prohibition: &Prohibition) -> Vec<Disc> {
         vec![prohibition.zone_disc()]
     }
+}
+
+/// The execution poses the record's placement gives: eq. 2.3 towards each
+/// reachable node ([`pose_toward`]), or `N^p` poses evenly spaced around
+/// the target ([`evenly_spaced_poses`]); at the appropriate distance from
+/// the target's outline, facing its centre.
+pub fn default_execution_poses(req: &PoseRequest<'_>) -> Vec<ExecutionPose> {
+    let d = req.action.appropriate_distance;
+    match req.action.placement {
+        Placement::TowardReachable => req
+            .toward
+            .iter()
+            .enumerate()
+            .filter_map(|(i, p)| pose_toward(req.shape, d, p).map(|pose| ExecutionPose { pose, via: Some(i) }))
+            .collect(),
+        Placement::Around(n) => evenly_spaced_poses(&req.pose, req.shape, d, n)
+            .into_iter()
+            .map(|pose| ExecutionPose { pose, via: None })
+            .collect(),
+    }
+}
+
+/// Eq. 2.3 with the distance measured from the outline: the point on the
+/// ray from the target's centre `p^o` towards the reachable position `p^r`
+/// whose distance to the target's outline is `distance`, facing the
+/// target: `p^a = p^o + t (p^r - p^o) / |p^r - p^o|` with `t` from
+/// [`PlacedShape::ray_to_offset`] (`radius + distance` for a disc). None
+/// when `p^r` is the centre.
+pub fn pose_toward(shape: &PlacedShape, distance: f64, toward: &Point) -> Option<Pose2> {
+    let c = shape.center();
+    let d = toward - c;
+    let n = d.norm();
+    if n < 1e-9 {
+        return None;
+    }
+    let t = shape.ray_to_offset(&(d / n), distance);
+    let q = c + d * (t / n);
+    Some(Pose2::new(q.x, q.y, (-d.y).atan2(-d.x)))
 }
 
 /// `n` poses around a target evenly spaced in angle, starting at the
 /// target's heading (`pose.yaw`, then `+ 2 pi k / n`): on each ray from the
 /// target's centre, the point whose distance to the target's **outline** is
 /// `distance` (for a disc: centre + radius + `distance`; for a box at the
-/// four face centres when `n = 4`), facing the target's centre. Measured
-/// from the outline, not the centre, because `d^a` of Table 3.1 (0.5 m) is
-/// smaller than half a table. For a convex shape the distance grows along
-/// the ray, so the point is found by bisection (to 1e-9 m).
+/// four face centres when `n = 4`), facing the target's centre.
 pub fn evenly_spaced_poses(pose: &Pose2, shape: &PlacedShape, distance: f64, n: u32) -> Vec<Pose2> {
     let c = shape.center();
-    let reach = match shape {
-        PlacedShape::Circle { radius, .. } => *radius,
-        PlacedShape::Polygon { vertices } => vertices.iter().map(|v| (v - c).norm()).fold(0.0, f64::max),
-    };
-    let distance = distance.max(0.0);
     (0..n.max(1))
         .map(|k| {
             let a = pose.yaw + std::f64::consts::TAU * f64::from(k) / f64::from(n.max(1));
             let dir = actgraph_geometry::Vector::new(a.cos(), a.sin());
-            let t = match shape {
-                PlacedShape::Circle { radius, .. } => radius + distance,
-                PlacedShape::Polygon { .. } => {
-                    let (mut lo, mut hi) = (0.0, reach + distance + 1e-6);
-                    while hi - lo > 1e-9 {
-                        let mid = 0.5 * (lo + hi);
-                        if shape.distance_to_point(&(c + dir * mid)) < distance {
-                            lo = mid;
-                        } else {
-                            hi = mid;
-                        }
-                    }
-                    hi
-                }
-            };
-            let p = c + dir * t;
+            let p = c + dir * shape.ray_to_offset(&dir, distance);
             Pose2::new(p.x, p.y, (-dir.y).atan2(-dir.x))
         })
         .collect()
 }
 
-/// The binding the record describes: the influenced object is the target
-/// itself, or each `near` object whose label is the record's `influenced`
-/// (one binding per such object); no influenced object without an effect.
-pub fn bind_by_record(c: &Candidate<'_>) -> Vec<Binding> {
-    let binding = |influenced: Option<String>| Binding {
-        action: c.record.label.clone(),
-        target: c.target.id.clone(),
-        influenced,
-    };
-    if !c.record.changes_state() {
-        return vec![binding(None)];
-    }
-    if c.record.influences_target() {
-        return vec![binding(Some(c.target.id.clone()))];
-    }
-    c.near
-        .iter()
-        .filter(|o| crate::affordance::label_matches(&o.label, &c.record.influenced) && o.id != c.target.id)
-        .map(|o| binding(Some(o.id.clone())))
-        .collect()
-}
-
-/// Eq. 2.3: `p^a = p^o + d^a (p^r - p^o) / |p^r - p^o|` for each reachable
-/// position `p^r`, facing the target. Positions closer than 1 cm to an
-/// earlier one are dropped; `p^r` at the target's centre gives none.
-pub fn positions_eq_2_3(distance: f64, target: &Point, toward: &[Point]) -> Vec<Pose2> {
-    let mut out: Vec<Pose2> = Vec::with_capacity(toward.len());
-    for p in toward {
-        let d = p - target;
-        let n = d.norm();
-        if n < 1e-9 {
-            continue;
-        }
-        let q = target + d * (distance / n);
-        if out.iter().any(|o| (o.position() - q).norm() < 0.01) {
-            continue;
-        }
-        let yaw = (-d.y).atan2(-d.x);
-        out.push(Pose2::new(q.x, q.y, yaw));
-    }
-    out
-}
-
-/// The objects the record's effect removes: the binding's influenced object
-/// when the effect is `removed`.
-pub fn removed_by_record(record: &ActionKnowledge, binding: &Binding) -> Vec<String> {
-    match (record.effect, &binding.influenced) {
-        (crate::Effect::Removed, Some(id)) => vec![id.clone()],
-        _ => Vec::new(),
-    }
-}
-
-/// What a plugin submits to inventory: a name and a constructor.
+/// What a plugin submits to inventory: its name, description and constructor.
 pub struct ActionRegistration {
     /// The name knowledge records use (`plugin`, or the label).
     pub name: &'static str,
     /// One line about it.
     pub description: &'static str,
-    /// Makes a fresh instance.
+    /// Makes the instance the registry keeps.
     pub construct: fn() -> Box<dyn ActionPlugin>,
 }
 
@@ -212,53 +218,73 @@ impl fmt::Debug for ActionRegistration {
 }
 
 impl Registration for ActionRegistration {
+    type Item = Arc<dyn ActionPlugin>;
     fn name(&self) -> &'static str {
         self.name
+    }
+    fn description(&self) -> &'static str {
+        self.description
+    }
+    fn item(&self) -> Arc<dyn ActionPlugin> {
+        Arc::from((self.construct)())
     }
 }
 
 inventory::collect!(ActionRegistration);
 
-/// The linked action plugins by name, each instantiated once.
-#[derive(Debug)]
-pub struct ActionRegistry {
-    entries: NamedRegistry<ActionRegistration>,
-    plugins: std::collections::BTreeMap<&'static str, Box<dyn ActionPlugin>>,
+/// Registers an action plugin with inventory, declaring its name and
+/// description once: `register_action!("speech1", "ask a person to step
+/// aside", LetMeThrough);` (the type must implement `Default`).
+#[macro_export]
+macro_rules! register_action {
+    ($name:expr, $description:expr, $plugin:ty) => {
+        $crate::inventory::submit! {
+            $crate::ActionRegistration::new($name, $description, || {
+                ::std::boxed::Box::new(<$plugin as ::std::default::Default>::default())
+            })
+        }
+    };
+}
+
+/// The action plugins by name, each instantiated once ([`Registry`] of
+/// `Arc<dyn ActionPlugin>`).
+#[derive(Debug, Clone)]
+pub struct ActionRegistry(Registry<Arc<dyn ActionPlugin>>);
+
+impl Deref for ActionRegistry {
+    type Target = Registry<Arc<dyn ActionPlugin>>;
+    fn deref(&self) -> &Self::Target {
+        &self.0
+    }
 }
 
 impl ActionRegistry {
-    /// Collects every linked registration; a name registered twice is returned as the error.
-    pub fn from_inventory() -> Result<Self, String> {
+    /// An empty registry.
+    pub fn empty() -> Self {
+        Self(Registry::new("action"))
+    }
+
+    /// Every linked registration; a name registered twice is an error.
+    pub fn from_inventory() -> Result<Self, RegistryError> {
         Self::from_registrations(inventory::iter::<ActionRegistration>)
     }
 
-    /// Builds a registry from explicit registrations (used by tests).
+    /// A registry of explicit registrations (used by tests).
     pub fn from_registrations(
         regs: impl IntoIterator<Item = &'static ActionRegistration>,
-    ) -> Result<Self, String> {
-        let entries =
-            NamedRegistry::new(regs).map_err(|n| format!("action plugin '{n}' is registered twice"))?;
-        let plugins =
-            entries.names().into_iter().map(|n| (n, (entries.get(n).expect("listed").construct)())).collect();
-        Ok(Self { entries, plugins })
+    ) -> Result<Self, RegistryError> {
+        Registry::collect("action", regs).map(Self)
     }
 
-    /// Names in sorted order.
-    pub fn names(&self) -> Vec<&'static str> {
-        self.entries.names()
-    }
-
-    /// One line about a plugin.
-    pub fn description(&self, name: &str) -> Option<&'static str> {
-        self.entries.get(name).map(|r| r.description)
-    }
-
-    /// The plugin named `name`, or a message listing the known names.
-    pub fn get(&self, name: &str) -> Result<&dyn ActionPlugin, String> {
-        self.plugins
-            .get(name)
-            .map(|b| b.as_ref())
-            .ok_or_else(|| self.entries.unknown("action", name, "action"))
+    /// Adds a plugin under `name`; a name already registered is an error.
+    pub fn with(
+        mut self,
+        name: &'static str,
+        description: &'static str,
+        plugin: impl ActionPlugin + 'static,
+    ) -> Result<Self, RegistryError> {
+        self.0.insert(name, description, Arc::new(plugin))?;
+        Ok(self)
     }
 }
 
@@ -267,35 +293,19 @@ mod tests {
     use super::*;
     use actgraph_geometry::Shape;
 
-    fn object(id: &str, label: &str, x: f64, y: f64) -> Object {
-        Object { id: id.into(), label: label.into(), pose: Pose2::new(x, y, 0.0), shape: Shape::Circle(0.2) }
-    }
-
-    fn record(influenced: &str, effect: crate::Effect) -> ActionKnowledge {
-        ActionKnowledge {
-            label: "speech2".into(),
-            description: String::new(),
-            plugin: None,
-            requires: vec![],
-            target: "person".into(),
-            appropriate_distance: 0.5,
-            influenced: influenced.into(),
-            effect,
-            cost: 0.3,
-        }
-    }
-
     #[test]
-    fn eq_2_3_puts_positions_on_the_line_to_the_reachable_node() {
-        let t = Point::new(1.0, 1.0);
-        let ps =
-            positions_eq_2_3(0.5, &t, &[Point::new(3.0, 1.0), Point::new(1.0, -2.0), Point::new(1.0, 1.0)]);
-        assert_eq!(ps.len(), 2);
-        assert!((ps[0].position() - Point::new(1.5, 1.0)).norm() < 1e-12);
-        assert!((ps[1].position() - Point::new(1.0, 0.5)).norm() < 1e-12);
-        // facing the target
-        assert!((ps[0].yaw.abs() - std::f64::consts::PI).abs() < 1e-12);
-        assert!((ps[1].yaw - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    fn eq_2_3_puts_positions_on_the_line_to_the_reachable_node_from_the_outline() {
+        let disc = Shape::Circle(0.2).placed(&Pose2::new(1.0, 1.0, 0.0));
+        let p = pose_toward(&disc, 0.3, &Point::new(3.0, 1.0)).unwrap();
+        assert!((p.position() - Point::new(1.5, 1.0)).norm() < 1e-12);
+        assert!((p.yaw.abs() - std::f64::consts::PI).abs() < 1e-12, "facing the target");
+        let p = pose_toward(&disc, 0.3, &Point::new(1.0, -2.0)).unwrap();
+        assert!((p.position() - Point::new(1.0, 0.5)).norm() < 1e-12);
+        assert!((p.yaw - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        assert!(pose_toward(&disc, 0.3, &Point::new(1.0, 1.0)).is_none());
+        let table = Shape::Box([1.2, 0.6]).placed(&Pose2::new(0.0, 0.0, 0.0));
+        let p = pose_toward(&table, 0.5, &Point::new(0.0, 3.0)).unwrap();
+        assert!((p.position() - Point::new(0.0, 0.8)).norm() < 1e-6, "{p:?}");
     }
 
     #[test]
@@ -306,7 +316,6 @@ mod tests {
         let want = [(2.1, 2.0), (1.0, 2.8), (-0.1, 2.0), (1.0, 1.2)];
         for (p, w) in ps.iter().zip(want) {
             assert!((p.position() - Point::new(w.0, w.1)).norm() < 1e-6, "{p:?} vs {w:?}");
-            // facing the centre
             let to_c = pose.position() - p.position();
             let facing = actgraph_geometry::Vector::new(p.yaw.cos(), p.yaw.sin());
             assert!((facing.dot(&to_c) - to_c.norm()).abs() < 1e-9);
@@ -320,25 +329,17 @@ mod tests {
         assert!(ps.iter().all(|p| ((p.position() - pose.position()).norm() - 0.7).abs() < 1e-12));
     }
 
+    #[derive(Debug, Default)]
+    struct Wave;
+    impl ActionPlugin for Wave {}
+
     #[test]
-    fn binding_by_record_follows_the_influenced_label() {
-        let person = object("p1", "person", 0.0, 0.0);
-        let (c1, c2, t1) = (
-            object("c1", "chair", 1.0, 0.0),
-            object("c2", "Chair", 0.0, 1.5),
-            object("t1", "table", 1.0, 1.0),
-        );
-        let r = record("chair", crate::Effect::Removed);
-        let c = Candidate { record: &r, target: &person, near: vec![&c1, &c2, &t1] };
-        let b = bind_by_record(&c);
-        assert_eq!(b.iter().map(|b| b.influenced.clone().unwrap()).collect::<Vec<_>>(), ["c1", "c2"]);
-        assert_eq!(removed_by_record(&r, &b[0]), ["c1"]);
-        let r = record("target", crate::Effect::Removed);
-        let b = bind_by_record(&Candidate { record: &r, target: &person, near: vec![] });
-        assert_eq!(b[0].influenced.as_deref(), Some("p1"));
-        let r = record("target", crate::Effect::None);
-        let b = bind_by_record(&Candidate { record: &r, target: &person, near: vec![] });
-        assert_eq!(b[0].influenced, None);
-        assert!(removed_by_record(&r, &b[0]).is_empty());
+    fn a_plugin_with_only_defaults_registers_by_hand() {
+        let r = ActionRegistry::empty().with("wave", "wave at a person", Wave).unwrap();
+        assert_eq!(r.names(), ["wave"]);
+        assert_eq!(r.description("wave"), Some("wave at a person"));
+        let e = r.clone().with("wave", "again", Wave).unwrap_err();
+        assert!(matches!(e, RegistryError::Duplicate { kind: "action", .. }));
+        assert!(r.get("dance").unwrap_err().to_string().starts_with("unknown action 'dance', known: wave"));
     }
 }

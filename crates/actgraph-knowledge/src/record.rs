@@ -12,6 +12,10 @@ pub enum Effect {
     None,
     /// The influenced object leaves the place where it was.
     Removed,
+    /// The influenced object changes in a way its plugin computes (moved
+    /// to a pose, put into another state with another shape: a door that
+    /// opens); see `ActionPlugin::effect`.
+    Changed,
 }
 
 /// One action record.
@@ -28,12 +32,14 @@ pub struct ActionKnowledge {
     pub plugin: Option<String>,
     /// Subsystem capabilities the robot must have (all of them). Used when
     /// the knowledge has no `affordances` table; see
-    /// [`crate::Knowledge::effective_affordances`].
+    /// [`crate::AffordanceKnowledge::effective_affordances`].
     #[serde(default)]
     pub requires: Vec<String>,
     /// Label of the target object `o^t`.
     pub target: String,
-    /// Appropriate distance `d^a` from the target's centre, metres.
+    /// Appropriate distance `d^a` from the target's **outline**, metres
+    /// (the same meaning as in Chapter 3 knowledge; before December 2026
+    /// it was measured from the centre: subtract the target's radius).
     pub appropriate_distance: f64,
     /// The influenced object `o^i`: `"target"` (the target itself) or the
     /// label of the object named by the affordance's `near` condition.

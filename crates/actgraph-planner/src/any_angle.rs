@@ -16,7 +16,7 @@
 //! heuristic (admissible: movement costs are lengths, action costs >= 0).
 
 use crate::search::SearchGraph;
-use actgraph_builder::{ActionGraph, EdgeKind, NodeId};
+use actgraph_builder::{ActionGraph, NodeId};
 use actgraph_geometry::{Footprint, ObstacleSet, Point};
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -95,12 +95,12 @@ pub fn any_angle_search(
             let p = parent[s as usize];
             let layer = g.nodes[s as usize].layer as usize;
             let direct_edge =
-                sg.arcs(p).any(|(t, a)| t == s && g.edges[a.edge as usize].kind != EdgeKind::Action);
+                sg.arcs(p).any(|(t, a)| t == s && g.edges[a.edge as usize].kind.is_movement());
             if !direct_edge && !layer_sets[layer].sweep_free(&pos(p), &pos(s), footprint) {
                 // fall back to the best expanded movement neighbour
                 let mut best = (f64::INFINITY, NONE);
                 for (t, a) in sg.in_arcs(s) {
-                    if closed[t as usize] && g.edges[a.edge as usize].kind != EdgeKind::Action {
+                    if closed[t as usize] && g.edges[a.edge as usize].kind.is_movement() {
                         let c = cost[t as usize] + a.cost;
                         if c < best.0 || (c == best.0 && t < best.1) {
                             best = (c, t);
@@ -124,7 +124,7 @@ pub fn any_angle_search(
                 continue;
             }
             let edge = &g.edges[a.edge as usize];
-            let (c, p, l) = if edge.kind == EdgeKind::Action {
+            let (c, p, l) = if !edge.kind.is_movement() {
                 (gs + a.cost, s, Link::Action(a.edge))
             } else {
                 let ps = parent[s as usize];

@@ -8,14 +8,9 @@
 
 pub mod any_angle;
 mod exit_bound;
-pub mod pipeline;
 pub mod search;
 pub mod shorten;
 pub mod strategy;
 
-pub use pipeline::{
-    Built, PipelineError, Planned, build, build_with, plan_scene, plan_scene_with, robot_capabilities,
-    scene_knowledge, scene_wdag_knowledge,
-};
 pub use search::{SearchGraph, ShortestPaths};
-pub use strategy::{PlanSettings, Step, Strategy, best_strategy, plan_strategies};
+pub use strategy::{PlanSettings, Step, StepKind, Strategy, best_strategy, plan_strategies};

@@ -3,7 +3,7 @@
 use crate::any_angle::{Link, any_angle_search};
 use crate::search::SearchGraph;
 use crate::shorten::{NodeBuckets, ShortenContext, shorten_run};
-use actgraph_builder::{ActionGraph, EdgeKind, NodeId};
+use actgraph_builder::{ActionGraph, EdgeKind, MOVEMENT, NodeId};
 use actgraph_geometry::{Footprint, ObstacleSet, Point};
 use serde::Serialize;
 
@@ -26,9 +26,22 @@ impl Default for PlanSettings {
     }
 }
 
+/// What a step is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StepKind {
+    /// Movement of the base inside one layer (`from` -> `to`).
+    Movement,
+    /// An action executed `at` a position, on `target`.
+    Action,
+}
+
 /// One step of a plan.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Step {
+    /// Movement or action (not in the JSON report: `action` says it).
+    #[serde(skip)]
+    pub kind: StepKind,
     /// `movement` or the action label.
     pub action: String,
     /// Movement: where it starts.
@@ -151,7 +164,8 @@ pub fn plan_strategies(
             for w in kept.windows(2) {
                 let (a, b) = (g.nodes[w[0] as usize].position, g.nodes[w[1] as usize].position);
                 steps.push(Step {
-                    action: "movement".into(),
+                    kind: StepKind::Movement,
+                    action: MOVEMENT.into(),
                     from: Some(xy(&a)),
                     to: Some(xy(&b)),
                     at: None,
@@ -164,10 +178,14 @@ pub fn plan_strategies(
         };
         for (e, u, v) in path {
             let pu = g.nodes[u as usize].position;
-            if e != u32::MAX && g.edges[e as usize].kind == EdgeKind::Action {
+            if e != u32::MAX && g.edges[e as usize].kind == EdgeKind::Arrival {
+                // into a relation-only goal node: no step of the plan
+                flush(&mut run, run_layer, &mut steps);
+            } else if e != u32::MAX && g.edges[e as usize].kind == EdgeKind::Action {
                 let edge = &g.edges[e as usize];
                 flush(&mut run, run_layer, &mut steps);
                 steps.push(Step {
+                    kind: StepKind::Action,
                     action: edge.action.clone(),
                     from: None,
                     to: None,

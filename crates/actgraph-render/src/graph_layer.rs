@@ -32,14 +32,15 @@ pub(crate) fn draw_edges(svg: &mut Svg, g: &ActionGraph, filter: LayerFilter, t:
         EdgeKind::Shortcut => 0u8,
         EdgeKind::Gvd => 1,
         EdgeKind::Link => 2,
-        EdgeKind::Action => 3,
+        EdgeKind::Action | EdgeKind::Arrival => 3,
     };
     let ring = ring_radius(t);
     for e in &g.edges {
         let (Some(a), Some(b)) = (g.nodes.get(e.from as usize), g.nodes.get(e.to as usize)) else {
             continue;
         };
-        if !in_layer(filter, a.layer) {
+        // arrivals into a relation-only goal are bookkeeping, not a way to go
+        if !in_layer(filter, a.layer) || e.kind == EdgeKind::Arrival {
             continue;
         }
         let (pa, pb) = (t.apply(&a.position), t.apply(&b.position));

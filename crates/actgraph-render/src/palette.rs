@@ -99,6 +99,7 @@ pub(crate) fn edge_style(kind: EdgeKind) -> (&'static str, f64, Option<&'static 
         EdgeKind::Shortcut => ("#9fc3e7", 0.8, None),
         EdgeKind::Link => ("#6a9a5b", 0.9, Some("3 2")),
         EdgeKind::Action => ("#e15759", 1.6, Some("5 2")),
+        EdgeKind::Arrival => ("#9a9a9a", 0.6, Some("1 2")),
     }
 }
 
@@ -109,6 +110,7 @@ pub(crate) fn edge_kind_name(kind: EdgeKind) -> &'static str {
         EdgeKind::Shortcut => "shortcut",
         EdgeKind::Link => "link",
         EdgeKind::Action => "action",
+        EdgeKind::Arrival => "arrival",
     }
 }
 

@@ -298,7 +298,7 @@ fn validate(raw: RawScene, path: &Path, options: &LoadOptions<'_>) -> Result<Sce
         options
             .subsystems
             .create(s)
-            .map_err(|m| SceneError::new(path, format!("robot.subsystems[{i}]"), m))?;
+            .map_err(|e| SceneError::new(path, format!("robot.subsystems[{i}]"), e.to_string()))?;
         if subsystems.contains(s) {
             return Err(SceneError::new(
                 path,

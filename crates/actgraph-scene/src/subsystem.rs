@@ -11,28 +11,26 @@
 //! `use actgraph_plugin_speaker as _;`), or its registration is dropped by
 //! the linker.
 
-use crate::registry::NamedRegistry;
+use crate::registry::{Registration, Registry, RegistryError};
 use std::fmt;
+use std::ops::Deref;
+use std::sync::Arc;
 
-/// A part of the robot that makes some actions possible (mobile base,
-/// speaker, manipulator, ...). Knowledge affordances name the capabilities
-/// a subsystem offers.
+/// A robot subsystem: what it can do, as capability names the knowledge's
+/// affordances require. Its name and description are declared once, in
+/// its [`SubsystemRegistration`].
 pub trait Subsystem: Send + Sync + fmt::Debug {
-    /// The registered name (`mobile_base`).
-    fn name(&self) -> &'static str;
-    /// What it is, for listings.
-    fn description(&self) -> &'static str;
-    /// The capabilities it offers (`locomotion`, `speech`, `grasp`, `push`).
+    /// The capabilities it offers (`speech`, `grasp`, `locomotion`).
     fn capabilities(&self) -> &'static [&'static str];
 }
 
-/// What a plugin submits to inventory: a name and a constructor.
+/// What a plugin submits to inventory: a name, a description and a constructor.
 pub struct SubsystemRegistration {
     /// The name scene files use in `robot.subsystems`.
     pub name: &'static str,
     /// One line about it.
     pub description: &'static str,
-    /// Makes a fresh instance.
+    /// Makes the instance the registry keeps.
     pub construct: fn() -> Box<dyn Subsystem>,
 }
 
@@ -49,24 +47,17 @@ impl SubsystemRegistration {
 
 inventory::collect!(SubsystemRegistration);
 
-/// Why the registry could not be built.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum RegistryError {
-    /// Two plugins registered the same name.
-    #[error("subsystem '{0}' is registered twice")]
-    Duplicate(String),
-}
-
-impl crate::registry::Registration for SubsystemRegistration {
+impl Registration for SubsystemRegistration {
+    type Item = Arc<dyn Subsystem>;
     fn name(&self) -> &'static str {
         self.name
     }
-}
-
-/// The known subsystems by name.
-#[derive(Debug)]
-pub struct SubsystemRegistry {
-    entries: NamedRegistry<SubsystemRegistration>,
+    fn description(&self) -> &'static str {
+        self.description
+    }
+    fn item(&self) -> Arc<dyn Subsystem> {
+        Arc::from((self.construct)())
+    }
 }
 
 impl fmt::Debug for SubsystemRegistration {
@@ -75,31 +66,49 @@ impl fmt::Debug for SubsystemRegistration {
     }
 }
 
+/// The subsystem plugins by name ([`Registry`] of `Arc<dyn Subsystem>`).
+#[derive(Debug, Clone)]
+pub struct SubsystemRegistry(Registry<Arc<dyn Subsystem>>);
+
+impl Deref for SubsystemRegistry {
+    type Target = Registry<Arc<dyn Subsystem>>;
+    fn deref(&self) -> &Self::Target {
+        &self.0
+    }
+}
+
 impl SubsystemRegistry {
-    /// Collects every linked registration; duplicate names are an error.
+    /// An empty registry.
+    pub fn empty() -> Self {
+        Self(Registry::new("subsystem"))
+    }
+
+    /// Every linked registration; a name registered twice is an error.
     pub fn from_inventory() -> Result<Self, RegistryError> {
         Self::from_registrations(inventory::iter::<SubsystemRegistration>)
     }
 
-    /// Builds a registry from explicit registrations (used by tests).
+    /// A registry of explicit registrations (used by tests).
     pub fn from_registrations(
         regs: impl IntoIterator<Item = &'static SubsystemRegistration>,
     ) -> Result<Self, RegistryError> {
-        let entries = NamedRegistry::new(regs).map_err(|n| RegistryError::Duplicate(n.to_string()))?;
-        Ok(Self { entries })
+        Registry::collect("subsystem", regs).map(Self)
     }
 
-    /// Names in sorted order.
-    pub fn names(&self) -> Vec<&'static str> {
-        self.entries.names()
+    /// Adds a subsystem under `name`; a name already registered is an error.
+    pub fn with(
+        mut self,
+        name: &'static str,
+        description: &'static str,
+        subsystem: impl Subsystem + 'static,
+    ) -> Result<Self, RegistryError> {
+        self.0.insert(name, description, Arc::new(subsystem))?;
+        Ok(self)
     }
 
-    /// A new instance of the named subsystem, or a message listing the known names.
-    pub fn create(&self, name: &str) -> Result<Box<dyn Subsystem>, String> {
-        match self.entries.get(name) {
-            Some(r) => Ok((r.construct)()),
-            None => Err(self.entries.unknown("subsystem", name, "subsystem")),
-        }
+    /// The subsystem named `name`, or an error listing the known names.
+    pub fn create(&self, name: &str) -> Result<Arc<dyn Subsystem>, RegistryError> {
+        self.get(name).cloned()
     }
 }
 
@@ -110,12 +119,6 @@ mod tests {
     #[derive(Debug)]
     struct Dummy;
     impl Subsystem for Dummy {
-        fn name(&self) -> &'static str {
-            "dummy"
-        }
-        fn description(&self) -> &'static str {
-            "test"
-        }
         fn capabilities(&self) -> &'static [&'static str] {
             &["nothing"]
         }
@@ -128,14 +131,14 @@ mod tests {
     fn duplicates_are_rejected() {
         assert_eq!(
             SubsystemRegistry::from_registrations([&A, &B]).unwrap_err(),
-            RegistryError::Duplicate("dummy".into())
+            RegistryError::Duplicate { kind: "subsystem", name: "dummy".into() }
         );
     }
 
     #[test]
     fn unknown_names_list_the_known_ones() {
         let r = SubsystemRegistry::from_registrations([&A]).unwrap();
-        let e = r.create("laser").unwrap_err();
+        let e = r.create("laser").unwrap_err().to_string();
         assert!(e.contains("unknown subsystem 'laser'") && e.contains("dummy"), "{e}");
         assert_eq!(r.create("dummy").unwrap().capabilities(), &["nothing"]);
     }

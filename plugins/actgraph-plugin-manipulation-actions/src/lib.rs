@@ -1,19 +1,12 @@
 //! The `manipulation` action plugin (Table 1.1, "remove object"): the robot
 //! moves the target out of the way with its own arm. The target must be
 //! small enough for the arm ([`MAX_LIFT_RADIUS`]: a chair is, a table is
-//! not); the influenced object is the target itself.
-//!
-//! Executed at the record's appropriate distance from the target's centre,
-//! on the line towards each reachable node (eq. 2.3), facing the target.
-//! Registered with inventory under `manipulation`; a binary that wants it
-//! must link this crate (`use actgraph_plugin_manipulation_actions as _;`).
+//! not) and the record must influence the target itself; that veto is the
+//! plugin's own, everything else (eq. 2.3 execution poses at the record's
+//! distance from the target's outline, the declared removal) follows the
+//! knowledge. Registered with inventory under `manipulation`.
 
-use actgraph_geometry::{Point, Pose2};
-use actgraph_knowledge::{
-    ActionKnowledge, ActionPlugin, ActionRegistration, Binding, Candidate, bind_by_record, positions_eq_2_3,
-    removed_by_record,
-};
-use actgraph_scene::Object;
+use actgraph_knowledge::{ActionPlugin, MatchContext, register_action};
 
 /// The names this crate registers.
 pub const NAMES: &[&str] = &["manipulation"];
@@ -27,56 +20,48 @@ pub const MAX_LIFT_RADIUS: f64 = 0.5;
 pub struct RemoveObject;
 
 impl ActionPlugin for RemoveObject {
-    fn name(&self) -> &'static str {
-        "manipulation"
-    }
-    fn description(&self) -> &'static str {
-        "remove an object from the way with the arm"
-    }
-    /// Binds objects the arm can lift; the influenced object must be the target.
-    fn bind(&self, c: &Candidate<'_>) -> Vec<Binding> {
-        if !c.record.influences_target() || c.target.shape.circumradius() > MAX_LIFT_RADIUS {
-            return Vec::new();
-        }
-        bind_by_record(c)
-    }
-    fn execution_poses(&self, record: &ActionKnowledge, target: &Object, toward: &[Point]) -> Vec<Pose2> {
-        positions_eq_2_3(record.appropriate_distance, &target.pose.position(), toward)
-    }
-    fn removes(&self, record: &ActionKnowledge, binding: &Binding) -> Vec<String> {
-        removed_by_record(record, binding)
+    /// Objects the arm can lift, and records whose influenced object is the target.
+    fn allows(&self, ctx: &MatchContext<'_>) -> bool {
+        ctx.action.influences_target() && ctx.target_within(MAX_LIFT_RADIUS)
     }
 }
 
-actgraph_knowledge::inventory::submit! {
-    ActionRegistration::new("manipulation", "remove an object from the way with the arm", || Box::new(RemoveObject))
-}
+register_action!("manipulation", "remove an object from the way with the arm", RemoveObject);
 
 #[cfg(test)]
 mod tests {
-    use super::*;
-    use actgraph_geometry::Shape;
-    use actgraph_knowledge::ActionRegistry;
+    use actgraph_knowledge::{ActionRegistry, ProhibitionOptions, load_knowledge};
+    use actgraph_scene::scene_graph::{SceneGraphOptions, WorldModel};
+    use actgraph_scene::{KnowledgeSource, LoadOptions, SubsystemRegistry, parse_scene_str};
+    use std::path::Path;
 
     #[test]
     fn lifts_chairs_but_not_tables() {
-        let r: ActionKnowledge = serde_json::from_value(serde_json::json!({
-            "label": "manipulation", "target": "chair", "appropriate_distance": 0.6, "effect": "removed", "cost": 0.3
-        }))
+        let json = serde_json::json!({
+            "name": "t", "bounds": {"min": [-3.0, -3.0], "max": [3.0, 3.0]},
+            "objects": [
+                {"id": "c", "label": "chair", "pose": [0.0, 0.0, 0.0], "shape": {"circle": 0.25}},
+                {"id": "t", "label": "chair", "pose": [2.0, 0.0, 0.0], "shape": {"box": [1.2, 0.8]}}
+            ],
+            "robot": {"name": "hsr", "pose": [-2.0, -2.0, 0.0], "footprint": {"circle": 0.2}, "subsystems": []},
+            "task": {"goal": {"position": [2.0, 2.0]}}
+        });
+        let subs = SubsystemRegistry::empty();
+        let opts = LoadOptions { subsystems: &subs, check_positions: false };
+        let scene = parse_scene_str(&json.to_string(), false, Path::new("t.json"), &opts).unwrap();
+        let w = WorldModel::from_scene(&scene, &SceneGraphOptions::default()).unwrap().initial_state();
+        let k = load_knowledge(
+            &KnowledgeSource::Inline(serde_json::json!({"actions": [{"label": "manipulation", "target": "chair",
+                "appropriate_distance": 0.35, "effect": "removed", "cost": 0.3}]})),
+            Path::new("t.json"),
+        )
         .unwrap();
-        let chair = Object {
-            id: "c".into(),
-            label: "chair".into(),
-            pose: Pose2::new(0.0, 0.0, 0.0),
-            shape: Shape::Circle(0.25),
-        };
-        let table = Object { shape: Shape::Box([1.2, 0.8]), ..chair.clone() };
-        let b = RemoveObject.bind(&Candidate { record: &r, target: &chair, near: vec![] });
-        assert_eq!(RemoveObject.removes(&r, &b[0]), ["c"]);
-        assert!(RemoveObject.bind(&Candidate { record: &r, target: &table, near: vec![] }).is_empty());
-        assert_eq!(
-            ActionRegistry::from_inventory().unwrap().get("manipulation").unwrap().name(),
-            "manipulation"
-        );
+        let reg = ActionRegistry::from_inventory().unwrap();
+        let a = k.associate(&w, &[], &reg, &ProhibitionOptions::default()).unwrap();
+        let names = |ms: &[actgraph_knowledge::Match]| ms.iter().map(|m| w.model().name(m.target).to_string()).collect::<Vec<_>>();
+        assert_eq!(names(&a.allowed), ["c"]);
+        assert_eq!(names(&a.vetoed), ["t"]);
+        let change = k.change(&w, &a.allowed[0], &reg).unwrap();
+        assert_eq!(change.delete.iter().map(|&id| w.model().name(id)).collect::<Vec<_>>(), ["c"]);
     }
 }

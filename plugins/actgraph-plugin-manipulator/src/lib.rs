@@ -13,12 +13,6 @@ pub struct Manipulator;
 pub const CAPABILITIES: &[&str] = &["grasp", "carry", "place", "push"];
 
 impl Subsystem for Manipulator {
-    fn name(&self) -> &'static str {
-        "manipulator"
-    }
-    fn description(&self) -> &'static str {
-        "arm and gripper that grasp, carry, place and push objects"
-    }
     fn capabilities(&self) -> &'static [&'static str] {
         CAPABILITIES
     }
@@ -36,7 +30,6 @@ mod tests {
     fn registered_under_its_name() {
         let reg = actgraph_scene::SubsystemRegistry::from_inventory().unwrap();
         let s = reg.create("manipulator").unwrap();
-        assert_eq!(s.name(), "manipulator");
         assert_eq!(s.capabilities(), CAPABILITIES);
     }
 }

@@ -13,12 +13,6 @@ pub struct MobileBase;
 pub const CAPABILITIES: &[&str] = &["locomotion"];
 
 impl Subsystem for MobileBase {
-    fn name(&self) -> &'static str {
-        "mobile_base"
-    }
-    fn description(&self) -> &'static str {
-        "mobile base that moves the robot in the plane"
-    }
     fn capabilities(&self) -> &'static [&'static str] {
         CAPABILITIES
     }
@@ -36,7 +30,6 @@ mod tests {
     fn registered_under_its_name() {
         let reg = actgraph_scene::SubsystemRegistry::from_inventory().unwrap();
         let s = reg.create("mobile_base").unwrap();
-        assert_eq!(s.name(), "mobile_base");
         assert_eq!(s.capabilities(), CAPABILITIES);
     }
 }

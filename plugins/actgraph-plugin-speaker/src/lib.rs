@@ -13,12 +13,6 @@ pub struct Speaker;
 pub const CAPABILITIES: &[&str] = &["speech"];
 
 impl Subsystem for Speaker {
-    fn name(&self) -> &'static str {
-        "speaker"
-    }
-    fn description(&self) -> &'static str {
-        "loudspeaker for speech actions"
-    }
     fn capabilities(&self) -> &'static [&'static str] {
         CAPABILITIES
     }
@@ -36,7 +30,6 @@ mod tests {
     fn registered_under_its_name() {
         let reg = actgraph_scene::SubsystemRegistry::from_inventory().unwrap();
         let s = reg.create("speaker").unwrap();
-        assert_eq!(s.name(), "speaker");
         assert_eq!(s.capabilities(), CAPABILITIES);
     }
 }

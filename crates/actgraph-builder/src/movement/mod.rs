@@ -12,7 +12,7 @@ pub use crate::settings::MovementSettings;
 pub use corners::corner_nodes;
 pub use gvd::{Gvd, GvdStats, generalized_voronoi};
 pub use link::link_candidates;
-pub use patch::{patch_movement_graph, patch_window};
+pub use patch::{patch_movement_graph, patch_movement_graph_change, patch_window};
 pub use simplify::{Simplified, simplify};
 
 use actgraph_geometry::delaunay::triangulate;

@@ -1,5 +1,6 @@
 //! The movement graph of a posterior world state from the prior one, when
-//! the change is local (Algorithm 3 without a full rebuild).
+//! the change is local (Algorithm 3 without a full rebuild), for every kind
+//! of change: obstacles removed, moved, or changed in shape.
 //!
 //! Removing obstacles never makes a free node or a free edge collide, so
 //! every node and edge of the prior graph stays valid. What is missing is
@@ -8,6 +9,13 @@
 //! [`ObstacleSet::windowed`], whose wall makes it conservative), merged in,
 //! and stitched to the prior nodes by the Delaunay edges between the two
 //! whose swept footprint is free.
+//!
+//! An obstacle that appears (an object moved there, a door leaf swung
+//! open) can make prior nodes and edges collide. Before merging, the prior
+//! nodes whose recorded clearance reaches a new obstacle's box get their
+//! clearance measured again and are dropped below the footprint radius,
+//! and the prior edges whose swept box reaches a new obstacle are swept
+//! again; the window then covers both the freed and the occupied boxes.
 
 use super::{MoveEdgeKind, MovementGraph, build_movement_graph, free_by_clearance};
 use crate::settings::MovementSettings;
@@ -47,13 +55,30 @@ pub fn patch_movement_graph(
     footprint: &Footprint,
     settings: &MovementSettings,
 ) -> Option<MovementGraph> {
-    let window = patch_window(set, freed, footprint, settings)?;
+    patch_movement_graph_change(prior, set, freed, &[], footprint, settings)
+}
+
+/// `prior` (the graph of another obstacle configuration) made valid and
+/// complete for `set`, where the boxes `freed` lost obstacles and the boxes
+/// `occupied` gained some (moved or reshaped objects). With no occupied box
+/// this is [`patch_movement_graph`]. None when the window over both is more
+/// than `settings.patch_max_fraction` of the extent, or empty.
+pub fn patch_movement_graph_change(
+    prior: &MovementGraph,
+    set: &ObstacleSet,
+    freed: &[Aabb],
+    occupied: &[Aabb],
+    footprint: &Footprint,
+    settings: &MovementSettings,
+) -> Option<MovementGraph> {
+    let changed: Vec<Aabb> = freed.iter().chain(occupied).copied().collect();
+    let window = patch_window(set, &changed, footprint, settings)?;
     let e = set.extent();
     if window.width() * window.height() > settings.patch_max_fraction * e.width() * e.height() {
         return None;
     }
     let local = build_movement_graph(&set.windowed(&window), footprint, settings);
-    let mut g = prior.clone();
+    let mut g = if occupied.is_empty() { prior.clone() } else { without_blocked(prior, set, occupied, footprint) };
     let n0 = g.points.len() as u32;
     // local node -> merged index
     let mut map: Vec<u32> = Vec::with_capacity(local.points.len());
@@ -105,6 +130,41 @@ pub fn patch_movement_graph(
     g.stats.delaunay_candidates += local.stats.delaunay_candidates;
     g.stats.shortcut_edges += local.stats.shortcut_edges + stitched;
     Some(g)
+}
+
+/// `prior` without the nodes and edges that the obstacles in the
+/// `occupied` boxes block for the footprint; the clearance of the nodes
+/// near them measured again.
+fn without_blocked(prior: &MovementGraph, set: &ObstacleSet, occupied: &[Aabb], footprint: &Footprint) -> MovementGraph {
+    let r = footprint.radius();
+    let near = |p: &Point, reach: f64| occupied.iter().any(|b| b.distance_to_point(p) < reach);
+    let mut keep: Vec<Option<u32>> = Vec::with_capacity(prior.points.len());
+    let mut g = MovementGraph { points: Vec::new(), clearance: Vec::new(), kinds: Vec::new(), edges: Vec::new(), stats: prior.stats };
+    for (i, p) in prior.points.iter().enumerate() {
+        let mut c = prior.clearance[i];
+        if near(p, c) {
+            c = set.clearance(p, c);
+            if c < r {
+                keep.push(None);
+                continue;
+            }
+        }
+        keep.push(Some(g.points.len() as u32));
+        g.points.push(*p);
+        g.clearance.push(c);
+        g.kinds.push(prior.kinds[i]);
+    }
+    for &(a, b, kind) in &prior.edges {
+        let (Some(na), Some(nb)) = (keep[a as usize], keep[b as usize]) else { continue };
+        let (pa, pb) = (prior.points[a as usize], prior.points[b as usize]);
+        let swept = Aabb::new(Point::new(pa.x.min(pb.x), pa.y.min(pb.y)), Point::new(pa.x.max(pb.x), pa.y.max(pb.y)));
+        let reaches = occupied.iter().any(|o| o.inflated(r).intersects(&swept));
+        if reaches && !set.sweep_free(&pa, &pb, footprint) {
+            continue;
+        }
+        g.edges.push((na, nb, kind));
+    }
+    g
 }
 
 #[cfg(test)]
@@ -172,6 +232,38 @@ mod tests {
                 .iter()
                 .all(|&(a, b, _)| (prior.points[a as usize].x < 2.0) == (prior.points[b as usize].x < 2.0))
         );
+    }
+
+    #[test]
+    fn a_moved_obstacle_blocks_prior_edges_and_frees_its_old_place() {
+        let fp = Footprint::circle(0.2).unwrap();
+        let settings = MovementSettings::default();
+        let prior_set = room();
+        let prior = build_movement_graph(&prior_set, &fp, &settings);
+        // the chair moves from the gap (2.0, 1.5) to the left half (1.0, 1.5)
+        let chair = Obstacle::new(
+            "chair",
+            ObstacleKind::Object,
+            PlacedShape::Circle { center: Point::new(1.0, 1.5), radius: 0.25 },
+        );
+        let post = prior_set.without(&["chair"]).with_extra(vec![chair]);
+        let freed = [Aabb::new(Point::new(1.75, 1.25), Point::new(2.25, 1.75))];
+        let occupied = [Aabb::new(Point::new(0.75, 1.25), Point::new(1.25, 1.75))];
+        let g = patch_movement_graph_change(&prior, &post, &freed, &occupied, &fp, &settings).expect("local");
+        let mut crossing = false;
+        for (i, p) in g.points.iter().enumerate() {
+            assert!(post.clearance(p, 1.0) >= 0.2 - 1e-9, "node {i} at {p:?}");
+            assert!(g.clearance[i] <= post.clearance(p, 10.0) + 1e-9, "clearance bound of node {i}");
+        }
+        for &(a, b, _) in &g.edges {
+            let (pa, pb) = (g.points[a as usize], g.points[b as usize]);
+            assert!(post.sweep_free(&pa, &pb, &fp), "edge {pa:?} - {pb:?}");
+            crossing |= (pa.x < 2.0) != (pb.x < 2.0);
+        }
+        assert!(crossing, "some edge crosses the gap the chair left");
+        // the full build of the same set agrees on connectivity across the gap
+        let full = build_movement_graph(&post, &fp, &settings);
+        assert!(full.edges.iter().any(|&(a, b, _)| (full.points[a as usize].x < 2.0) != (full.points[b as usize].x < 2.0)));
     }
 
     #[test]

@@ -39,7 +39,7 @@ fn text_report_names_targets_and_changes() {
     let out = stdout_of(&["plan", "fixtures/scenes/wdag-c-push-chair.json"], 0);
     assert!(out.contains("push to chair1"), "{out}");
     assert!(out.contains("pick_up to bottle1"), "{out}");
-    assert!(out.contains("chair1 deleted"), "{out}");
+    assert!(out.contains("chair1 removed"), "{out}");
     assert!(out.contains("best: strategy 3"), "{out}");
 }
 

@@ -70,6 +70,9 @@ pub struct WdagAction {
     pub label: String,
     /// What the action is, for people.
     pub description: String,
+    /// The action plugin that executes it (the record's `plugin`, by
+    /// default its label).
+    pub plugin: String,
     /// Action, movement or prohibition.
     pub kind: ActionKind,
     /// The roles, in record order (the binding order of matches).

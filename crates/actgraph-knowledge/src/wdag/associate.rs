@@ -2,7 +2,7 @@
 //! Fig. 3.3), PredictWorldState and the don't-disturb prohibition.
 
 use super::action::{ActionKind, WdagAction, WdagKnowledge};
-use actgraph_geometry::{PlacedShape, Point};
+use actgraph_geometry::{Disc, PlacedShape, Point};
 use actgraph_scene::scene_graph::{Binding, ObjectId, WorldState};
 
 /// One association: an action whose precondition matched, with its roles
@@ -52,15 +52,8 @@ impl Prohibition {
     /// A disc that covers the zone: centre of the shape and its
     /// circumscribed radius plus `keep_out` (for builders that want a
     /// circle; exact for circular objects).
-    pub fn zone_disc(&self) -> (Point, f64) {
-        match &self.shape {
-            PlacedShape::Circle { center, radius } => (*center, radius + self.keep_out),
-            PlacedShape::Polygon { vertices } => {
-                let c = self.shape.center();
-                let r = vertices.iter().map(|v| (v - c).norm()).fold(0.0, f64::max);
-                (c, r + self.keep_out)
-            }
-        }
+    pub fn zone_disc(&self) -> Disc {
+        self.shape.enclosing_disc(self.keep_out)
     }
 }
 

@@ -83,6 +83,8 @@ struct RawAction {
     #[serde(default)]
     description: String,
     #[serde(default)]
+    plugin: Option<String>,
+    #[serde(default)]
     kind: ActionKind,
     #[serde(default)]
     roles: Vec<RawRole>,
@@ -265,7 +267,11 @@ pub(crate) fn parse_action(v: &serde_json::Value, ctx: &Ctx) -> Result<WdagActio
     }
     let specs = roles.iter().map(|r| RoleSpec { label: r.label.clone(), at: r.at }).collect();
     let precondition = Pattern::new(specs, pre).map_err(|e| ctx.err("precondition", e.to_string()))?;
+    if raw.plugin.as_deref().is_some_and(|p| p.trim().is_empty()) {
+        return Err(ctx.err("plugin", "must not be empty (leave it out to use the label)"));
+    }
     Ok(WdagAction {
+        plugin: raw.plugin.unwrap_or_else(|| raw.label.clone()),
         label: raw.label,
         description: raw.description,
         kind,

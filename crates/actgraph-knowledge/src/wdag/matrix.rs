@@ -214,6 +214,7 @@ pub(crate) fn import(v: &Value, ctx: &Ctx) -> Result<WdagAction, SceneError> {
     let specs = roles.iter().map(|q| RoleSpec { label: q.label.clone(), at: q.at }).collect();
     let precondition = Pattern::new(specs, pre_rel).map_err(|e| ctx.err("precondition", e.to_string()))?;
     Ok(WdagAction {
+        plugin: r.label.clone(),
         label: r.label,
         description: r.description,
         kind: ActionKind::Action,

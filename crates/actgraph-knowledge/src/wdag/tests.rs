@@ -238,8 +238,8 @@ fn prohibition_splits_the_association() {
     assert_eq!(a.prohibited.iter().map(|x| x.target).collect::<Vec<_>>(), [p1]);
     // the zone: within 0.8 m of the person's boundary
     assert!(a.in_keep_out(&Point::new(0.0, 4.7)) && !a.in_keep_out(&Point::new(0.0, 4.9)));
-    let (c, r) = a.prohibitions[0].zone_disc();
-    assert!((c - Point::new(0.0, 3.7)).norm() < 1e-12 && (r - 1.1).abs() < 1e-12);
+    let d = a.prohibitions[0].zone_disc();
+    assert!((d.center - Point::new(0.0, 3.7)).norm() < 1e-12 && (d.radius - 1.1).abs() < 1e-12);
     let a = k.associate(&w, &ProhibitionOptions { keep_out: Some(0.1) });
     assert_eq!(a.prohibitions[0].keep_out, 0.1);
     // speech deletes the person it is said to

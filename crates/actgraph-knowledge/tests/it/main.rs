@@ -2,7 +2,7 @@
 
 mod wdag;
 
-use actgraph_knowledge::{Effect, load_knowledge};
+use actgraph_knowledge::{DeclaredEffect, Influenced, KnowledgeKind, Placement, Trigger, load_knowledge};
 use actgraph_scene::KnowledgeSource;
 use std::path::{Path, PathBuf};
 
@@ -23,8 +23,11 @@ fn loads_json_and_yaml_files() {
     );
     let k = load_knowledge(&KnowledgeSource::File(json), Path::new("scene.json")).unwrap();
     assert_eq!(k.actions.len(), 1);
-    assert_eq!(k.actions[0].effect, Effect::Removed);
-    assert_eq!(k.actions[0].influenced, "target");
+    assert_eq!(k.kind, KnowledgeKind::Affordance);
+    assert_eq!(k.actions[0].effect, DeclaredEffect::RemoveInfluenced);
+    assert_eq!(k.actions[0].trigger, Trigger::Affordance { influenced: Influenced::Target });
+    assert_eq!(k.actions[0].placement, Placement::TowardReachable);
+    assert_eq!(k.actions[0].plugin, "speech1");
     let yaml = temp_file(
         "k.yaml",
         "actions:\n  - {label: manipulation, target: chair, appropriate_distance: 1.0, effect: removed, cost: 0.3}\n",

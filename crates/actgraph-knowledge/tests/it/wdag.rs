@@ -16,15 +16,9 @@ use std::sync::Arc;
 
 /// Stand-ins for the three subsystem plugins (this crate does not depend on them).
 #[derive(Debug)]
-struct Part(&'static str);
+struct Part(#[allow(dead_code)] &'static str);
 
 impl Subsystem for Part {
-    fn name(&self) -> &'static str {
-        self.0
-    }
-    fn description(&self) -> &'static str {
-        "test stand-in"
-    }
     fn capabilities(&self) -> &'static [&'static str] {
         &[]
     }
@@ -186,7 +180,7 @@ fn speech_matches_a_person_and_push_a_chair() {
         let after = k.predict(&s, &x);
         assert!(after.is_deleted(m.find(gone).unwrap()), "{label}");
         assert!(after.non_obstacles().contains(&gone), "{label}");
-        assert_eq!(after.changes_from(&s), [format!("{gone} deleted")], "{label}");
+        assert_eq!(after.changes_from(&s), [format!("{gone} removed")], "{label}");
         assert!(of(&k, &after, label).is_empty(), "{label}: nothing left to act on");
     }
 }

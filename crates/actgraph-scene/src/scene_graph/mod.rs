@@ -42,4 +42,4 @@ pub use options::{DistanceBand, DistanceRule, SceneGraphOptions};
 pub use pattern::{Binding, EffectPattern, Pattern, PatternError, PatternRelation, RoleSpec};
 pub use relation::{ObjectId, Predicate, Triple};
 pub use set::StateSet;
-pub use state::{Location, StateChange, StateKey, WorldState};
+pub use state::{Location, ObjectState, StateChange, StateKey, WorldState};

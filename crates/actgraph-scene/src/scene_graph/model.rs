@@ -72,6 +72,8 @@ pub struct WorldModel {
     /// The environment object each object stands on / in / is held by in
     /// `W_0` (a placed-back object gets its initial pose again).
     initial_support: Vec<Option<ObjectId>>,
+    /// The scene's objects in the order of the scene file.
+    scene_order: Vec<ObjectId>,
 }
 
 impl WorldModel {
@@ -150,7 +152,10 @@ impl WorldModel {
             labels,
             initial_relations: Vec::new(),
             initial_support: Vec::new(),
+            scene_order: Vec::new(),
         };
+        model.scene_order =
+            scene.objects.iter().map(|o| model.lookup(&o.id).expect("every object was added")).collect();
         model.robot = model.lookup(&scene.robot.name).expect("the robot was added");
         model.grippers = options
             .grippers
@@ -254,7 +259,7 @@ impl WorldModel {
 
     /// The scene graph of the initial world state `W_0`.
     pub fn initial_state(self: &Arc<Self>) -> WorldState {
-        WorldState::from_parts(self.clone(), self.initial_relations.clone(), Vec::new(), Vec::new())
+        WorldState::from_parts(self.clone(), self.initial_relations.clone(), Vec::new(), Vec::new(), Vec::new())
     }
 
     /// The file of the scene (for messages).
@@ -265,6 +270,12 @@ impl WorldModel {
     /// The settings the model was built with.
     pub fn options(&self) -> &SceneGraphOptions {
         &self.options
+    }
+
+    /// The scene's objects in the order of the scene file (ids are sorted
+    /// by name; association in Chapter 2 goes by scene order).
+    pub fn scene_order(&self) -> &[ObjectId] {
+        &self.scene_order
     }
 
     /// All objects, sorted by id; `ObjectId(i)` is `objects()[i]`.

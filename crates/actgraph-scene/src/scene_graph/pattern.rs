@@ -193,6 +193,7 @@ impl EffectPattern {
             remove: before.iter().filter(|t| !after.contains(t)).cloned().collect(),
             add: after.iter().filter(|t| !before.contains(t)).cloned().collect(),
             delete: self.delete.iter().map(|&r| binding.get(r)).collect(),
+            ..StateChange::default()
         }
     }
 

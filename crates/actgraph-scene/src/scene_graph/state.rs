@@ -30,21 +30,52 @@ pub enum Location {
 ///
 /// `around` / `beside` triples in `add` / `remove` are ignored (they are
 /// recomputed from geometry), and so are `free` triples of grippers
-/// (`free` follows from `held`). Robot parts in `delete` are ignored.
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
+/// (`free` follows from `held`). Robot parts in `delete`, `moves` and
+/// `states` are ignored.
+///
+/// The four kinds of effect an action can have are all here: an object
+/// removed (`delete`), moved to a pose (`moves`: pushed aside, parked),
+/// put into another state with another shape (`states`: a door `closed`
+/// -> `open`), and relations changed (`add` / `remove`: `on`, `held`).
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct StateChange {
     /// Relations that hold afterwards.
     pub add: Vec<Triple>,
     /// Relations that no longer hold.
     pub remove: Vec<Triple>,
-    /// Objects that leave the world state (marked deleted).
+    /// Objects that leave the world state (marked removed).
     pub delete: Vec<ObjectId>,
+    /// Environment objects that stand somewhere else afterwards, with
+    /// their new pose in the map frame.
+    pub moves: Vec<(ObjectId, Pose2)>,
+    /// Environment objects that are in another named state afterwards,
+    /// with the shape they have in it.
+    pub states: Vec<(ObjectId, ObjectState)>,
+}
+
+/// A named state of an object with the shape it has in that state (in the
+/// object's frame, like the scene's `shape`): a door's `open` leaf.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObjectState {
+    /// The state's name (`open`).
+    pub name: String,
+    /// The object's shape in that state.
+    pub shape: Shape,
 }
 
 impl StateChange {
     /// Whether the change does nothing.
     pub fn is_empty(&self) -> bool {
-        self.add.is_empty() && self.remove.is_empty() && self.delete.is_empty()
+        self.add.is_empty()
+            && self.remove.is_empty()
+            && self.delete.is_empty()
+            && self.moves.is_empty()
+            && self.states.is_empty()
+    }
+
+    /// The change that removes these objects and does nothing else.
+    pub fn removing(objects: impl IntoIterator<Item = ObjectId>) -> Self {
+        StateChange { delete: objects.into_iter().collect(), ..StateChange::default() }
     }
 }
 
@@ -55,7 +86,8 @@ impl StateChange {
 /// * the deleted objects, sorted;
 /// * for each present environment object that is in the environment and
 ///   supported by nothing (no `on`, `in`, `held`), its pose rounded to the
-///   model's `pose_grid` / `yaw_grid` cells (heading 0 for circles).
+///   model's `pose_grid` / `yaw_grid` cells (heading 0 for circles);
+/// * the named states of objects that are not in their initial shape.
 ///
 /// The robot's pose is not part of a world state (it is the node of the
 /// layer), nor are the poses of supported or carried objects (their
@@ -68,12 +100,15 @@ pub struct StateKey {
     pub deleted: Vec<ObjectId>,
     /// Rounded poses `[x cell, y cell, yaw cell]` of the free-standing objects, by id.
     pub poses: Vec<(ObjectId, [i64; 3])>,
+    /// Named object states (`door1 open`), by id.
+    pub states: Vec<(ObjectId, String)>,
 }
 
 /// One world state `W` and its scene graph `G^s` (eqs. 3.1–3.5).
 ///
-/// Small: the relation triples (sorted, unique), the deleted objects and
-/// the pose overrides of objects that moved; everything else is shared
+/// Small: the relation triples (sorted, unique), the deleted objects, the
+/// pose overrides of objects that moved and the state overrides of objects
+/// whose shape changed; everything else is shared
 /// through the [`WorldModel`]. Equality and `Hash` follow the
 /// [`StateKey`] of the documented rule; [`WorldState::fingerprint`] is a
 /// stable 64-bit hash of it (FNV-1a over a fixed encoding, the same on
@@ -84,6 +119,7 @@ pub struct WorldState {
     relations: Vec<Triple>,
     deleted: Vec<ObjectId>,
     poses: Vec<(ObjectId, Pose2)>,
+    states: Vec<(ObjectId, ObjectState)>,
     fingerprint: u64,
 }
 
@@ -207,6 +243,7 @@ impl WorldState {
         mut relations: Vec<Triple>,
         mut deleted: Vec<ObjectId>,
         mut poses: Vec<(ObjectId, Pose2)>,
+        mut states: Vec<(ObjectId, ObjectState)>,
     ) -> Self {
         relations.sort();
         relations.dedup();
@@ -214,7 +251,9 @@ impl WorldState {
         deleted.dedup();
         poses.sort_by_key(|p| p.0);
         poses.dedup_by_key(|p| p.0);
-        let mut s = WorldState { model, relations, deleted, poses, fingerprint: 0 };
+        states.sort_by_key(|p| p.0);
+        states.dedup_by_key(|p| p.0);
+        let mut s = WorldState { model, relations, deleted, poses, states, fingerprint: 0 };
         s.fingerprint = s.compute_fingerprint();
         s
     }
@@ -319,7 +358,19 @@ impl WorldState {
     /// where [`WorldState::pose`] is None.
     pub fn placed_shape(&self, id: ObjectId) -> Option<Cow<'_, PlacedShape>> {
         self.pose(id)?;
-        Some(placed_in(&self.model, &self.poses, id))
+        Some(placed_in(&self.model, &self.poses, &self.states, id))
+    }
+
+    /// The named state of an object whose shape differs from its initial
+    /// one (`open` for an opened door); None in its initial state.
+    pub fn object_state(&self, id: ObjectId) -> Option<&ObjectState> {
+        self.states.binary_search_by_key(&id, |s| s.0).ok().map(|i| &self.states[i].1)
+    }
+
+    /// The shape of an environment object in this state (in its own
+    /// frame): its state's shape, else its initial shape.
+    pub fn shape(&self, id: ObjectId) -> Option<&Shape> {
+        self.object_state(id).map(|s| &s.shape).or(self.model.object(id).shape.as_ref())
     }
 
     /// Present environment objects that are in the environment, by id.
@@ -353,14 +404,26 @@ impl WorldState {
     /// initial one (obstacles that moved), with the new pose. Empty for
     /// the shipped knowledge (a pushed object is deleted, not moved).
     pub fn moved(&self) -> Vec<(ObjectId, Pose2)> {
-        self.poses
-            .iter()
-            .filter(|(id, _)| {
-                self.is_present(*id)
-                    && self.location(*id) == Location::Environment
-                    && self.support(*id).is_none()
-            })
-            .copied()
+        self.poses.iter().filter(|(id, _)| self.is_free_standing(*id)).copied().collect()
+    }
+
+    /// Whether a present environment object stands in the environment on
+    /// its own (an obstacle for the base).
+    fn is_free_standing(&self, id: ObjectId) -> bool {
+        self.is_present(id) && self.location(id) == Location::Environment && self.support(id).is_none()
+    }
+
+    /// Free-standing environment objects whose obstacle differs from the
+    /// initial one: moved, or in another state with another shape; by id,
+    /// each with its placed shape in this state. A builder switches these
+    /// objects off in the initial geometry and adds the placed shapes.
+    pub fn replaced_obstacles(&self) -> Vec<(ObjectId, PlacedShape)> {
+        let mut ids: Vec<ObjectId> = self.poses.iter().map(|p| p.0).chain(self.states.iter().map(|s| s.0)).collect();
+        ids.sort_unstable();
+        ids.dedup();
+        ids.into_iter()
+            .filter(|&id| self.is_free_standing(id))
+            .map(|id| (id, placed_in(&self.model, &self.poses, &self.states, id).into_owned()))
             .collect()
     }
 
@@ -390,7 +453,8 @@ impl WorldState {
             })
             .map(|id| (id, self.cell(id, &self.raw_pose(id))))
             .collect();
-        StateKey { relations, deleted: self.deleted.clone(), poses }
+        let states = self.states.iter().map(|(id, s)| (*id, s.name.clone())).collect();
+        StateKey { relations, deleted: self.deleted.clone(), poses, states }
     }
 
     /// A stable 64-bit hash of [`WorldState::key`].
@@ -417,12 +481,21 @@ impl WorldState {
                 h.i64(*v);
             }
         }
+        if !k.states.is_empty() {
+            h.bytes(&[0xfe]);
+            for (id, name) in &k.states {
+                h.u32(id.0);
+                h.bytes(name.as_bytes());
+                h.bytes(&[0xff]);
+            }
+        }
         h.0
     }
 
     /// The canonical form as text, one fact per line, sorted: `a pred b`
-    /// for symbolic relations, `x deleted`, `x at (cx, cy, cyaw)` for the
-    /// rounded cells. Equal states have equal text.
+    /// for symbolic relations, `x removed`, `x at (cx, cy, cyaw)` for the
+    /// rounded cells, `x is open` for object states. Equal states have
+    /// equal text.
     pub fn canonical_text(&self) -> String {
         let k = self.key();
         let m = &self.model;
@@ -431,26 +504,43 @@ impl WorldState {
             out.push_str(&format!("{} {} {}\n", m.name(t.subject), t.predicate, m.name(t.object)));
         }
         for d in &k.deleted {
-            out.push_str(&format!("{} deleted\n", m.name(*d)));
+            out.push_str(&format!("{} removed\n", m.name(*d)));
         }
         for (id, c) in &k.poses {
             out.push_str(&format!("{} at ({}, {}, {})\n", m.name(*id), c[0], c[1], c[2]));
         }
+        for (id, name) in &k.states {
+            out.push_str(&format!("{} is {name}\n", m.name(*id)));
+        }
         out
     }
 
-    /// What changed symbolically from `before` to this state, for reports:
-    /// `person1 deleted`, `+bottle1 held manipulator`, `-bottle1 on table1`
-    /// (deletions first, then removed, then added relations; geometric
-    /// relations and relations of deleted objects left out).
+    /// What changed from `before` to this state, for reports: `person1
+    /// removed`, `chair1 moved to [1.5, 2.0, 0.0]`, `door1 open`,
+    /// `-bottle1 on table1`, `+bottle1 held manipulator` (removals first,
+    /// then moves and object states, then removed and added relations;
+    /// geometric relations and relations of removed objects left out; a
+    /// moved pose to millimetres).
     pub fn changes_from(&self, before: &WorldState) -> Vec<String> {
         let m = &self.model;
         let mut out: Vec<String> = self
             .deleted
             .iter()
             .filter(|d| !before.is_deleted(**d))
-            .map(|d| format!("{} deleted", m.name(*d)))
+            .map(|d| format!("{} removed", m.name(*d)))
             .collect();
+        let mm = |v: f64| (v * 1000.0).round() / 1000.0;
+        for (id, p) in self.moved() {
+            if before.is_free_standing(id) && before.raw_pose(id) == p {
+                continue;
+            }
+            out.push(format!("{} moved to [{}, {}, {}]", m.name(id), mm(p.x), mm(p.y), mm(p.yaw)));
+        }
+        for (id, s) in &self.states {
+            if self.is_present(*id) && before.object_state(*id).map(|b| &b.name) != Some(&s.name) {
+                out.push(format!("{} {}", m.name(*id), s.name));
+            }
+        }
         let text = |t: &Triple| format!("{} {} {}", m.name(t.subject), t.predicate, m.name(t.object));
         let symbolic = |t: &&Triple| !t.predicate.is_geometric();
         for t in before.relations.iter().filter(symbolic) {
@@ -528,10 +618,25 @@ impl WorldState {
         rel.sort();
         rel.dedup();
 
-        // places: location and support
+        // places: explicit moves and object states, then location and support
         let mut poses = self.poses.clone();
         poses.retain(|(id, _)| !gone(id));
+        let mut states = self.states.clone();
+        states.retain(|(id, _)| !gone(id));
         let mut changed: Vec<ObjectId> = Vec::new();
+        let is_env = |id: ObjectId| m.object(id).kind == ObjectKind::Environment && !gone(&id);
+        for &(id, pose) in change.moves.iter().filter(|(id, _)| is_env(*id)) {
+            let initial = m.object(id).pose;
+            set_pose(&mut poses, id, (initial != Some(pose)).then_some(pose));
+            changed.push(id);
+        }
+        for (id, st) in change.states.iter().filter(|(id, _)| is_env(*id)) {
+            match states.binary_search_by_key(id, |s| s.0) {
+                Ok(i) => states[i].1 = st.clone(),
+                Err(i) => states.insert(i, (*id, st.clone())),
+            }
+            changed.push(*id);
+        }
         for id in m.ids().filter(|&id| m.object(id).kind == ObjectKind::Environment && !gone(&id)) {
             let (old_robot, new_robot) = (self.location(id) == Location::Robot, at_robot(m, &rel, id));
             let old_sup = support_in(&self.relations, id).map(|t| t.object);
@@ -539,7 +644,9 @@ impl WorldState {
             if old_robot == new_robot && old_sup == new_sup {
                 continue;
             }
-            changed.push(id);
+            if !changed.contains(&id) {
+                changed.push(id);
+            }
             if new_robot {
                 set_pose(&mut poses, id, None);
                 continue;
@@ -557,6 +664,8 @@ impl WorldState {
         }
 
         // around / beside for the objects whose place changed
+        changed.sort_unstable();
+        changed.dedup();
         if !changed.is_empty() {
             rel.retain(|t| {
                 !(t.predicate.is_geometric()
@@ -571,10 +680,10 @@ impl WorldState {
                 .collect();
             let moved: Vec<ObjectId> =
                 changed.iter().copied().filter(|c| at_env.binary_search(c).is_ok()).collect();
-            let shape_of = |id: ObjectId| (placed_in(m, &poses, id), pose_in(m, &poses, id));
+            let shape_of = |id: ObjectId| (placed_in(m, &poses, &states, id), pose_in(m, &poses, id));
             rel.extend(geometric_relations(m.options(), &moved, &at_env, &shape_of));
         }
-        WorldState::from_parts(self.model.clone(), rel, deleted, poses)
+        WorldState::from_parts(self.model.clone(), rel, deleted, poses, states)
     }
 }
 
@@ -586,12 +695,23 @@ fn pose_in(model: &WorldModel, poses: &[(ObjectId, Pose2)], id: ObjectId) -> Pos
     }
 }
 
-/// The placed shape of an environment object at its current pose.
-fn placed_in<'a>(model: &'a WorldModel, poses: &[(ObjectId, Pose2)], id: ObjectId) -> Cow<'a, PlacedShape> {
+/// The placed shape of an environment object at its current pose, in its
+/// current state.
+fn placed_in<'a>(
+    model: &'a WorldModel,
+    poses: &[(ObjectId, Pose2)],
+    states: &[(ObjectId, ObjectState)],
+    id: ObjectId,
+) -> Cow<'a, PlacedShape> {
     let o = model.object(id);
-    match poses.binary_search_by_key(&id, |p| p.0) {
-        Ok(i) => Cow::Owned(o.shape.as_ref().expect("environment objects have shapes").placed(&poses[i].1)),
-        Err(_) => Cow::Borrowed(o.placed.as_ref().expect("environment objects have shapes")),
+    let state = states.binary_search_by_key(&id, |s| s.0).ok().map(|i| &states[i].1.shape);
+    let pose = poses.binary_search_by_key(&id, |p| p.0).ok().map(|i| poses[i].1);
+    match (state, pose) {
+        (None, None) => Cow::Borrowed(o.placed.as_ref().expect("environment objects have shapes")),
+        (shape, pose) => {
+            let shape = shape.or(o.shape.as_ref()).expect("environment objects have shapes");
+            Cow::Owned(shape.placed(&pose.unwrap_or_else(|| pose_in(model, poses, id))))
+        }
     }
 }
 

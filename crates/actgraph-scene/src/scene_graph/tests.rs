@@ -135,6 +135,7 @@ fn change(m: &WorldModel, add: &[[&str; 3]], remove: &[[&str; 3]], delete: &[&st
         add: add.iter().map(t).collect(),
         remove: remove.iter().map(t).collect(),
         delete: delete.iter().map(|d| m.find(d).unwrap()).collect(),
+        ..StateChange::default()
     }
 }
 
@@ -188,10 +189,10 @@ fn deleting_cascades_and_drops_relations() {
     assert!(w1.is_deleted(person) && w1.is_deleted(cup));
     assert!(!w1.is_deleted(m.find("manipulator").unwrap()), "robot parts are never deleted");
     assert!(w1.relations().iter().all(|t| !t.touches(person) && !t.touches(cup)));
-    assert_eq!(w1.changes_from(&w0), vec!["cup1 deleted", "person1 deleted"]);
+    assert_eq!(w1.changes_from(&w0), vec!["cup1 removed", "person1 removed"]);
     assert!(w1.non_obstacles().contains(&"person1"));
     assert_eq!(w1.pose(person), None);
-    assert!(w1.canonical_text().contains("person1 deleted\n"));
+    assert!(w1.canonical_text().contains("person1 removed\n"));
 }
 
 #[test]

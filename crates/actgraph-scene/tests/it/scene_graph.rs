@@ -70,11 +70,13 @@ fn derived_states_are_small_and_dedupe() {
         add: vec![t("bottle1", "held", "manipulator")],
         remove: vec![t("bottle1", "on", "table1"), t("manipulator", "free", "manipulator")],
         delete: vec![],
+        ..StateChange::default()
     };
     let place = StateChange {
         add: vec![t("bottle1", "on", "table1")],
         remove: vec![t("bottle1", "held", "manipulator")],
         delete: vec![],
+        ..StateChange::default()
     };
     let speech = StateChange { delete: vec![id("person1")], ..StateChange::default() };
     let mut set = StateSet::new();

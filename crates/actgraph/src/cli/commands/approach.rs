@@ -2,18 +2,19 @@
 
 use super::common::write_figure;
 use super::field::setup;
-use crate::exit::CliError;
+use crate::cli::exit::CliError;
 use actgraph_hri::figure::{approach_png, approach_svg};
 use std::path::Path;
 
 pub(crate) fn run(
+    planner: &crate::Planner,
     path: &Path,
     json: bool,
     svg: Option<&Path>,
     png: Option<&Path>,
     seed: Option<u64>,
 ) -> Result<i32, CliError> {
-    let (scene, setup) = setup(path)?;
+    let (scene, setup) = setup(planner, path)?;
     let report =
         actgraph_hri::run_approach(&scene.name, &setup, scene.robot.pose, &scene.robot.footprint, seed);
     if svg.is_some() || png.is_some() {
@@ -26,7 +27,7 @@ pub(crate) fn run(
         }
     }
     if json {
-        crate::output::emit_json(&report);
+        crate::cli::output::emit_json(&report);
     } else {
         use std::fmt::Write as _;
         let mut o = String::new();
@@ -64,7 +65,7 @@ pub(crate) fn run(
             "timing: {:.1} ms total (field {:.3} ms, path {:.3} ms per replan)",
             report.timing_ms.total, report.timing_ms.field_mean, report.timing_ms.plan_mean
         );
-        crate::output::emit(&o);
+        crate::cli::output::emit(&o);
     }
     Ok(0)
 }

@@ -58,7 +58,7 @@ impl GraphCounts {
 
     /// The counts with the WDAG's extras (`world_states`, the bound, goal
     /// layers, prohibited matches), when the graph is a WDAG.
-    pub(crate) fn with_wdag(mut self, info: Option<&actgraph_builder::WdagInfo>) -> Self {
+    pub(crate) fn with_states(mut self, info: Option<&actgraph_builder::StatesInfo>) -> Self {
         if let Some(info) = info {
             self.world_states = info.world_states;
             self.max_world_states = Some(info.max_world_states);
@@ -100,6 +100,8 @@ pub(crate) struct PlanReport<'a> {
     pub(crate) graph: GraphCounts,
     pub(crate) strategies: &'a [Strategy],
     pub(crate) best: Option<usize>,
+    /// Associated actions that got no execution position, with the reason.
+    pub(crate) warnings: &'a [String],
     pub(crate) timing_ms: Timing,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub(crate) reason: Option<String>,
@@ -140,7 +142,7 @@ pub(crate) struct GraphReport<'a> {
     pub(crate) virtual_bounds: bool,
     /// WDAG: every world state (changes from `W_0`, goal, prohibitions).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub(crate) wdag: Option<&'a actgraph_builder::WdagInfo>,
+    pub(crate) wdag: Option<&'a actgraph_builder::StatesInfo>,
     pub(crate) timing_ms: Timing,
 }
 

@@ -4,23 +4,16 @@
 //! before planning; indirect removals (asking a person to move a chair)
 //! are not considered.
 
-use super::ActionInput;
-use super::layer::{Executable, movement_of};
-use crate::movement::link_candidates;
+use super::BuildInput;
+use crate::movement::{build_movement_graph, link_candidates};
 use actgraph_geometry::{Obstacle, ObstacleKind, ObstacleSet, Point};
 use petgraph::graph::UnGraph;
 
 /// The object NAMO removes, if the shortest path through the directly
-/// removable objects meets one.
-pub(crate) fn namo_choice(input: &ActionInput<'_>, prior: &[Executable]) -> Option<String> {
+/// removable objects (`movable`: the targets of the initial state's
+/// matches that remove their own target) meets one.
+pub(crate) fn namo_choice(input: &BuildInput<'_>, mut movable: Vec<&str>) -> Option<String> {
     let goal = input.scene.task.goal.position?;
-    let mut movable: Vec<&str> = prior
-        .iter()
-        .filter(|a| {
-            a.binding.influenced.as_deref() == Some(a.binding.target.as_str()) && !a.removes.is_empty()
-        })
-        .map(|a| a.binding.target.as_str())
-        .collect();
     movable.sort_unstable();
     movable.dedup();
     if movable.is_empty() {
@@ -51,8 +44,8 @@ pub(crate) fn namo_choice(input: &ActionInput<'_>, prior: &[Executable]) -> Opti
 }
 
 /// The shortest movement-graph path from `a` to `b` in `set`, as points.
-fn shortest_polyline(input: &ActionInput<'_>, set: &ObstacleSet, a: Point, b: Point) -> Option<Vec<Point>> {
-    let mg = movement_of(input, set);
+fn shortest_polyline(input: &BuildInput<'_>, set: &ObstacleSet, a: Point, b: Point) -> Option<Vec<Point>> {
+    let mg = build_movement_graph(set, &input.scene.robot.footprint, input.settings);
     let footprint = &input.scene.robot.footprint;
     let n = mg.points.len();
     let mut pts = mg.points.clone();

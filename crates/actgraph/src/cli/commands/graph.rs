@@ -1,23 +1,29 @@
 //! `actgraph graph`: builds the graph, describes and/or draws it.
 
-use super::common::{pipeline_error, write_figure};
-use crate::context::load;
-use crate::exit::CliError;
-use crate::report::{GraphReport, Timing, ms};
+use super::common::write_figure;
+use crate::cli::context::load;
+use crate::cli::exit::CliError;
+use crate::cli::report::{GraphReport, Timing, ms};
 use actgraph_builder::Method;
-use actgraph_builder::MovementSettings;
-use actgraph_planner::{PlanSettings, best_strategy, build, plan_strategies};
+use actgraph_planner::{PlanSettings, best_strategy, plan_strategies};
 use std::path::Path;
 
-pub(crate) fn run(path: &Path, method: Method, json: bool, svg: Option<&Path>) -> Result<i32, CliError> {
-    let scene = load(path)?;
-    let built = build(&scene, method, &MovementSettings::default()).map_err(pipeline_error)?;
+pub(crate) fn run(
+    planner: &crate::Planner,
+    path: &Path,
+    method: Method,
+    json: bool,
+    svg: Option<&Path>,
+) -> Result<i32, CliError> {
+    let session = load(planner, path)?;
+    let scene = session.scene();
+    let built = session.build(method)?;
     if let Some(svg_path) = svg {
         let sets = [built.world.initial()];
         let strategies =
             plan_strategies(&built.graph, &sets, &scene.robot.footprint, &PlanSettings::default());
         let best = best_strategy(&strategies).and_then(|b| strategies.iter().find(|s| s.id == b));
-        let fig = actgraph_render::graph_svg(&scene, &built.world, &built.graph, best, &Default::default());
+        let fig = actgraph_render::graph_svg(scene, &built.world, &built.graph, best, &Default::default());
         write_figure(svg_path, fig.as_bytes())?;
     }
     let g = &built.graph;
@@ -29,9 +35,9 @@ pub(crate) fn run(path: &Path, method: Method, json: bool, svg: Option<&Path>) -
             built.world.has_virtual_bounds(),
             Timing { build: ms(built.build_time), plan: None },
         );
-        report.graph = report.graph.with_wdag(built.wdag.as_ref());
-        report.wdag = built.wdag.as_ref();
-        crate::output::emit_json(&report);
+        report.graph = report.graph.with_states(built.states.as_ref());
+        report.wdag = built.states.as_ref();
+        crate::cli::output::emit_json(&report);
     } else {
         use std::fmt::Write as _;
         let mut o = String::new();
@@ -60,7 +66,7 @@ pub(crate) fn run(path: &Path, method: Method, json: bool, svg: Option<&Path>) -
                 m.delaunay_candidates
             );
         }
-        crate::output::emit(&o);
+        crate::cli::output::emit(&o);
     }
     Ok(0)
 }

@@ -1,37 +1,38 @@
 //! `actgraph plan`: builds the graph, plans every strategy, prints them.
 
-use super::common::{pipeline_error, write_figure};
-use crate::context::load;
-use crate::exit::CliError;
-use crate::report::{GraphCounts, PlanReport, Timing, ms};
+use super::common::write_figure;
+use crate::cli::context::load;
+use crate::cli::exit::CliError;
+use crate::cli::report::{GraphCounts, PlanReport, Timing, ms};
 use actgraph_builder::Method;
-use actgraph_builder::MovementSettings;
-use actgraph_planner::{PlanSettings, Strategy, plan_scene};
+use actgraph_planner::{PlanSettings, Strategy};
 use std::path::Path;
 
 pub(crate) fn run(
+    planner: &crate::Planner,
     path: &Path,
     method: Method,
     json: bool,
     svg: Option<&Path>,
     shorten: bool,
 ) -> Result<i32, CliError> {
-    let scene = load(path)?;
+    let mut planner = planner.clone();
+    planner.planning = PlanSettings { shorten, ..planner.planning.clone() };
+    let session = load(&planner, path)?;
+    let scene = session.scene();
     if scene.task.goal.position.is_none() && scene.task.goal.relations.is_empty() {
         return Err(CliError::BadInput(format!(
             "{}: task.goal: plan needs a goal position or goal relations",
             path.display()
         )));
     }
-    let planning = PlanSettings { shorten, ..Default::default() };
-    let planned =
-        plan_scene(&scene, method, &MovementSettings::default(), &planning).map_err(pipeline_error)?;
+    let planned = session.plan(method)?;
     let (built, strategies, best, plan_time) =
         (&planned.built, &planned.strategies, planned.best, planned.plan_time);
 
     if let Some(svg_path) = svg {
         let fig = actgraph_render::plan_svg(
-            &scene,
+            scene,
             &built.world,
             &built.graph,
             strategies,
@@ -45,15 +46,16 @@ pub(crate) fn run(
         let report = PlanReport {
             scene: &scene.name,
             method: method.name(),
-            graph: GraphCounts::of(&built.graph).with_wdag(built.wdag.as_ref()),
+            graph: GraphCounts::of(&built.graph).with_states(built.states.as_ref()),
             strategies,
             best,
+            warnings: &planned.warnings,
             timing_ms: Timing { build: ms(built.build_time), plan: Some(ms(plan_time)) },
             reason: reason.clone(),
         };
-        crate::output::emit_json(&report);
+        crate::cli::output::emit_json(&report);
     } else {
-        crate::output::emit(&text_report(
+        crate::cli::output::emit(&text_report(
             &scene.name,
             method,
             &built.graph,
@@ -61,7 +63,8 @@ pub(crate) fn run(
             best,
             ms(built.build_time),
             ms(plan_time),
-            &scene,
+            scene,
+            &planned.warnings,
         ));
     }
     if best.is_none() {
@@ -81,6 +84,7 @@ fn text_report(
     build_ms: f64,
     plan_ms: f64,
     scene: &actgraph_scene::Scene,
+    warnings: &[String],
 ) -> String {
     use std::fmt::Write as _;
     let mut o = String::new();
@@ -92,6 +96,9 @@ fn text_report(
         g.nodes.len(),
         g.edges.len()
     );
+    for w in warnings {
+        let _ = writeln!(o, "warning: {w}");
+    }
     let start = scene.robot.pose.position();
     for s in strategies {
         let mark = if Some(s.id) == best { "  <- best" } else { "" };

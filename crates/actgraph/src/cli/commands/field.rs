@@ -1,10 +1,10 @@
 //! `actgraph field`: the multimodal potential field (eq. 4.11) of a scene,
 //! its minimum and the people's expected reliabilities there.
 
-use crate::context::load;
-use crate::exit::CliError;
+use crate::cli::context::load;
+use crate::cli::exit::CliError;
 use actgraph_hri::field::{distance_and_angle, evaluate_parallel};
-use actgraph_hri::{HriSetup, ModelRegistry};
+use actgraph_hri::HriSetup;
 use serde::Serialize;
 use std::path::Path;
 use std::time::Instant;
@@ -54,15 +54,11 @@ struct FieldReport {
     knowledge: Option<String>,
 }
 
-/// The model registry of the linked reliability plugins.
-pub(crate) fn models() -> Result<ModelRegistry, CliError> {
-    ModelRegistry::from_inventory().map_err(|e| CliError::Other(format!("plugin registry: {e}")))
-}
-
 /// The scene's HRI setup; every problem is bad input naming file and field.
-pub(crate) fn setup(path: &Path) -> Result<(actgraph_scene::Scene, HriSetup), CliError> {
-    let scene = load(path)?;
-    let setup = HriSetup::new(&scene, &models()?).map_err(|e| CliError::BadInput(e.to_string()))?;
+pub(crate) fn setup(planner: &crate::Planner, path: &Path) -> Result<(actgraph_scene::Scene, HriSetup), CliError> {
+    let session = load(planner, path)?;
+    let setup = session.hri()?;
+    let scene = session.scene().clone();
     if setup.people.is_empty() {
         return Err(CliError::BadInput(format!(
             "{}: objects: no object labelled 'person' (the field needs people)",
@@ -77,8 +73,8 @@ fn r(v: f64, digits: i32) -> f64 {
     (v * s).round() / s
 }
 
-pub(crate) fn run(path: &Path, json: bool, png: Option<&Path>) -> Result<i32, CliError> {
-    let (scene, setup) = setup(path)?;
+pub(crate) fn run(planner: &crate::Planner, path: &Path, json: bool, png: Option<&Path>) -> Result<i32, CliError> {
+    let (scene, setup) = setup(planner, path)?;
     let t0 = Instant::now();
     let kernel = setup.kernel();
     let t1 = Instant::now();
@@ -138,7 +134,7 @@ pub(crate) fn run(path: &Path, json: bool, png: Option<&Path>) -> Result<i32, Cl
         super::common::write_figure(file, &bytes)?;
     }
     if json {
-        crate::output::emit_json(&report);
+        crate::cli::output::emit_json(&report);
     } else {
         use std::fmt::Write as _;
         let mut o = String::new();
@@ -181,7 +177,7 @@ pub(crate) fn run(path: &Path, json: bool, png: Option<&Path>) -> Result<i32, Cl
             report.timing_ms.potential,
             report.timing_ms.tables
         );
-        crate::output::emit(&o);
+        crate::cli::output::emit(&o);
     }
     Ok(0)
 }

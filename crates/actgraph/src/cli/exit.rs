@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-/// A failure with its exit code.
+/// A failure of a command with its exit code.
 #[derive(Debug)]
 pub(crate) enum CliError {
     /// Bad input: exit 2.
@@ -24,6 +24,15 @@ impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             CliError::BadInput(m) | CliError::Other(m) => write!(f, "{m}"),
+        }
+    }
+}
+
+impl From<crate::Error> for CliError {
+    fn from(e: crate::Error) -> Self {
+        match e {
+            crate::Error::BadInput(e) => CliError::BadInput(e.to_string()),
+            crate::Error::Plugins(e) => CliError::Other(format!("plugins: {e}")),
         }
     }
 }

@@ -1,8 +1,7 @@
 //! `actgraph fit-model`: least-squares fit of a reliability model's
 //! constants to measured `d, phi_deg, reliability` rows.
 
-use super::field::models;
-use crate::exit::CliError;
+use crate::cli::exit::CliError;
 use actgraph_hri::fit::{fit, read_csv};
 use serde::Serialize;
 use std::path::Path;
@@ -19,6 +18,7 @@ struct FitReport {
 }
 
 pub(crate) fn run(
+    planner: &crate::Planner,
     csv: &Path,
     model: &str,
     params: Option<&str>,
@@ -31,7 +31,9 @@ pub(crate) fn run(
         Some(s) => serde_json::from_str(s)
             .map_err(|e| CliError::BadInput(format!("--params: not a JSON object: {e}")))?,
     };
-    let start = models()?
+    let start = planner
+        .plugins()
+        .models
         .create(model, &params)
         .map_err(|e| CliError::BadInput(format!("--model {model}: {}: {}", e.field, e.message)))?;
     let result =
@@ -50,7 +52,7 @@ pub(crate) fn run(
         iterations: result.iterations,
     };
     if json {
-        crate::output::emit_json(&report);
+        crate::cli::output::emit_json(&report);
     } else {
         use std::fmt::Write as _;
         let mut o =
@@ -59,7 +61,7 @@ pub(crate) fn run(
             let _ = writeln!(o, "  {} = {:.6}", p.name, p.value);
         }
         let _ = writeln!(o, "rms residual {:.6} (sum of squares {:.6})", result.rms, result.sse);
-        crate::output::emit(&o);
+        crate::cli::output::emit(&o);
     }
     Ok(0)
 }

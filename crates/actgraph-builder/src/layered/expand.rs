@@ -1,0 +1,440 @@
+//! The breadth-first expansion over world states, level by level: the
+//! association and obstacle configuration of every new state of a level,
+//! their movement graphs (in parallel), then each state's layer, and at the
+//! end the heads of the action edges, the self-loops and the arrivals.
+
+use super::configuration::{Configuration, Made, Pending, configuration_of, movement_for};
+use super::placement::{Placed, place};
+use super::positions::{Feasibility, links_of};
+use super::{ActionBuild, BuildError, BuildInput, NodeSharing, Policy, StateInfo, StatesInfo, namo};
+use crate::build::link_start_and_goal;
+use crate::graph::{ActionGraph, Layer, LayerAction, NodeId, NodeKind};
+use actgraph_geometry::{Disc, Pose2};
+use actgraph_knowledge::{Association, Match, ProhibitionOptions};
+use actgraph_scene::scene_graph::{SceneGraphOptions, StateSet, WorldModel, WorldState};
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+
+/// The exact bits of a position, for sharing nodes by position.
+fn bits2(p: &Pose2) -> [u64; 2] {
+    [p.x.to_bits(), p.y.to_bits()]
+}
+
+/// The exact bits of a pose.
+fn bits3(p: &Pose2) -> [u64; 3] {
+    [p.x.to_bits(), p.y.to_bits(), p.yaw.to_bits()]
+}
+
+/// An action edge waiting for its head in another layer.
+#[derive(Debug, Clone)]
+struct PendingEdge {
+    from: NodeId,
+    pose: Pose2,
+    to: u32,
+    label: String,
+    target: String,
+    cost: f64,
+}
+
+/// A self-loop action edge (drawn, never changes the state).
+#[derive(Debug, Clone)]
+struct SelfLoop {
+    node: NodeId,
+    label: String,
+    target: String,
+    cost: f64,
+}
+
+/// A state of the search with what was found about it before its layer is added.
+struct Discovered {
+    state: WorldState,
+    parent: Option<u32>,
+    depth: u32,
+}
+
+/// The state of the whole build.
+struct Build<'a, 'i> {
+    input: &'a BuildInput<'i>,
+    policy: Policy,
+    g: ActionGraph,
+    states: StateSet,
+    found: Vec<Discovered>,
+    configs: Vec<Configuration>,
+    made: Vec<&'static str>,
+    config_by_signature: BTreeMap<super::configuration::Signature, usize>,
+    config_of: Vec<usize>,
+    bases: Vec<NodeId>,
+    at_position: BTreeMap<(u32, [u64; 2]), NodeId>,
+    placed: BTreeMap<(usize, usize, u32, [u64; 3]), Placed>,
+    pending: Vec<PendingEdge>,
+    loops: Vec<SelfLoop>,
+    info: Vec<StateInfo>,
+    bound_hit: bool,
+    unexpanded: usize,
+    namo_choice: Option<String>,
+}
+
+/// Builds the graph (see the module documentation of [`super`]).
+pub(crate) fn build(input: &BuildInput<'_>, policy: Policy) -> Result<ActionBuild, BuildError> {
+    let model = WorldModel::from_scene(input.scene, &SceneGraphOptions::default())?;
+    let w0 = model.initial_state();
+    let mut b = Build {
+        input,
+        policy,
+        g: ActionGraph::default(),
+        states: StateSet::new(),
+        found: Vec::new(),
+        configs: Vec::new(),
+        made: Vec::new(),
+        config_by_signature: BTreeMap::new(),
+        config_of: Vec::new(),
+        bases: Vec::new(),
+        at_position: BTreeMap::new(),
+        placed: BTreeMap::new(),
+        pending: Vec::new(),
+        loops: Vec::new(),
+        info: Vec::new(),
+        bound_hit: false,
+        unexpanded: 0,
+        namo_choice: None,
+    };
+    b.states.insert(w0.clone());
+    b.found.push(Discovered { state: w0.clone(), parent: None, depth: 0 });
+    let mut level_start = 0;
+    while level_start < b.found.len() {
+        let level_end = b.found.len();
+        let associations = b.associate_level(level_start, level_end)?;
+        b.configure_level(level_start, &associations);
+        for (j, (assoc, discs)) in (level_start..level_end).zip(associations) {
+            b.add_layer(j, &w0, &assoc, discs)?;
+        }
+        level_start = level_end;
+    }
+    b.finish()
+}
+
+impl Build<'_, '_> {
+    /// Whether the matches of a state at `depth` may lead into other states.
+    fn expands(&self, depth: u32) -> bool {
+        self.policy.max_depth.is_none_or(|d| depth < d)
+    }
+
+    /// Whether a state at `depth` gets its actions: every state that
+    /// expands, the initial one, and (drawn as self-loops) the others when
+    /// [`crate::MovementSettings::posterior_actions`] asks for them. Chapter
+    /// 3 knowledge always associates, for its prohibitions' keep-out zones.
+    fn associates(&self, depth: u32) -> bool {
+        self.expands(depth)
+            || depth == 0
+            || self.input.settings.posterior_actions
+            || self.input.knowledge.kind == actgraph_knowledge::KnowledgeKind::Relational
+    }
+
+    /// The association and keep-out discs of every state of a level.
+    fn associate_level(&self, from: usize, to: usize) -> Result<Vec<(Association, Vec<Disc>)>, BuildError> {
+        let k = self.input.knowledge;
+        let options = ProhibitionOptions { keep_out: self.input.states.keep_out };
+        (from..to)
+            .map(|j| {
+                let d = &self.found[j];
+                if !self.associates(d.depth) {
+                    return Ok((Association::default(), Vec::new()));
+                }
+                let assoc = k.associate(&d.state, &self.input.capabilities, self.input.plugins, &options)?;
+                let mut discs = Vec::new();
+                for p in &assoc.prohibitions {
+                    discs.extend(k.plugin_of(&k.actions[p.by], self.input.plugins)?.keep_out_discs(p));
+                }
+                Ok((assoc, discs))
+            })
+            .collect()
+    }
+
+    /// The obstacle configurations of a level's states, with the movement
+    /// graphs of the new ones made in parallel.
+    fn configure_level(&mut self, from: usize, associations: &[(Association, Vec<Disc>)]) {
+        let mut new: Vec<(Pending, Option<usize>)> = Vec::new();
+        let mut index_of_new: BTreeMap<super::configuration::Signature, usize> = BTreeMap::new();
+        let mut chosen: Vec<(bool, usize)> = Vec::new();
+        for (i, (_, discs)) in associations.iter().enumerate() {
+            let j = from + i;
+            let pending = configuration_of(self.input, &self.found[j].state, discs);
+            if let Some(&c) = self.config_by_signature.get(&pending.signature) {
+                chosen.push((false, c));
+            } else if let Some(&n) = index_of_new.get(&pending.signature) {
+                chosen.push((true, n));
+            } else {
+                let parent = self.found[j].parent.map(|p| self.config_of[p as usize]);
+                index_of_new.insert(pending.signature.clone(), new.len());
+                chosen.push((true, new.len()));
+                new.push((pending, parent));
+            }
+        }
+        let configs = &self.configs;
+        let input = self.input;
+        let made: Vec<_> =
+            new.par_iter().map(|(pending, parent)| movement_for(input, pending, parent.map(|p| &configs[p]))).collect();
+        let first = self.configs.len();
+        for ((pending, _), (movement, how)) in new.into_iter().zip(made) {
+            self.config_by_signature.insert(pending.signature.clone(), self.configs.len());
+            self.made.push(Made::name(how));
+            self.configs.push(Configuration { signature: pending.signature, set: pending.set, movement });
+        }
+        for (is_new, c) in chosen {
+            self.config_of.push(if is_new { first + c } else { c });
+        }
+    }
+
+    /// Appends the layer of state `j`: movement graph, start and goal, the
+    /// execution nodes of its matches; records its action edges.
+    fn add_layer(&mut self, j: usize, w0: &WorldState, assoc: &Association, discs: Vec<Disc>) -> Result<(), BuildError> {
+        let input = self.input;
+        let scene = input.scene;
+        let layer = j as u32;
+        let w = self.found[j].state.clone();
+        let depth = self.found[j].depth;
+        let ci = self.config_of[j];
+        let base = self.g.add_movement_layer(layer, &self.configs[ci].movement);
+        self.bases.push(base);
+        let satisfies = w.satisfies(&scene.task.goal.relations);
+        let config = &self.configs[ci];
+        let linked = link_start_and_goal(&mut self.g, layer, base, &config.movement, &config.set, scene, input.settings);
+        let goal = match scene.task.goal.position {
+            Some(_) => linked.filter(|_| satisfies),
+            None if scene.task.goal.relations.is_empty() => None,
+            None if satisfies || j == 0 => Some(self.g.add_node(scene.robot.pose.position(), layer, NodeKind::Goal)),
+            None => None,
+        };
+        if j == 0 && self.policy.namo {
+            self.namo_choice = self.namo_of(&w, assoc)?;
+        }
+        let mut summaries = Vec::new();
+        for m in &assoc.allowed {
+            summaries.extend(self.add_match(j, depth, &w, m)?);
+        }
+        let model = w.model();
+        let text = |m: &Match| format!("{} {}", input.knowledge.action_of(m).label, model.name(m.target));
+        self.g.layers.push(Layer {
+            index: layer,
+            removed: w.deleted().iter().map(|d| model.name(*d).to_string()).collect(),
+            goal,
+            movement: self.configs[ci].movement.stats,
+            actions: summaries,
+        });
+        self.info.push(StateInfo {
+            layer,
+            parent: self.found[j].parent,
+            changes: w.changes_from(w0),
+            satisfies_goal: satisfies,
+            prohibited: assoc.prohibited.iter().map(text).collect(),
+            vetoed: assoc.vetoed.iter().map(text).collect(),
+            keep_out: discs.iter().map(|d| [d.center.x, d.center.y, d.radius]).collect(),
+            movement_graph: ci,
+        });
+        Ok(())
+    }
+
+    /// The object NAMO removes, from the initial state's matches that
+    /// remove their own target.
+    fn namo_of(&self, w: &WorldState, assoc: &Association) -> Result<Option<String>, BuildError> {
+        let k = self.input.knowledge;
+        let mut movable = Vec::new();
+        for m in &assoc.allowed {
+            if m.influenced == Some(m.target) && !k.change(w, m, self.input.plugins)?.delete.is_empty() {
+                movable.push(w.model().name(m.target));
+            }
+        }
+        Ok(namo::namo_choice(self.input, movable))
+    }
+
+    /// Places one match of layer `j`, decides where its edges lead and
+    /// adds its execution nodes; returns its summary (None when its target
+    /// is not in the environment, e.g. held).
+    fn add_match(
+        &mut self,
+        j: usize,
+        depth: u32,
+        w: &WorldState,
+        m: &Match,
+    ) -> Result<Option<LayerAction>, BuildError> {
+        let input = self.input;
+        let k = input.knowledge;
+        let action = k.action_of(m);
+        let plugin = k.plugin_of(action, input.plugins)?;
+        let model = w.model();
+        let target = model.name(m.target).to_string();
+        let layer = j as u32;
+        let mut summary = LayerAction {
+            action: action.label.clone(),
+            target: target.clone(),
+            influenced: m.influenced.map(|i| model.name(i).to_string()),
+            positions: 0,
+            rejected: 0,
+            colliding: 0,
+            leads_to: layer,
+        };
+        let (Some(pose), Some(shape)) = (w.pose(m.target), w.placed_shape(m.target)) else { return Ok(None) };
+        let ci = self.config_of[j];
+        let key = (ci, m.action, m.target.0, bits3(&pose));
+        if !self.placed.contains_key(&key) {
+            let placed = place(input, &self.configs[ci], plugin, w, m, pose, &shape, self.policy.feasibility);
+            self.placed.insert(key, placed);
+        }
+        let placed = self.placed[&key].clone();
+        summary.positions = placed.kept.len();
+        summary.rejected = placed.rejected;
+        summary.colliding = placed.colliding();
+        if placed.kept.is_empty() {
+            return Ok(Some(summary));
+        }
+        let Some(to) = self.lead(j, depth, w, m)? else { return Ok(Some(summary)) };
+        summary.leads_to = to as u32;
+        let base = self.bases[j];
+        for p in &placed.kept {
+            let node = match self.policy.nodes {
+                NodeSharing::PerMatch => None,
+                NodeSharing::ByPosition => self.at_position.get(&(layer, bits2(&p.pose))).copied(),
+            };
+            let n = node.unwrap_or_else(|| {
+                let n = self.g.add_node(p.pose.position(), layer, NodeKind::ActionPosition);
+                self.g.nodes[n as usize].collides = !p.free;
+                for l in &p.links {
+                    self.g.add_link(n, base + l);
+                }
+                if self.policy.nodes == NodeSharing::ByPosition {
+                    self.at_position.insert((layer, bits2(&p.pose)), n);
+                }
+                n
+            });
+            let (label, target, cost) = (action.label.clone(), target.clone(), action.cost);
+            if to == j {
+                self.loops.push(SelfLoop { node: n, label, target, cost });
+            } else {
+                self.pending.push(PendingEdge { from: n, pose: p.pose, to: to as u32, label, target, cost });
+            }
+        }
+        Ok(Some(summary))
+    }
+
+    /// The layer a match of layer `j` leads into: its own when the
+    /// prediction is `W_j` or the match is not expanded, the layer of the
+    /// predicted state (new ones are discovered here), or None when the
+    /// bound on world states keeps it out.
+    fn lead(&mut self, j: usize, depth: u32, w: &WorldState, m: &Match) -> Result<Option<usize>, BuildError> {
+        let k = self.input.knowledge;
+        let change = k.change(w, m, self.input.plugins)?;
+        if change.is_empty() {
+            return Ok(Some(j));
+        }
+        if let Some(chosen) = &self.namo_choice
+            && change.delete.iter().map(|&d| w.model().name(d)).ne([chosen.as_str()])
+        {
+            return Ok(Some(j));
+        }
+        if self.policy.namo && self.namo_choice.is_none() {
+            return Ok(Some(j));
+        }
+        let next = w.apply(&change);
+        if next == *w {
+            return Ok(Some(j));
+        }
+        if !self.expands(depth) {
+            self.bound_hit = true;
+            self.unexpanded += 1;
+            return Ok(Some(j));
+        }
+        if let Some(i) = self.states.find(&next) {
+            return Ok(Some(i));
+        }
+        if self.states.len() >= self.input.states.max_world_states.max(1) {
+            self.bound_hit = true;
+            self.unexpanded += 1;
+            return Ok(None);
+        }
+        let (i, _) = self.states.insert(next.clone());
+        self.found.push(Discovered { state: next, parent: Some(j as u32), depth: depth + 1 });
+        Ok(Some(i))
+    }
+
+    /// The heads of the action edges, the self-loops, the arrivals into
+    /// relation-only goals, and the report.
+    fn finish(mut self) -> Result<ActionBuild, BuildError> {
+        let input = self.input;
+        let fp = &input.scene.robot.footprint;
+        let n_states = self.found.len();
+        let mut entries: Vec<Vec<NodeId>> = vec![Vec::new(); n_states];
+        entries[0].push(self.g.start);
+        let mut dropped = 0usize;
+        let mut arrival_links: BTreeMap<(usize, [u64; 3]), Option<Vec<u32>>> = BTreeMap::new();
+        for e in std::mem::take(&mut self.pending) {
+            let k = e.to as usize;
+            let ci = self.config_of[k];
+            let config = &self.configs[ci];
+            let shared = match self.policy.nodes {
+                NodeSharing::ByPosition => self.at_position.get(&(e.to, bits2(&e.pose))).copied(),
+                NodeSharing::PerMatch => None,
+            };
+            let head = match shared {
+                Some(n) => n,
+                None => {
+                    let free = config.set.pose_free(&e.pose, fp);
+                    if !free && self.policy.feasibility == Feasibility::Checked {
+                        dropped += 1;
+                        continue;
+                    }
+                    let links = arrival_links
+                        .entry((ci, bits3(&e.pose)))
+                        .or_insert_with(|| {
+                            Some(links_of(&config.set, fp, &config.movement.points, &e.pose, None, input.settings))
+                        })
+                        .clone()
+                        .unwrap_or_default();
+                    let n = self.g.add_node(e.pose.position(), e.to, NodeKind::ActionPosition);
+                    self.g.nodes[n as usize].collides = !free;
+                    for l in links {
+                        self.g.add_link(n, self.bases[k] + l);
+                    }
+                    if self.policy.nodes == NodeSharing::ByPosition {
+                        self.at_position.insert((e.to, bits2(&e.pose)), n);
+                    }
+                    n
+                }
+            };
+            if !entries[k].contains(&head) {
+                entries[k].push(head);
+            }
+            self.g.add_action(e.from, head, &e.label, &e.target, e.cost);
+        }
+        for l in std::mem::take(&mut self.loops) {
+            self.g.add_action(l.node, l.node, &l.label, &l.target, l.cost);
+        }
+        let goal_layers: Vec<u32> =
+            self.info.iter().filter(|s| s.satisfies_goal).map(|s| s.layer).collect();
+        if input.scene.task.goal.position.is_none() {
+            for &k in &goal_layers {
+                let Some(gn) = self.g.layers[k as usize].goal else { continue };
+                let from: Vec<NodeId> =
+                    if k == 0 { entries[0][..1].to_vec() } else { entries[k as usize].clone() };
+                if let Some(&first) = from.first() {
+                    self.g.nodes[gn as usize].position = self.g.nodes[first as usize].position;
+                }
+                for e in from {
+                    self.g.add_arrival(e, gn);
+                }
+            }
+        }
+        let obstacles = self.config_of.iter().map(|&c| self.configs[c].set.clone()).collect();
+        let info = StatesInfo {
+            world_states: n_states,
+            max_world_states: input.states.max_world_states.max(1),
+            bound_hit: self.bound_hit,
+            unexpanded: self.unexpanded,
+            goal_layers,
+            movement_graphs: self.made.iter().map(|s| s.to_string()).collect(),
+            dropped_arrivals: dropped,
+            states: self.info,
+        };
+        let world_states = self.found.into_iter().map(|d| d.state).collect();
+        Ok(ActionBuild { graph: self.g, obstacles, world_states, info })
+    }
+}

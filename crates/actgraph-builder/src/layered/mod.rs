@@ -1,0 +1,254 @@
+//! The one layered builder of the action graph `G*` for every knowledge
+//! kind (Algorithms 1-4): one layer per world state, found breadth-first
+//! from the initial state by executing the allowed matches of the
+//! knowledge and predicting the state after each, with world states
+//! deduplicated by [`StateSet`].
+//!
+//! Chapter 2 (ASTRON, Algorithms 1-3) is the case of depth 1: the initial
+//! layer's state-changing actions lead into posterior layers, whose own
+//! actions are drawn as self-loops ([`MovementSettings::posterior_actions`])
+//! and never expanded; every action and position has its own execution
+//! node. Chapter 3 (the WDAG, Algorithm 4) expands every reached state up
+//! to [`StateSettings::max_world_states`]; execution nodes are shared by
+//! position within a layer. [`StateSettings::max_depth`] sets the depth for
+//! either.
+//!
+//! Per world state `W_j` (layer `j`):
+//!
+//! * **obstacles** ([`configuration`]): the initial geometry without the
+//!   objects that are no obstacles in `W_j` (removed, held, on / in
+//!   something) and with the objects whose placement changed (moved, or in
+//!   another state with another shape) at their new place, plus one disc
+//!   per keep-out zone of a prohibition; the movement graph is shared by
+//!   every state with the same obstacles and patched from the BFS parent's
+//!   graph when the change is local ([`patch_movement_graph_change`]);
+//! * **execution positions** ([`placement`]): for each allowed match, the
+//!   plugin's poses ([`ActionPlugin::execution_poses`]: eq. 2.3 towards the
+//!   target's Delaunay neighbours, or `N^p` poses around it), kept when the
+//!   footprint fits (a blocked eq. 2.3 pose slides round its target) and a
+//!   movement node is reachable;
+//! * **action edges**: from each execution node to the node at the same
+//!   position in the layer of the predicted state (a self-loop when the
+//!   prediction is `W_j` itself or the match is not expanded).
+//!
+//! Goals: a layer is a goal layer when its state satisfies every
+//! `task.goal.relations` triple. With a goal position its goal node is the
+//! position linked into the layer; without one it is reached at zero cost
+//! from each of the layer's entry nodes by an [`EdgeKind::Arrival`] edge.
+//!
+//! [`ActionPlugin::execution_poses`]: actgraph_knowledge::ActionPlugin::execution_poses
+//! [`patch_movement_graph_change`]: crate::movement::patch_movement_graph_change
+//! [`EdgeKind::Arrival`]: crate::EdgeKind::Arrival
+
+pub(crate) mod configuration;
+mod expand;
+mod namo;
+pub(crate) mod placement;
+pub(crate) mod positions;
+
+use crate::graph::ActionGraph;
+use crate::method::Method;
+use crate::settings::MovementSettings;
+use actgraph_geometry::ObstacleSet;
+use actgraph_knowledge::{ActionRegistry, Knowledge, KnowledgeError, KnowledgeKind};
+use actgraph_scene::scene_graph::WorldState;
+use actgraph_scene::{Scene, SceneError, WorldGeometry};
+use serde::{Deserialize, Serialize};
+
+/// Default bound on the number of world states (layers).
+pub const DEFAULT_MAX_WORLD_STATES: usize = 64;
+
+/// Settings of the search over world states.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct StateSettings {
+    /// At most this many world states (layers, the initial one included);
+    /// a match that would create one more is not expanded.
+    pub max_world_states: usize,
+    /// At most this many actions that change the world state in a row
+    /// (None: the knowledge kind's default, 1 for Chapter 2 knowledge and
+    /// unbounded for Chapter 3 knowledge).
+    pub max_depth: Option<u32>,
+    /// Keep-out distance of every prohibition, metres from the protected
+    /// object's boundary (None: the knowledge's).
+    pub keep_out: Option<f64>,
+}
+
+impl Default for StateSettings {
+    fn default() -> Self {
+        Self { max_world_states: DEFAULT_MAX_WORLD_STATES, max_depth: None, keep_out: None }
+    }
+}
+
+/// Everything the action graph is built from.
+#[derive(Debug, Clone)]
+pub struct BuildInput<'a> {
+    /// The scene (objects, relations, robot, goal).
+    pub scene: &'a Scene,
+    /// Its obstacle geometry (initial state).
+    pub world: &'a WorldGeometry,
+    /// The knowledge, lowered into the one action model.
+    pub knowledge: &'a Knowledge,
+    /// The action plugins.
+    pub plugins: &'a ActionRegistry,
+    /// Capabilities of the robot's subsystems.
+    pub capabilities: Vec<&'a str>,
+    /// Movement-graph settings.
+    pub settings: &'a MovementSettings,
+    /// World-state search settings.
+    pub states: &'a StateSettings,
+}
+
+/// Why an action graph cannot be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BuildError {
+    /// The knowledge cannot be used (a plugin is not registered).
+    #[error(transparent)]
+    Knowledge(#[from] KnowledgeError),
+    /// The scene graph of the initial state cannot be made (names the
+    /// scene file and field).
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// The method is one of Chapter 2's comparisons and the knowledge is
+    /// Chapter 3 knowledge.
+    #[error(
+        "method '{}' is a Chapter 2 comparison; WDAG knowledge plans with 'full', 'prior-only' or 'geometric'",
+        .0.name()
+    )]
+    Method(Method),
+}
+
+impl BuildError {
+    /// The error as a [`SceneError`] naming a file and a field (the
+    /// command line prints it and exits with code 2).
+    pub fn to_scene_error(&self, scene: &Scene) -> SceneError {
+        match self {
+            BuildError::Knowledge(e) => e.to_scene_error(),
+            BuildError::Scene(e) => e.clone(),
+            BuildError::Method(_) => SceneError::new(&scene.source, "knowledge", self.to_string()),
+        }
+    }
+}
+
+/// One world state of the graph, for reports.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StateInfo {
+    /// Its layer.
+    pub layer: u32,
+    /// The layer it was first reached from (None for the initial state).
+    pub parent: Option<u32>,
+    /// What differs from the initial state (`bottle1 removed`,
+    /// `-bottle1 on table1`, `+bottle1 held manipulator`, `door1 open`).
+    pub changes: Vec<String>,
+    /// Whether it satisfies every goal relation.
+    pub satisfies_goal: bool,
+    /// Matches left out because a prohibition protects an object they
+    /// bind (`speech person2`).
+    pub prohibited: Vec<String>,
+    /// Matches vetoed by their plugin (`pick_up bottle9`).
+    pub vetoed: Vec<String>,
+    /// Keep-out discs `[x, y, radius]` of the state's prohibitions.
+    pub keep_out: Vec<[f64; 3]>,
+    /// Index into [`StatesInfo::movement_graphs`] of the state's movement graph.
+    pub movement_graph: usize,
+}
+
+/// What the search over world states found, beside the graph.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StatesInfo {
+    /// Number of world states (= layers).
+    pub world_states: usize,
+    /// The bound in force.
+    pub max_world_states: usize,
+    /// Whether some match was not expanded because of the bound on world
+    /// states or on the depth.
+    pub bound_hit: bool,
+    /// How many matches were not expanded because of a bound.
+    pub unexpanded: usize,
+    /// Layers whose state satisfies the goal relations.
+    pub goal_layers: Vec<u32>,
+    /// How each distinct obstacle configuration's movement graph was made:
+    /// `built`, `patched` (from a parent's), `reused` — one entry per configuration.
+    pub movement_graphs: Vec<String>,
+    /// Action edges dropped because the footprint does not fit at the same
+    /// position in the predicted state.
+    pub dropped_arrivals: usize,
+    /// Per layer.
+    pub states: Vec<StateInfo>,
+}
+
+/// A built action graph.
+#[derive(Debug, Clone)]
+pub struct ActionBuild {
+    /// The layered graph (layer `k` = world state `k`).
+    pub graph: ActionGraph,
+    /// `obstacles[k]`: the obstacle set of layer `k` (keep-out discs included).
+    pub obstacles: Vec<ObstacleSet>,
+    /// `world_states[k]`: the world state of layer `k`.
+    pub world_states: Vec<WorldState>,
+    /// What the search over world states found.
+    pub info: StatesInfo,
+}
+
+/// How execution nodes are made.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum NodeSharing {
+    /// One node per match and position, and one arrival copy per action
+    /// edge (Chapter 2, Algorithm 2).
+    PerMatch,
+    /// One node per position of a layer, shared by every match and every
+    /// action edge arriving there (Chapter 3, Algorithm 4).
+    ByPosition,
+}
+
+/// What a method and the knowledge kind ask of the builder.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Policy {
+    /// Whether execution positions are checked for the footprint.
+    pub feasibility: positions::Feasibility,
+    /// Expansion depth (None: up to the bound on world states).
+    pub max_depth: Option<u32>,
+    /// Execution-node sharing.
+    pub nodes: NodeSharing,
+    /// Expand only the removal NAMO chooses (Com. 2.1).
+    pub namo: bool,
+}
+
+impl Policy {
+    fn of(kind: KnowledgeKind, method: Method, states: &StateSettings) -> Result<Policy, BuildError> {
+        use positions::Feasibility::{Checked, Unchecked};
+        let nodes = match kind {
+            KnowledgeKind::Affordance => NodeSharing::PerMatch,
+            KnowledgeKind::Relational => NodeSharing::ByPosition,
+        };
+        let default_depth = match kind {
+            KnowledgeKind::Affordance => Some(1),
+            KnowledgeKind::Relational => None,
+        };
+        let depth = states.max_depth.or(default_depth);
+        let (feasibility, max_depth, namo) = match (kind, method) {
+            (_, Method::Full) => (Checked, depth, false),
+            (_, Method::PriorOnly) => (Checked, Some(0), false),
+            (KnowledgeKind::Affordance, Method::Association) => (Unchecked, depth, false),
+            (KnowledgeKind::Affordance, Method::Namo) => (Checked, Some(1), true),
+            (KnowledgeKind::Relational, m @ (Method::Association | Method::Namo)) => {
+                return Err(BuildError::Method(m));
+            }
+            (_, Method::Geometric) => (Checked, Some(0), false),
+        };
+        Ok(Policy { feasibility, max_depth, nodes, namo })
+    }
+}
+
+/// Builds `G*` for `method` (see [`Method`]): `geometric` has movement
+/// only (use [`crate::build_geometric`]); `prior-only` has the actions of
+/// the initial state as self-loops; `namo` expands only the removal NAMO
+/// chooses; `full` expands every state-changing match that has an
+/// execution position, up to the bounds; `association` does the same with
+/// execution positions that are not checked for the footprint (marked
+/// [`crate::Node::collides`]). `association` and `namo` are Chapter 2
+/// comparisons and refused for Chapter 3 knowledge.
+pub fn build_action_graph(input: &BuildInput<'_>, method: Method) -> Result<ActionBuild, BuildError> {
+    let policy = Policy::of(input.knowledge.kind, method, input.states)?;
+    expand::build(input, policy)
+}

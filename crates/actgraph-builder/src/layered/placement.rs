@@ -1,0 +1,94 @@
+//! The execution positions of one match in one obstacle configuration:
+//! the plugin's poses, the footprint check (a blocked eq. 2.3 pose slides
+//! round its target), the spacing rule, and the links into the movement
+//! graph.
+
+use super::BuildInput;
+use super::configuration::Configuration;
+use super::positions::{Feasibility, delaunay_neighbours, links_of, nearest_free_on_arc};
+use actgraph_geometry::{PlacedShape, Pose2};
+use actgraph_knowledge::{ActionPlugin, Match, Placement, PoseRequest};
+use actgraph_scene::scene_graph::WorldState;
+
+/// One kept execution position.
+#[derive(Debug, Clone)]
+pub(crate) struct Position {
+    /// The pose (after sliding).
+    pub(crate) pose: Pose2,
+    /// Indices into the configuration's movement graph it links to.
+    pub(crate) links: Vec<u32>,
+    /// Whether the footprint fits there (false only when unchecked).
+    pub(crate) free: bool,
+}
+
+/// The kept positions of a match and the number of candidates dropped.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Placed {
+    pub(crate) kept: Vec<Position>,
+    pub(crate) rejected: usize,
+}
+
+impl Placed {
+    /// Kept positions where the footprint collides (method `association`).
+    pub(crate) fn colliding(&self) -> usize {
+        self.kept.iter().filter(|p| !p.free).count()
+    }
+}
+
+/// Places the execution positions of `m` in `config` (see the module
+/// documentation). Candidates closer than
+/// [`MovementSettings::action_position_spacing`](crate::MovementSettings::action_position_spacing)
+/// to a kept one are skipped; a candidate that the footprint does not fit
+/// (when checked) or from which no movement node is reachable is rejected.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn place(
+    input: &BuildInput<'_>,
+    config: &Configuration,
+    plugin: &dyn ActionPlugin,
+    state: &WorldState,
+    m: &Match,
+    pose: Pose2,
+    shape: &PlacedShape,
+    feasibility: Feasibility,
+) -> Placed {
+    let action = input.knowledge.action_of(m);
+    let (set, mg, settings) = (&config.set, &config.movement, input.settings);
+    let footprint = &input.scene.robot.footprint;
+    let target = pose.position();
+    let neighbours: Vec<u32> = match action.placement {
+        Placement::TowardReachable => delaunay_neighbours(&mg.points, &[target]).swap_remove(0),
+        Placement::Around(_) => Vec::new(),
+    };
+    let toward: Vec<_> = neighbours.iter().map(|&r| mg.points[r as usize]).collect();
+    let req = PoseRequest { action, state, target: m.target, pose, shape, toward: &toward };
+    let spacing = settings.action_position_spacing.max(0.01);
+    let mut out = Placed::default();
+    for candidate in plugin.execution_poses(&req) {
+        let via = candidate.via.and_then(|i| neighbours.get(i).copied());
+        let (pose, free) = match (feasibility, via) {
+            (Feasibility::Checked, Some(_)) => {
+                match nearest_free_on_arc(set, footprint, &target, &candidate.pose, spacing, settings.position_slide)
+                {
+                    Some(q) => (q, true),
+                    None => (candidate.pose, false),
+                }
+            }
+            _ => (candidate.pose, set.pose_free(&candidate.pose, footprint)),
+        };
+        let p = pose.position();
+        if out.kept.iter().any(|k| (k.pose.position() - p).norm() < spacing) {
+            continue;
+        }
+        let links = match (feasibility, via) {
+            (Feasibility::Checked, _) if !free => Vec::new(),
+            (Feasibility::Unchecked, Some(r)) => vec![r],
+            _ => links_of(set, footprint, &mg.points, &pose, via, settings),
+        };
+        if links.is_empty() {
+            out.rejected += 1;
+            continue;
+        }
+        out.kept.push(Position { pose, links, free });
+    }
+    out
+}

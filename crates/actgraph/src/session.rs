@@ -1,0 +1,252 @@
+//! The application layer: a [`Planner`] holds the plugins and settings; a
+//! [`Session`] holds one scene with its knowledge, loaded and checked
+//! **once**, and runs `build`, `plan`, the HRI field and the approach loop
+//! on it as often as asked. The command line, the xtask and the
+//! benchmarks all go through here, so they measure the same thing.
+//!
+//! Which graph a scene gets depends on its knowledge and the method:
+//!
+//! | knowledge | `full` | `prior-only` | `geometric` | `association`, `namo` |
+//! |---|---|---|---|---|
+//! | none | movement | movement | movement | movement |
+//! | Chapter 2 (ASTRON) | prior + posterior layers | prior layer | movement | Com. 1.2 / 2.1 |
+//! | Chapter 3 (WDAG) | world states up to the bound | the initial state | movement | refused (bad input) |
+
+use crate::plugins::Plugins;
+use actgraph_builder::{
+    ActionBuild, ActionGraph, BuildError, BuildInput, Method, MovementSettings, StateSettings, StatesInfo,
+    build_action_graph, build_geometric,
+};
+use actgraph_geometry::ObstacleSet;
+use actgraph_hri::{ApproachReport, HriSetup};
+use actgraph_knowledge::{Knowledge, KnowledgeKind, load_knowledge};
+use actgraph_planner::{PlanSettings, Strategy, best_strategy, plan_strategies};
+use actgraph_scene::scene_graph::WorldState;
+use actgraph_scene::{LoadOptions, RegistryError, Scene, SceneError, WorldGeometry, WorldGeometryOptions, load_scene};
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+/// Why a scene cannot be planned.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Error {
+    /// Bad input: the scene, its knowledge or a setting is wrong (names the
+    /// file and the field; the command line exits with code 2).
+    #[error(transparent)]
+    BadInput(#[from] SceneError),
+    /// The plugin registries could not be built (a name registered twice).
+    #[error("plugins: {0}")]
+    Plugins(#[from] RegistryError),
+}
+
+/// Plugins and settings; makes [`Session`]s.
+#[derive(Debug, Clone)]
+pub struct Planner {
+    plugins: Plugins,
+    /// Movement-graph settings.
+    pub movement: MovementSettings,
+    /// Search and shortening settings.
+    pub planning: PlanSettings,
+    /// World-state search settings.
+    pub states: StateSettings,
+}
+
+impl Planner {
+    /// A planner with these plugins and default settings.
+    pub fn new(plugins: Plugins) -> Self {
+        Self {
+            plugins,
+            movement: MovementSettings::default(),
+            planning: PlanSettings::default(),
+            states: StateSettings::default(),
+        }
+    }
+
+    /// A planner with the built-in plugins ([`Plugins::builtin`]).
+    pub fn builtin() -> Result<Self, Error> {
+        Ok(Self::new(Plugins::builtin()?))
+    }
+
+    /// The plugins.
+    pub fn plugins(&self) -> &Plugins {
+        &self.plugins
+    }
+
+    /// Reads and validates a scene file (start and goal checked for
+    /// collisions) and its knowledge.
+    pub fn load(&self, path: &Path) -> Result<Session<'_>, Error> {
+        let options = LoadOptions { subsystems: &self.plugins.subsystems, check_positions: true };
+        self.session(load_scene(path, &options)?)
+    }
+
+    /// A session on an already validated scene: reads its knowledge and
+    /// checks that every record's plugin is registered.
+    pub fn session(&self, scene: Scene) -> Result<Session<'_>, Error> {
+        let knowledge = match &scene.knowledge {
+            None => None,
+            Some(source) => {
+                let k = load_knowledge(source, &scene.source)?;
+                k.check_plugins(&self.plugins.actions)?;
+                Some(k)
+            }
+        };
+        let mut capabilities: Vec<&'static str> = Vec::new();
+        for (i, name) in scene.robot.subsystems.iter().enumerate() {
+            let s = self.plugins.subsystems.create(name).map_err(|e| {
+                SceneError::new(&scene.source, format!("robot.subsystems[{i}]"), e.to_string())
+            })?;
+            capabilities.extend(s.capabilities());
+        }
+        capabilities.sort_unstable();
+        capabilities.dedup();
+        Ok(Session { planner: self, scene, knowledge, capabilities })
+    }
+}
+
+/// One scene with its knowledge, loaded once.
+#[derive(Debug, Clone)]
+pub struct Session<'p> {
+    planner: &'p Planner,
+    scene: Scene,
+    knowledge: Option<Knowledge>,
+    capabilities: Vec<&'static str>,
+}
+
+/// A built graph with its world geometry.
+#[derive(Debug, Clone)]
+pub struct Built {
+    /// Obstacles of the initial state.
+    pub world: WorldGeometry,
+    /// The layered graph.
+    pub graph: ActionGraph,
+    /// `obstacles[k]` is the obstacle set of layer `k`.
+    pub obstacles: Vec<ObstacleSet>,
+    /// `world_states[k]` is the world state of layer `k` (empty for the
+    /// movement graph alone).
+    pub world_states: Vec<WorldState>,
+    /// What the search over world states found (reported for Chapter 3
+    /// knowledge).
+    pub states: Option<StatesInfo>,
+    /// The knowledge kind the graph was built from, if any.
+    pub kind: Option<KnowledgeKind>,
+    /// From the parsed scene (map decoded, knowledge read) to the finished graph.
+    pub build_time: Duration,
+}
+
+/// A planned scene.
+#[derive(Debug, Clone)]
+pub struct Planned {
+    /// The graph.
+    pub built: Built,
+    /// One strategy per goal-satisfying world state (strategy 1: the initial one).
+    pub strategies: Vec<Strategy>,
+    /// The id of the cheapest feasible strategy.
+    pub best: Option<usize>,
+    /// Associated actions that got no execution position, with the reason.
+    pub warnings: Vec<String>,
+    /// Time of the search and shortening.
+    pub plan_time: Duration,
+}
+
+impl Session<'_> {
+    /// The scene.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The knowledge, lowered into the one action model.
+    pub fn knowledge(&self) -> Option<&Knowledge> {
+        self.knowledge.as_ref()
+    }
+
+    /// The capabilities of the robot's subsystems (each once, sorted).
+    pub fn capabilities(&self) -> &[&'static str] {
+        &self.capabilities
+    }
+
+    /// Builds the graph of `method`. Without knowledge the robot only
+    /// moves, so every method builds the movement graph.
+    pub fn build(&self, method: Method) -> Result<Built, Error> {
+        let scene = &self.scene;
+        let t0 = Instant::now();
+        let world = WorldGeometry::new(scene, &WorldGeometryOptions::default());
+        let knowledge = self.knowledge.as_ref().filter(|_| method != Method::Geometric);
+        let Some(knowledge) = knowledge else {
+            let graph = build_geometric(scene, &world, &self.planner.movement);
+            let obstacles = vec![world.initial().clone()];
+            let build_time = t0.elapsed();
+            return Ok(Built { world, graph, obstacles, world_states: Vec::new(), states: None, kind: None, build_time });
+        };
+        let input = BuildInput {
+            scene,
+            world: &world,
+            knowledge,
+            plugins: &self.planner.plugins.actions,
+            capabilities: self.capabilities.clone(),
+            settings: &self.planner.movement,
+            states: &self.planner.states,
+        };
+        let ActionBuild { graph, obstacles, world_states, info } =
+            build_action_graph(&input, method).map_err(|e: BuildError| e.to_scene_error(scene))?;
+        let states = (knowledge.kind == KnowledgeKind::Relational).then_some(info);
+        let build_time = t0.elapsed();
+        Ok(Built { world, graph, obstacles, world_states, states, kind: Some(knowledge.kind), build_time })
+    }
+
+    /// Builds and plans: strategy 1 is the initial layer (feasible only
+    /// when `W_0` satisfies the goal), then one per other goal-satisfying
+    /// world state, each the cheapest way into that state (and to the goal
+    /// position, when there is one); `state_changes` are the state's
+    /// differences from `W_0`.
+    pub fn plan(&self, method: Method) -> Result<Planned, Error> {
+        let built = self.build(method)?;
+        let t0 = Instant::now();
+        let sets: Vec<&ObstacleSet> = built.obstacles.iter().collect();
+        let mut strategies =
+            plan_strategies(&built.graph, &sets, &self.scene.robot.footprint, &self.planner.planning);
+        if let Some(w0) = built.world_states.first() {
+            let goal = &self.scene.task.goal.relations;
+            strategies.retain(|s| s.layer == 0 || built.world_states[s.layer as usize].satisfies(goal));
+            for (i, s) in strategies.iter_mut().enumerate() {
+                s.id = i + 1;
+                s.state_changes = built.world_states[s.layer as usize].changes_from(w0);
+            }
+        }
+        let best = best_strategy(&strategies);
+        let plan_time = t0.elapsed();
+        let warnings = warnings(&built.graph);
+        Ok(Planned { built, strategies, best, warnings, plan_time })
+    }
+
+    /// The HRI setup of the scene (people, reliability models, grid).
+    pub fn hri(&self) -> Result<HriSetup, Error> {
+        HriSetup::new(&self.scene, &self.planner.plugins.models)
+            .map_err(|e| Error::BadInput(SceneError::new(e.file, e.field, e.message)))
+    }
+
+    /// Runs the approaching-people loop in simulation (`seed` overrides the
+    /// knowledge's noise seed).
+    pub fn approach(&self, setup: &HriSetup, seed: Option<u64>) -> ApproachReport {
+        let s = &self.scene;
+        actgraph_hri::run_approach(&s.name, setup, s.robot.pose, &s.robot.footprint, seed)
+    }
+}
+
+/// One line per associated action of the graph that has no execution
+/// position: which action, where, and why.
+pub fn warnings(g: &ActionGraph) -> Vec<String> {
+    let mut out = Vec::new();
+    for l in &g.layers {
+        for a in l.actions.iter().filter(|a| a.positions == 0) {
+            let why = if a.rejected == 0 {
+                "its plugin gave no execution pose".to_string()
+            } else {
+                format!(
+                    "all {} candidate execution poses were rejected (the footprint does not fit there or no movement node can be reached)",
+                    a.rejected
+                )
+            };
+            out.push(format!("{} (layer {}): no execution position: {why}", a.binding_text(), l.index));
+        }
+    }
+    out
+}
