@@ -1,6 +1,6 @@
 //! Criterion benchmarks of the movement-graph build (`--method geometric`).
 //!
-//! Each benchmark times `actgraph_planner::build` with `Method::Geometric`
+//! Each benchmark times `build_geometric` (what `actgraph graph` builds)
 //! (the planner is a dev-dependency only; the library keeps the layer
 //! rule). Its span is the one of the Python peer's `timing_ms.build`: from
 //! the parsed scene (map decoded) to the finished graph, that is
@@ -16,7 +16,7 @@
 //!
 //! `cargo bench -p actgraph-builder` (add a filter such as `-- L40` to run a few).
 
-use actgraph_builder::{Method, MovementSettings};
+use actgraph_builder::MovementSettings;
 use actgraph_scene::{LoadOptions, Scene, SubsystemRegistry, load_scene, parse_scene_str};
 use criterion::{Criterion, SamplingMode, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -111,9 +111,14 @@ fn room_key(p: &Path) -> (u32, u32, String) {
     (num("L"), num("n"), stem.clone())
 }
 
-/// `actgraph_planner::build` for `Method::Geometric`.
-fn build(scene: &Scene, settings: &MovementSettings) -> actgraph_planner::Built {
-    actgraph_planner::build(scene, Method::Geometric, settings).expect("geometric builds every scene")
+/// The movement graph of a scene, as `actgraph graph --method geometric` builds it.
+struct Built {
+    graph: actgraph_builder::ActionGraph,
+}
+
+fn build(scene: &Scene, settings: &MovementSettings) -> Built {
+    let world = actgraph_scene::WorldGeometry::new(scene, &Default::default());
+    Built { graph: actgraph_builder::build_geometric(scene, &world, settings) }
 }
 
 fn bench_build(c: &mut Criterion) {

@@ -4,11 +4,11 @@
 //! 1 .. 448 world states, and the 64-state build the default bound gives.
 //! Tables in `docs/wdag.md`.
 
-use actgraph_builder::{MovementSettings, WdagInput, WdagSettings, build_wdag};
-use actgraph_knowledge::ActionRegistry;
-use actgraph_knowledge::wdag::load_wdag_file;
+use actgraph_builder::{BuildInput, Method, MovementSettings, StateSettings, build_action_graph};
+use actgraph_knowledge::{ActionRegistry, load_knowledge};
 use actgraph_scene::{
-    LoadOptions, Scene, SubsystemRegistry, WorldGeometry, WorldGeometryOptions, parse_scene_str,
+    KnowledgeSource, LoadOptions, Scene, SubsystemRegistry, WorldGeometry, WorldGeometryOptions,
+    parse_scene_str,
 };
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -60,26 +60,28 @@ fn scene() -> Scene {
 
 fn bench(c: &mut Criterion) {
     let scene = scene();
-    let knowledge = load_wdag_file(&knowledge_path()).expect("knowledge");
+    let knowledge =
+        load_knowledge(&KnowledgeSource::File(knowledge_path()), &scene.source).expect("knowledge");
     let plugins = ActionRegistry::from_inventory().expect("plugins");
     let settings = MovementSettings::default();
     let mut group = c.benchmark_group("wdag_build");
     group.sample_size(20);
     for max in [1usize, 8, 16, 32, 64, 128, 256, 448] {
-        let wdag = WdagSettings { max_world_states: max, ..Default::default() };
-        group.bench_with_input(BenchmarkId::new("world_states", max), &wdag, |b, wdag| {
+        let states = StateSettings { max_world_states: max, ..Default::default() };
+        group.bench_with_input(BenchmarkId::new("world_states", max), &states, |b, states| {
             b.iter(|| {
                 // the geometry is part of the build, as in the pipeline
                 let world = WorldGeometry::new(&scene, &WorldGeometryOptions::default());
-                let input = WdagInput {
+                let input = BuildInput {
                     scene: &scene,
                     world: &world,
                     knowledge: &knowledge,
                     plugins: &plugins,
+                    capabilities: Vec::new(),
                     settings: &settings,
-                    wdag,
+                    states,
                 };
-                black_box(build_wdag(&input).expect("builds").info.world_states)
+                black_box(build_action_graph(&input, Method::Full).expect("builds").info.world_states)
             })
         });
     }

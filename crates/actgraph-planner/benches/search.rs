@@ -32,10 +32,10 @@
 //!
 //! `cargo bench -p actgraph-planner` (add a filter such as `-- grid100`).
 
-use actgraph_builder::{ActionGraph, Edge, EdgeKind, Method, MovementSettings, NodeKind};
+use actgraph_builder::{ActionGraph, Edge, EdgeKind, MovementSettings, NodeKind};
 use actgraph_geometry::Point;
 use actgraph_planner::search::SearchScratch;
-use actgraph_planner::{Built, PlanSettings, SearchGraph, build, plan_strategies};
+use actgraph_planner::{PlanSettings, SearchGraph, plan_strategies};
 use actgraph_scene::{LoadOptions, Scene, SubsystemRegistry, load_scene};
 use criterion::{Criterion, criterion_group, criterion_main};
 use petgraph::graph::{NodeIndex, UnGraph};
@@ -96,8 +96,16 @@ fn stem(p: &Path) -> String {
     p.file_stem().unwrap_or_default().to_string_lossy().into_owned()
 }
 
+/// The movement graph of a scene with its geometry.
+struct Built {
+    world: actgraph_scene::WorldGeometry,
+    graph: actgraph_builder::ActionGraph,
+}
+
 fn built(scene: &Scene) -> Built {
-    build(scene, Method::Geometric, &MovementSettings::default()).expect("geometric builds every scene")
+    let world = actgraph_scene::WorldGeometry::new(scene, &Default::default());
+    let graph = actgraph_builder::build_geometric(scene, &world, &MovementSettings::default());
+    Built { world, graph }
 }
 
 fn bench_plan(c: &mut Criterion) {

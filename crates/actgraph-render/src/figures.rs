@@ -248,6 +248,7 @@ mod tests {
 
     fn strategies() -> Vec<Strategy> {
         let mv = |a: [f64; 2], b: [f64; 2], layer| Step {
+            kind: actgraph_planner::StepKind::Movement,
             action: "movement".into(),
             from: Some(a),
             to: Some(b),
@@ -274,6 +275,7 @@ mod tests {
                 steps: vec![
                     mv([0.5, 0.5], [1.5, 1.0], 0),
                     Step {
+                        kind: actgraph_planner::StepKind::Action,
                         action: "remove_object".into(),
                         from: None,
                         to: None,

@@ -7,11 +7,12 @@
 
 use crate::common::{fixture, registry};
 use crate::exact_reference::reference_without;
+use crate::pipeline::{plan_scene, robot_capabilities, scene_knowledge};
 use actgraph_builder::{
-    ActionBuild, ActionInput, EdgeKind, Method, MovementSettings, NodeKind, build_action_graph,
+    ActionBuild, BuildInput, EdgeKind, Method, MovementSettings, NodeKind, StateSettings, build_action_graph,
 };
 use actgraph_geometry::{Point, Pose2};
-use actgraph_planner::{PlanSettings, plan_scene, plan_strategies, robot_capabilities, scene_knowledge};
+use actgraph_planner::{PlanSettings, plan_strategies};
 use actgraph_scene::{LoadOptions, Scene, WorldGeometry, WorldGeometryOptions, parse_scene_str};
 use proptest::prelude::*;
 use std::path::Path;
@@ -29,13 +30,14 @@ fn build(scene: &Scene, method: Method, settings: &MovementSettings) -> ActionBu
     let (knowledge, plugins) = scene_knowledge(scene).expect("knowledge loads").expect("scene has knowledge");
     let capabilities = robot_capabilities(scene).expect("subsystems known");
     let world = WorldGeometry::new(scene, &WorldGeometryOptions::default());
-    let input = ActionInput {
+    let input = BuildInput {
         scene,
         world: &world,
         knowledge: &knowledge,
         plugins: &plugins,
         capabilities,
         settings,
+        states: &StateSettings::default(),
     };
     build_action_graph(&input, method).expect("plugins linked")
 }

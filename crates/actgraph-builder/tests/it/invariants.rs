@@ -14,7 +14,7 @@
 use crate::common::{FloodFill, Fp, RoomSpec, arb_room, rasterised, two_free_points};
 use actgraph_builder::{Method, MovementSettings, build_geometric};
 use actgraph_geometry::{Point, Pose2};
-use actgraph_planner::plan_scene;
+use crate::pipeline::plan_scene;
 use actgraph_scene::{Scene, WorldGeometry, WorldGeometryOptions};
 use proptest::prelude::*;
 

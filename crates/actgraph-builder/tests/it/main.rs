@@ -7,6 +7,7 @@ mod actions;
 mod common;
 mod exact_reference;
 mod invariants;
+mod pipeline;
 mod reference;
 mod regressions;
 mod wdag;

@@ -5,12 +5,11 @@
 //! no node.
 
 use crate::common::registry;
-use actgraph_builder::wdag::ARRIVAL;
 use actgraph_builder::{
-    EdgeKind, MovementSettings, NodeKind, WdagBuild, WdagInput, WdagSettings, build_wdag,
+    ActionBuild, BuildInput, EdgeKind, Method, MovementSettings, NodeKind, StateSettings, build_action_graph,
 };
-use actgraph_knowledge::ActionRegistry;
-use actgraph_knowledge::wdag::load_wdag_file;
+use actgraph_knowledge::{ActionRegistry, load_knowledge};
+use actgraph_scene::KnowledgeSource;
 use actgraph_scene::{LoadOptions, Scene, WorldGeometry, WorldGeometryOptions, parse_scene_str};
 use proptest::prelude::*;
 use std::path::Path;
@@ -77,26 +76,28 @@ fn room(bottles: usize, chair: [f64; 2], person: [f64; 2], desk: bool) -> Scene 
     .expect("scene loads")
 }
 
-fn build(scene: &Scene, max: usize) -> WdagBuild {
-    let knowledge = load_wdag_file(&knowledge_path()).expect("knowledge loads");
+fn build(scene: &Scene, max: usize) -> ActionBuild {
+    let knowledge =
+        load_knowledge(&KnowledgeSource::File(knowledge_path()), &scene.source).expect("knowledge loads");
     let plugins = ActionRegistry::from_inventory().expect("plugins");
     let world = WorldGeometry::new(scene, &WorldGeometryOptions::default());
-    let wdag = WdagSettings { max_world_states: max, ..Default::default() };
+    let states = StateSettings { max_world_states: max, ..Default::default() };
     let settings = MovementSettings::default();
-    let input = WdagInput {
+    let input = BuildInput {
         scene,
         world: &world,
         knowledge: &knowledge,
         plugins: &plugins,
+        capabilities: Vec::new(),
         settings: &settings,
-        wdag: &wdag,
+        states: &states,
     };
-    build_wdag(&input).expect("builds")
+    build_action_graph(&input, Method::Full).expect("builds")
 }
 
 /// Every execution node fits in its layer; action edges join equal positions
 /// and lead into a layer whose state differs (or are self-loops).
-fn check_invariants(scene: &Scene, b: &WdagBuild) {
+fn check_invariants(scene: &Scene, b: &ActionBuild) {
     let g = &b.graph;
     let fp = &scene.robot.footprint;
     for (i, n) in g.nodes.iter().enumerate() {
@@ -116,7 +117,7 @@ fn check_invariants(scene: &Scene, b: &WdagBuild) {
             );
         }
     }
-    for e in g.edges.iter().filter(|e| e.kind == EdgeKind::Action && e.action != ARRIVAL) {
+    for e in g.edges.iter().filter(|e| e.kind == EdgeKind::Action) {
         let (a, c) = (&g.nodes[e.from as usize], &g.nodes[e.to as usize]);
         assert!((a.position - c.position).norm() < 1e-12, "{} joins different positions", e.action);
         assert!(a.kind == NodeKind::ActionPosition && c.kind == NodeKind::ActionPosition);
@@ -124,7 +125,7 @@ fn check_invariants(scene: &Scene, b: &WdagBuild) {
             assert_ne!(b.world_states[a.layer as usize], b.world_states[c.layer as usize]);
         }
     }
-    for e in g.edges.iter().filter(|e| e.kind != EdgeKind::Action) {
+    for e in g.edges.iter().filter(|e| e.kind.is_movement()) {
         let (a, c) = (&g.nodes[e.from as usize], &g.nodes[e.to as usize]);
         assert_eq!(a.layer, c.layer);
         let set = &b.obstacles[a.layer as usize];

@@ -72,7 +72,7 @@ fn strategies_per_layer_with_action_steps() {
 
 #[test]
 fn any_angle_is_never_longer_than_graph_search_on_rooms() {
-    use actgraph_planner::plan_scene;
+    use actgraph_planner::plan_strategies;
     let _ = (
         actgraph_plugin_mobile_base::CAPABILITIES,
         actgraph_plugin_speaker::CAPABILITIES,
@@ -87,11 +87,13 @@ fn any_angle_is_never_longer_than_graph_search_on_rooms() {
             &actgraph_scene::LoadOptions { subsystems: &reg, check_positions: true },
         )
         .unwrap();
-        let m = actgraph_builder::Method::Geometric;
+        let world = actgraph_scene::WorldGeometry::new(&scene, &Default::default());
+        let g = actgraph_builder::build_geometric(&scene, &world, &Default::default());
+        let sets = [world.initial()];
+        let plan = |s: &PlanSettings| plan_strategies(&g, &sets, &scene.robot.footprint, s);
         let plain = PlanSettings { any_angle: false, shorten: false, ..Default::default() };
-        let graph_only = plan_scene(&scene, m, &Default::default(), &plain).unwrap();
-        let full = plan_scene(&scene, m, &Default::default(), &Default::default()).unwrap();
-        let (a, b) = (graph_only.strategies[0].cost.unwrap(), full.strategies[0].cost.unwrap());
+        let (graph_only, full) = (plan(&plain), plan(&PlanSettings::default()));
+        let (a, b) = (graph_only[0].cost.unwrap(), full[0].cost.unwrap());
         assert!(b <= a + 1e-6, "{name}: any-angle {b} > graph {a}");
         let straight = (scene.task.goal.position.unwrap() - scene.robot.pose.position()).norm();
         assert!(b >= straight - 1e-6, "{name}: cost {b} below the straight line {straight}");
