@@ -7,6 +7,9 @@
 //!   side by side on the same scenes and prints the timing ratio table.
 //! * `cargo xtask refine [--filter TEXT]`: the Clarabel action-position
 //!   refinement on the execution positions of the fixtures' best plans.
+//! * `cargo xtask tidy`: checks every `Cargo.toml`'s dependencies on our
+//!   crates against the layer rules of `docs/architecture.md`; exits 1 on
+//!   an edge against them.
 
 mod hri_verify;
 mod peer;
@@ -50,6 +53,8 @@ enum Command {
         #[arg(long)]
         filter: Option<String>,
     },
+    /// Check every Cargo.toml's dependencies on our crates against docs/architecture.md's layer rules.
+    Tidy,
 }
 
 /// The workspace root (the folder above `xtask/`).
@@ -71,6 +76,7 @@ fn main() -> std::process::ExitCode {
         Command::Verify { filter } => verify::run(&workspace_root(), filter.as_deref()),
         Command::Peer(args) => peer::run(&workspace_root(), &args),
         Command::Refine { filter } => refine::run(&workspace_root(), filter.as_deref()),
+        Command::Tidy => tidy::run(&workspace_root()),
     };
     match result {
         Ok(true) => std::process::ExitCode::SUCCESS,
