@@ -20,7 +20,6 @@ mod verify;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 
-
 #[derive(Debug, Parser)]
 #[command(name = "xtask", about = "actgraph's long jobs")]
 struct Cli {

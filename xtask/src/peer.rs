@@ -44,7 +44,6 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-
 /// The build-time target: the peer's `timing_ms.build` over ours.
 const TARGET_RATIO: f64 = 20.0;
 /// The field target of issue 5 (shown, not gating).

@@ -640,7 +640,9 @@ mod tests {
         let mut bad = Vec::new();
         for p in sources() {
             let text = std::fs::read_to_string(&p).unwrap_or_default();
-            let in_cli = p.components().any(|c| c.as_os_str() == "actgraph-cli");
+            // the command line prints its reports: the binary and `actgraph::cli`
+            let in_cli = p.components().any(|c| c.as_os_str() == "actgraph-cli")
+                || p.to_string_lossy().replace('\\', "/").contains("crates/actgraph/src/cli/");
             for (i, line) in text.lines().enumerate() {
                 let code = line.split("//").next().unwrap_or("");
                 if !in_cli && (code.contains("println!(") || code.contains("print!(")) {
@@ -1138,24 +1140,9 @@ serde = "1"
         assert!(
             paths.contains(&"xtask/Cargo.toml") && paths.contains(&"crates/actgraph-geometry/Cargo.toml")
         );
-        assert!(paths.is_sorted());
-    }
-
-    /// Until issue 9's refactor lands, the tree still has the old cli (which
-    /// depends on every library) and no facade or example; everything else
-    /// already keeps the rules. Once the refactor is in, `cargo xtask tidy`
-    /// in CI covers this and the test passes with no problem at all.
-    #[test]
-    fn the_real_tree_breaks_the_rules_only_where_the_refactor_changes_it() {
-        let root = crate::workspace_root();
-        let (root_manifest, members) = read_workspace(&root).unwrap();
-        let outcome = check(&real_rules(), &root_manifest, &members);
-        let pending = |p: &String| {
-            p.starts_with("crates/actgraph-cli/Cargo.toml: [dependencies] ")
-                || p.ends_with("row `actgraph` names no workspace package")
-                || p.ends_with("row `examples/* (examples)` matches no workspace member")
-        };
-        let other: Vec<&String> = outcome.problems.iter().filter(|p| !pending(p)).collect();
-        assert!(other.is_empty(), "{other:#?}");
+        let mut unique = paths.clone();
+        unique.sort_unstable();
+        unique.dedup();
+        assert_eq!(unique.len(), paths.len(), "each member once");
     }
 }

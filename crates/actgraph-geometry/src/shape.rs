@@ -274,7 +274,10 @@ mod tests {
         let b = Shape::Box([2.0, 1.0]).placed(&Pose2::new(1.0, 1.0, 0.3));
         assert!((b.circumradius() - 1.25_f64.sqrt()).abs() < 1e-12);
         let d = b.enclosing_disc(0.5);
-        assert!((d.radius - 1.25_f64.sqrt() - 0.5).abs() < 1e-12 && (d.center - Point::new(1.0, 1.0)).norm() < 1e-12);
+        assert!(
+            (d.radius - 1.25_f64.sqrt() - 0.5).abs() < 1e-12
+                && (d.center - Point::new(1.0, 1.0)).norm() < 1e-12
+        );
         let c = Shape::Circle(0.2).placed(&Pose2::new(0.0, 0.0, 0.0));
         assert_eq!(c.circumradius(), 0.2);
         assert_eq!(c.ray_to_offset(&crate::Vector::new(0.0, 1.0), 0.3), 0.5);

@@ -125,15 +125,30 @@ pub fn fit(
     Ok(FitResult { model: cur, rms: (cost / n as f64).sqrt(), sse: cost, iterations: it })
 }
 
+/// A bad measurement file: the line (0: the file as a whole) and what is wrong.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("line {line}: {message}")]
+pub struct CsvError {
+    /// 1-based line number, 0 for the whole file.
+    pub line: usize,
+    /// What is wrong.
+    pub message: String,
+}
+
 /// Reads measurement rows `d,phi_deg,reliability` (a header line is allowed;
 /// `#` starts a comment). Errors name the file and the line.
-pub fn read_csv(path: &Path) -> Result<Vec<Sample>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
-    parse_csv(&text).map_err(|e| format!("{}: {e}", path.display()))
+pub fn read_csv(path: &Path) -> Result<Vec<Sample>, crate::HriError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| crate::HriError::new(path, "", format!("cannot read: {e}")))?;
+    parse_csv(&text).map_err(|e| {
+        let field = if e.line == 0 { String::new() } else { format!("line {}", e.line) };
+        crate::HriError::new(path, field, e.message)
+    })
 }
 
 /// Parses measurement rows (see [`read_csv`]).
-pub fn parse_csv(text: &str) -> Result<Vec<Sample>, String> {
+pub fn parse_csv(text: &str) -> Result<Vec<Sample>, CsvError> {
+    let bad = |line: usize, message: String| CsvError { line, message };
     let mut out = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let line = line.split('#').next().unwrap_or("").trim();
@@ -144,22 +159,18 @@ pub fn parse_csv(text: &str) -> Result<Vec<Sample>, String> {
         let nums: Result<Vec<f64>, _> = cells.iter().map(|c| c.parse::<f64>()).collect();
         match nums {
             Err(_) if out.is_empty() && i == 0 => continue, // header
-            Err(_) => return Err(format!("line {}: expected numbers d,phi_deg,reliability", i + 1)),
+            Err(_) => return Err(bad(i + 1, "expected numbers d,phi_deg,reliability".into())),
             Ok(v) if v.len() != 3 => {
-                return Err(format!(
-                    "line {}: expected 3 columns d,phi_deg,reliability, got {}",
-                    i + 1,
-                    v.len()
-                ));
+                return Err(bad(i + 1, format!("expected 3 columns d,phi_deg,reliability, got {}", v.len())));
             }
             Ok(v) if v.iter().any(|x| !x.is_finite()) => {
-                return Err(format!("line {}: non-finite number", i + 1));
+                return Err(bad(i + 1, "non-finite number".into()));
             }
             Ok(v) => out.push(Sample { d: v[0], phi: v[1].abs().to_radians(), r: v[2] }),
         }
     }
     if out.is_empty() {
-        return Err("no measurement rows".into());
+        return Err(bad(0, "no measurement rows".into()));
     }
     Ok(out)
 }
@@ -204,8 +215,8 @@ mod tests {
     #[test]
     fn csv_errors_name_the_line() {
         assert_eq!(parse_csv("d,phi,r\n1,0,0.5\n").unwrap().len(), 1);
-        assert!(parse_csv("1,0,0.5\n2,x,0.3\n").unwrap_err().contains("line 2"));
-        assert!(parse_csv("1,0\n").unwrap_err().contains("3 columns"));
+        assert!(parse_csv("1,0,0.5\n2,x,0.3\n").unwrap_err().line == 2);
+        assert!(parse_csv("1,0\n").unwrap_err().message.contains("3 columns"));
         assert!(parse_csv("").is_err());
         assert!(fit(&Logistic(1.0, 1.0), &parse_csv("1,0,0.5").unwrap(), 10).is_err());
     }

@@ -14,8 +14,8 @@
 //! registration.
 
 use actgraph_scene::registry::{Registration, Registry, RegistryError};
-use std::ops::Deref;
 use std::fmt;
+use std::ops::Deref;
 
 /// One named constant of a model.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]

@@ -28,7 +28,9 @@ impl KnowledgeError {
     pub fn to_scene_error(&self) -> SceneError {
         match self {
             KnowledgeError::Invalid(e) => e.clone(),
-            KnowledgeError::Plugin { file, field, source } => SceneError::new(file, field, source.to_string()),
+            KnowledgeError::Plugin { file, field, source } => {
+                SceneError::new(file, field, source.to_string())
+            }
         }
     }
 }

@@ -22,8 +22,8 @@ use crate::load::AffordanceKnowledge;
 use crate::plugin::{ActionRegistry, MatchContext};
 use crate::record::{Effect, TARGET};
 use crate::wdag::{
-    ActionEffect, ActionKind as WdagKind, Prohibition, ProhibitionOptions,
-    WdagAction, WdagKnowledge, is_wdag_source, load_wdag_knowledge,
+    ActionEffect, ActionKind as WdagKind, Prohibition, ProhibitionOptions, WdagAction, WdagKnowledge,
+    is_wdag_source, load_wdag_knowledge,
 };
 use actgraph_scene::scene_graph::{Binding, ObjectId, StateChange, WorldState};
 use actgraph_scene::{KnowledgeSource, SceneError};
@@ -266,7 +266,9 @@ impl Knowledge {
             (DeclaredEffect::None, _) => StateChange::default(),
             (DeclaredEffect::RemoveInfluenced, _) => StateChange::removing(m.influenced),
             (DeclaredEffect::ByPlugin, _) => StateChange::default(),
-            (DeclaredEffect::Pattern(e), Trigger::Pattern(w)) => e.pattern.change(&w.precondition, &m.binding),
+            (DeclaredEffect::Pattern(e), Trigger::Pattern(w)) => {
+                e.pattern.change(&w.precondition, &m.binding)
+            }
             (DeclaredEffect::Pattern(_), Trigger::Affordance { .. }) => StateChange::default(),
         }
     }
@@ -390,12 +392,20 @@ impl Knowledge {
             }
         }
         prohibitions.sort_by_key(|p| p.object);
-        let to_match =
-            |m: crate::wdag::ActionMatch| Match { action: m.action, target: m.target, influenced: None, binding: m.binding };
+        let to_match = |m: crate::wdag::ActionMatch| Match {
+            action: m.action,
+            target: m.target,
+            influenced: None,
+            binding: m.binding,
+        };
         let (prohibited, allowed): (Vec<_>, Vec<_>) = matches
             .into_iter()
             .partition(|m| m.binding.objects.iter().any(|o| prohibitions.iter().any(|p| p.object == *o)));
-        (allowed.into_iter().map(to_match).collect(), prohibited.into_iter().map(to_match).collect(), prohibitions)
+        (
+            allowed.into_iter().map(to_match).collect(),
+            prohibited.into_iter().map(to_match).collect(),
+            prohibitions,
+        )
     }
 }
 
@@ -465,7 +475,11 @@ impl WdagKnowledge {
                 label: a.label.clone(),
                 description: a.description.clone(),
                 plugin: a.plugin.clone(),
-                kind: if a.kind == WdagKind::Prohibition { ActionKind::Prohibition } else { ActionKind::Action },
+                kind: if a.kind == WdagKind::Prohibition {
+                    ActionKind::Prohibition
+                } else {
+                    ActionKind::Action
+                },
                 trigger: Trigger::Pattern(Box::new(a.clone())),
                 effect: match &a.effect {
                     Some(e) => DeclaredEffect::Pattern(e.clone()),

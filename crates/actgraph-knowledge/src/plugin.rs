@@ -146,7 +146,9 @@ pub fn default_execution_poses(req: &PoseRequest<'_>) -> Vec<ExecutionPose> {
             .toward
             .iter()
             .enumerate()
-            .filter_map(|(i, p)| pose_toward(req.shape, d, p).map(|pose| ExecutionPose { pose, via: Some(i) }))
+            .filter_map(|(i, p)| {
+                pose_toward(req.shape, d, p).map(|pose| ExecutionPose { pose, via: Some(i) })
+            })
             .collect(),
         Placement::Around(n) => evenly_spaced_poses(&req.pose, req.shape, d, n)
             .into_iter()

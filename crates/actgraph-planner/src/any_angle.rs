@@ -94,8 +94,7 @@ pub fn any_angle_search(
         if link[s as usize] == Link::Straight {
             let p = parent[s as usize];
             let layer = g.nodes[s as usize].layer as usize;
-            let direct_edge =
-                sg.arcs(p).any(|(t, a)| t == s && g.edges[a.edge as usize].kind.is_movement());
+            let direct_edge = sg.arcs(p).any(|(t, a)| t == s && g.edges[a.edge as usize].kind.is_movement());
             if !direct_edge && !layer_sets[layer].sweep_free(&pos(p), &pos(s), footprint) {
                 // fall back to the best expanded movement neighbour
                 let mut best = (f64::INFINITY, NONE);

@@ -115,7 +115,12 @@ impl<T> Registry<T> {
     }
 
     /// [`Registry::insert`] by value, for chaining.
-    pub fn with(mut self, name: &'static str, description: &'static str, item: T) -> Result<Self, RegistryError> {
+    pub fn with(
+        mut self,
+        name: &'static str,
+        description: &'static str,
+        item: T,
+    ) -> Result<Self, RegistryError> {
         self.insert(name, description, item)?;
         Ok(self)
     }

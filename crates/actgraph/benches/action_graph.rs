@@ -16,7 +16,6 @@ use std::hint::black_box;
 use std::path::Path;
 use std::time::Duration;
 
-
 const SCENES: [&str; 6] = [
     "astron-env1-robot3",
     "astron-env1-robot4",
@@ -51,7 +50,9 @@ fn benches(c: &mut Criterion) {
         b.iter(|| black_box(plan_strategies(&built.graph, &sets, footprint, &planner.planning)))
     });
     for m in [Method::Geometric, Method::Association, Method::Namo, Method::PriorOnly] {
-        g.bench_function(format!("exp3-3.3/{}", m.name()), |b| b.iter(|| black_box(s.plan(m).expect("plans"))));
+        g.bench_function(format!("exp3-3.3/{}", m.name()), |b| {
+            b.iter(|| black_box(s.plan(m).expect("plans")))
+        });
     }
     g.finish();
 }

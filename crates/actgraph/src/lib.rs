@@ -38,20 +38,20 @@ mod session;
 pub use plugins::Plugins;
 pub use session::{Built, Error, Planned, Planner, Session, warnings};
 
-/// Geometry: points, poses, shapes, footprints, obstacle sets.
-pub use actgraph_geometry as geometry;
-/// Scenes, world states, the scene graph, subsystem plugins, registries.
-pub use actgraph_scene as scene;
-/// Knowledge, the one action model and the action-plugin trait.
-pub use actgraph_knowledge as knowledge;
 /// The movement graph and the layered action graph.
 pub use actgraph_builder as builder;
-/// Search, strategies, path shortening.
-pub use actgraph_planner as planner;
+/// Geometry: points, poses, shapes, footprints, obstacle sets.
+pub use actgraph_geometry as geometry;
 /// Approaching people: reliability models, the potential field, the approach loop.
 pub use actgraph_hri as hri;
+/// Knowledge, the one action model and the action-plugin trait.
+pub use actgraph_knowledge as knowledge;
+/// Search, strategies, path shortening.
+pub use actgraph_planner as planner;
 /// SVG figures.
 pub use actgraph_render as render;
+/// Scenes, world states, the scene graph, subsystem plugins, registries.
+pub use actgraph_scene as scene;
 
 pub use actgraph_builder::{ActionGraph, Method, MovementSettings, StateSettings};
 pub use actgraph_geometry::{Disc, PlacedShape, Point, Pose2, Shape};

@@ -22,7 +22,9 @@ use actgraph_hri::{ApproachReport, HriSetup};
 use actgraph_knowledge::{Knowledge, KnowledgeKind, load_knowledge};
 use actgraph_planner::{PlanSettings, Strategy, best_strategy, plan_strategies};
 use actgraph_scene::scene_graph::WorldState;
-use actgraph_scene::{LoadOptions, RegistryError, Scene, SceneError, WorldGeometry, WorldGeometryOptions, load_scene};
+use actgraph_scene::{
+    LoadOptions, RegistryError, Scene, SceneError, WorldGeometry, WorldGeometryOptions, load_scene,
+};
 use std::path::Path;
 use std::time::{Duration, Instant};
 
@@ -174,7 +176,15 @@ impl Session<'_> {
             let graph = build_geometric(scene, &world, &self.planner.movement);
             let obstacles = vec![world.initial().clone()];
             let build_time = t0.elapsed();
-            return Ok(Built { world, graph, obstacles, world_states: Vec::new(), states: None, kind: None, build_time });
+            return Ok(Built {
+                world,
+                graph,
+                obstacles,
+                world_states: Vec::new(),
+                states: None,
+                kind: None,
+                build_time,
+            });
         };
         let input = BuildInput {
             scene,

@@ -25,7 +25,8 @@ fn the_best_plan_opens_the_closed_door() {
     let best = r["best"].as_u64().expect("a best strategy") as usize;
     let s = &strategies[best - 1];
     assert_eq!(s["state_changes"], serde_json::json!(["door1 open"]));
-    let actions: Vec<&str> = s["steps"].as_array().unwrap().iter().filter_map(|st| st["action"].as_str()).collect();
+    let actions: Vec<&str> =
+        s["steps"].as_array().unwrap().iter().filter_map(|st| st["action"].as_str()).collect();
     assert!(actions.contains(&"open_door"), "{actions:?}");
     let (open, around) = (s["cost"].as_f64().unwrap(), strategies[0]["cost"].as_f64().unwrap());
     assert!(open < 5.0 && around > 5.5 && open < around, "through the door {open}, round the wall {around}");
@@ -43,5 +44,8 @@ fn without_opening_the_robot_goes_round_the_wall() {
 fn the_plugin_is_listed_with_the_built_ins() {
     let out = Command::new(env!("CARGO_BIN_EXE_actgraph-open-door")).arg("plugins").output().unwrap();
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(text.contains("open_door") && text.contains("open a closed door") && text.contains("speech1"), "{text}");
+    assert!(
+        text.contains("open_door") && text.contains("open a closed door") && text.contains("speech1"),
+        "{text}"
+    );
 }

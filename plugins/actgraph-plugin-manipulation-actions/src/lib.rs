@@ -51,14 +51,18 @@ mod tests {
         let scene = parse_scene_str(&json.to_string(), false, Path::new("t.json"), &opts).unwrap();
         let w = WorldModel::from_scene(&scene, &SceneGraphOptions::default()).unwrap().initial_state();
         let k = load_knowledge(
-            &KnowledgeSource::Inline(serde_json::json!({"actions": [{"label": "manipulation", "target": "chair",
-                "appropriate_distance": 0.35, "effect": "removed", "cost": 0.3}]})),
+            &KnowledgeSource::Inline(
+                serde_json::json!({"actions": [{"label": "manipulation", "target": "chair",
+                "appropriate_distance": 0.35, "effect": "removed", "cost": 0.3}]}),
+            ),
             Path::new("t.json"),
         )
         .unwrap();
         let reg = ActionRegistry::from_inventory().unwrap();
         let a = k.associate(&w, &[], &reg, &ProhibitionOptions::default()).unwrap();
-        let names = |ms: &[actgraph_knowledge::Match]| ms.iter().map(|m| w.model().name(m.target).to_string()).collect::<Vec<_>>();
+        let names = |ms: &[actgraph_knowledge::Match]| {
+            ms.iter().map(|m| w.model().name(m.target).to_string()).collect::<Vec<_>>()
+        };
         assert_eq!(names(&a.allowed), ["c"]);
         assert_eq!(names(&a.vetoed), ["t"]);
         let change = k.change(&w, &a.allowed[0], &reg).unwrap();

@@ -42,7 +42,11 @@ impl ActionPlugin for PleaseRemove {
 }
 
 register_action!("speech1", "ask a person in the way to step aside (\"Let me through\")", LetMeThrough);
-register_action!("speech2", "ask a person to remove an object near them (\"Please remove the chair\")", PleaseRemove);
+register_action!(
+    "speech2",
+    "ask a person to remove an object near them (\"Please remove the chair\")",
+    PleaseRemove
+);
 
 #[cfg(test)]
 mod tests {

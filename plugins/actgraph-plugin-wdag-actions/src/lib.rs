@@ -85,7 +85,11 @@ register_action!("place", "place the held item on a table", Place);
 register_action!("push", "push a chair out of the way", Push);
 register_action!("speech", "ask a person to step aside (\"Let me through\")", Speech);
 register_action!("handover", "hand the held item over to a person", Handover);
-register_action!("dont_disturb", "do not disturb a busy person: no action on them, keep out of their zone", DontDisturb);
+register_action!(
+    "dont_disturb",
+    "do not disturb a busy person: no action on them, keep out of their zone",
+    DontDisturb
+);
 
 #[cfg(test)]
 mod tests {

@@ -58,8 +58,12 @@ pub(crate) struct Pending {
 
 fn shape_bits(s: &PlacedShape) -> Vec<u64> {
     match s {
-        PlacedShape::Circle { center, radius } => vec![center.x.to_bits(), center.y.to_bits(), radius.to_bits()],
-        PlacedShape::Polygon { vertices } => vertices.iter().flat_map(|v| [v.x.to_bits(), v.y.to_bits()]).collect(),
+        PlacedShape::Circle { center, radius } => {
+            vec![center.x.to_bits(), center.y.to_bits(), radius.to_bits()]
+        }
+        PlacedShape::Polygon { vertices } => {
+            vertices.iter().flat_map(|v| [v.x.to_bits(), v.y.to_bits()]).collect()
+        }
     }
 }
 

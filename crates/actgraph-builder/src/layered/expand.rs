@@ -172,8 +172,10 @@ impl Build<'_, '_> {
         }
         let configs = &self.configs;
         let input = self.input;
-        let made: Vec<_> =
-            new.par_iter().map(|(pending, parent)| movement_for(input, pending, parent.map(|p| &configs[p]))).collect();
+        let made: Vec<_> = new
+            .par_iter()
+            .map(|(pending, parent)| movement_for(input, pending, parent.map(|p| &configs[p])))
+            .collect();
         let first = self.configs.len();
         for ((pending, _), (movement, how)) in new.into_iter().zip(made) {
             self.config_by_signature.insert(pending.signature.clone(), self.configs.len());
@@ -187,7 +189,13 @@ impl Build<'_, '_> {
 
     /// Appends the layer of state `j`: movement graph, start and goal, the
     /// execution nodes of its matches; records its action edges.
-    fn add_layer(&mut self, j: usize, w0: &WorldState, assoc: &Association, discs: Vec<Disc>) -> Result<(), BuildError> {
+    fn add_layer(
+        &mut self,
+        j: usize,
+        w0: &WorldState,
+        assoc: &Association,
+        discs: Vec<Disc>,
+    ) -> Result<(), BuildError> {
         let input = self.input;
         let scene = input.scene;
         let layer = j as u32;
@@ -198,11 +206,21 @@ impl Build<'_, '_> {
         self.bases.push(base);
         let satisfies = w.satisfies(&scene.task.goal.relations);
         let config = &self.configs[ci];
-        let linked = link_start_and_goal(&mut self.g, layer, base, &config.movement, &config.set, scene, input.settings);
+        let linked = link_start_and_goal(
+            &mut self.g,
+            layer,
+            base,
+            &config.movement,
+            &config.set,
+            scene,
+            input.settings,
+        );
         let goal = match scene.task.goal.position {
             Some(_) => linked.filter(|_| satisfies),
             None if scene.task.goal.relations.is_empty() => None,
-            None if satisfies || j == 0 => Some(self.g.add_node(scene.robot.pose.position(), layer, NodeKind::Goal)),
+            None if satisfies || j == 0 => {
+                Some(self.g.add_node(scene.robot.pose.position(), layer, NodeKind::Goal))
+            }
             None => None,
         };
         if j == 0 && self.policy.namo {
@@ -385,7 +403,14 @@ impl Build<'_, '_> {
                     let links = arrival_links
                         .entry((ci, bits3(&e.pose)))
                         .or_insert_with(|| {
-                            Some(links_of(&config.set, fp, &config.movement.points, &e.pose, None, input.settings))
+                            Some(links_of(
+                                &config.set,
+                                fp,
+                                &config.movement.points,
+                                &e.pose,
+                                None,
+                                input.settings,
+                            ))
                         })
                         .clone()
                         .unwrap_or_default();
@@ -408,8 +433,7 @@ impl Build<'_, '_> {
         for l in std::mem::take(&mut self.loops) {
             self.g.add_action(l.node, l.node, &l.label, &l.target, l.cost);
         }
-        let goal_layers: Vec<u32> =
-            self.info.iter().filter(|s| s.satisfies_goal).map(|s| s.layer).collect();
+        let goal_layers: Vec<u32> = self.info.iter().filter(|s| s.satisfies_goal).map(|s| s.layer).collect();
         if input.scene.task.goal.position.is_none() {
             for &k in &goal_layers {
                 let Some(gn) = self.g.layers[k as usize].goal else { continue };

@@ -67,8 +67,14 @@ pub(crate) fn place(
         let via = candidate.via.and_then(|i| neighbours.get(i).copied());
         let (pose, free) = match (feasibility, via) {
             (Feasibility::Checked, Some(_)) => {
-                match nearest_free_on_arc(set, footprint, &target, &candidate.pose, spacing, settings.position_slide)
-                {
+                match nearest_free_on_arc(
+                    set,
+                    footprint,
+                    &target,
+                    &candidate.pose,
+                    spacing,
+                    settings.position_slide,
+                ) {
                     Some(q) => (q, true),
                     None => (candidate.pose, false),
                 }

@@ -78,7 +78,8 @@ pub fn patch_movement_graph_change(
         return None;
     }
     let local = build_movement_graph(&set.windowed(&window), footprint, settings);
-    let mut g = if occupied.is_empty() { prior.clone() } else { without_blocked(prior, set, occupied, footprint) };
+    let mut g =
+        if occupied.is_empty() { prior.clone() } else { without_blocked(prior, set, occupied, footprint) };
     let n0 = g.points.len() as u32;
     // local node -> merged index
     let mut map: Vec<u32> = Vec::with_capacity(local.points.len());
@@ -135,11 +136,22 @@ pub fn patch_movement_graph_change(
 /// `prior` without the nodes and edges that the obstacles in the
 /// `occupied` boxes block for the footprint; the clearance of the nodes
 /// near them measured again.
-fn without_blocked(prior: &MovementGraph, set: &ObstacleSet, occupied: &[Aabb], footprint: &Footprint) -> MovementGraph {
+fn without_blocked(
+    prior: &MovementGraph,
+    set: &ObstacleSet,
+    occupied: &[Aabb],
+    footprint: &Footprint,
+) -> MovementGraph {
     let r = footprint.radius();
     let near = |p: &Point, reach: f64| occupied.iter().any(|b| b.distance_to_point(p) < reach);
     let mut keep: Vec<Option<u32>> = Vec::with_capacity(prior.points.len());
-    let mut g = MovementGraph { points: Vec::new(), clearance: Vec::new(), kinds: Vec::new(), edges: Vec::new(), stats: prior.stats };
+    let mut g = MovementGraph {
+        points: Vec::new(),
+        clearance: Vec::new(),
+        kinds: Vec::new(),
+        edges: Vec::new(),
+        stats: prior.stats,
+    };
     for (i, p) in prior.points.iter().enumerate() {
         let mut c = prior.clearance[i];
         if near(p, c) {
@@ -157,7 +169,8 @@ fn without_blocked(prior: &MovementGraph, set: &ObstacleSet, occupied: &[Aabb], 
     for &(a, b, kind) in &prior.edges {
         let (Some(na), Some(nb)) = (keep[a as usize], keep[b as usize]) else { continue };
         let (pa, pb) = (prior.points[a as usize], prior.points[b as usize]);
-        let swept = Aabb::new(Point::new(pa.x.min(pb.x), pa.y.min(pb.y)), Point::new(pa.x.max(pb.x), pa.y.max(pb.y)));
+        let swept =
+            Aabb::new(Point::new(pa.x.min(pb.x), pa.y.min(pb.y)), Point::new(pa.x.max(pb.x), pa.y.max(pb.y)));
         let reaches = occupied.iter().any(|o| o.inflated(r).intersects(&swept));
         if reaches && !set.sweep_free(&pa, &pb, footprint) {
             continue;
@@ -237,7 +250,8 @@ mod tests {
     #[test]
     fn a_moved_obstacle_blocks_prior_edges_and_frees_its_old_place() {
         let fp = Footprint::circle(0.2).unwrap();
-        let settings = MovementSettings::default();
+        // the room is small: allow a window over most of it
+        let settings = MovementSettings { patch_max_fraction: 1.0, ..MovementSettings::default() };
         let prior_set = room();
         let prior = build_movement_graph(&prior_set, &fp, &settings);
         // the chair moves from the gap (2.0, 1.5) to the left half (1.0, 1.5)
@@ -263,7 +277,11 @@ mod tests {
         assert!(crossing, "some edge crosses the gap the chair left");
         // the full build of the same set agrees on connectivity across the gap
         let full = build_movement_graph(&post, &fp, &settings);
-        assert!(full.edges.iter().any(|&(a, b, _)| (full.points[a as usize].x < 2.0) != (full.points[b as usize].x < 2.0)));
+        assert!(
+            full.edges
+                .iter()
+                .any(|&(a, b, _)| (full.points[a as usize].x < 2.0) != (full.points[b as usize].x < 2.0))
+        );
     }
 
     #[test]

@@ -12,9 +12,9 @@
 //!   points the planner connects are connected by a permissive flood fill.
 
 use crate::common::{FloodFill, Fp, RoomSpec, arb_room, rasterised, two_free_points};
+use crate::pipeline::plan_scene;
 use actgraph_builder::{Method, MovementSettings, build_geometric};
 use actgraph_geometry::{Point, Pose2};
-use crate::pipeline::plan_scene;
 use actgraph_scene::{Scene, WorldGeometry, WorldGeometryOptions};
 use proptest::prelude::*;
 

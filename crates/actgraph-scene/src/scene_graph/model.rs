@@ -259,7 +259,13 @@ impl WorldModel {
 
     /// The scene graph of the initial world state `W_0`.
     pub fn initial_state(self: &Arc<Self>) -> WorldState {
-        WorldState::from_parts(self.clone(), self.initial_relations.clone(), Vec::new(), Vec::new(), Vec::new())
+        WorldState::from_parts(
+            self.clone(),
+            self.initial_relations.clone(),
+            Vec::new(),
+            Vec::new(),
+            Vec::new(),
+        )
     }
 
     /// The file of the scene (for messages).

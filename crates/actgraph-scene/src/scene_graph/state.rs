@@ -418,7 +418,8 @@ impl WorldState {
     /// each with its placed shape in this state. A builder switches these
     /// objects off in the initial geometry and adds the placed shapes.
     pub fn replaced_obstacles(&self) -> Vec<(ObjectId, PlacedShape)> {
-        let mut ids: Vec<ObjectId> = self.poses.iter().map(|p| p.0).chain(self.states.iter().map(|s| s.0)).collect();
+        let mut ids: Vec<ObjectId> =
+            self.poses.iter().map(|p| p.0).chain(self.states.iter().map(|s| s.0)).collect();
         ids.sort_unstable();
         ids.dedup();
         ids.into_iter()

@@ -354,7 +354,10 @@ fn knowledge_file_must_exist() {
 fn unknown_subsystem_lists_the_known_ones() {
     let text = scene_with("").replace(r#"["mobile_base"]"#, r#"["mobile_base", "laser"]"#);
     let e = err("u.json", &text, "robot.subsystems[1]");
-    assert!(e.message.starts_with("unknown subsystem 'laser', known: manipulator, mobile_base, speaker ("), "{e}");
+    assert!(
+        e.message.starts_with("unknown subsystem 'laser', known: manipulator, mobile_base, speaker ("),
+        "{e}"
+    );
 }
 
 #[test]

@@ -8,4 +8,3 @@ pub(crate) fn write_figure(path: &std::path::Path, bytes: &[u8]) -> Result<(), C
     actgraph_render::write_atomically(path, bytes)
         .map_err(|e| CliError::Other(format!("{}: cannot write the figure: {e}", path.display())))
 }
-

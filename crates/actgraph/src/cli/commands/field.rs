@@ -3,8 +3,8 @@
 
 use crate::cli::context::load;
 use crate::cli::exit::CliError;
-use actgraph_hri::field::{distance_and_angle, evaluate_parallel};
 use actgraph_hri::HriSetup;
+use actgraph_hri::field::{distance_and_angle, evaluate_parallel};
 use serde::Serialize;
 use std::path::Path;
 use std::time::Instant;
@@ -55,7 +55,10 @@ struct FieldReport {
 }
 
 /// The scene's HRI setup; every problem is bad input naming file and field.
-pub(crate) fn setup(planner: &crate::Planner, path: &Path) -> Result<(actgraph_scene::Scene, HriSetup), CliError> {
+pub(crate) fn setup(
+    planner: &crate::Planner,
+    path: &Path,
+) -> Result<(actgraph_scene::Scene, HriSetup), CliError> {
     let session = load(planner, path)?;
     let setup = session.hri()?;
     let scene = session.scene().clone();
@@ -73,7 +76,12 @@ fn r(v: f64, digits: i32) -> f64 {
     (v * s).round() / s
 }
 
-pub(crate) fn run(planner: &crate::Planner, path: &Path, json: bool, png: Option<&Path>) -> Result<i32, CliError> {
+pub(crate) fn run(
+    planner: &crate::Planner,
+    path: &Path,
+    json: bool,
+    png: Option<&Path>,
+) -> Result<i32, CliError> {
     let (scene, setup) = setup(planner, path)?;
     let t0 = Instant::now();
     let kernel = setup.kernel();

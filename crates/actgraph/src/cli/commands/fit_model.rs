@@ -25,7 +25,7 @@ pub(crate) fn run(
     json: bool,
     png: Option<&Path>,
 ) -> Result<i32, CliError> {
-    let data = read_csv(csv).map_err(CliError::BadInput)?;
+    let data = read_csv(csv).map_err(|e| CliError::BadInput(e.to_string()))?;
     let params: serde_json::Value = match params {
         None => serde_json::Value::Object(Default::default()),
         Some(s) => serde_json::from_str(s)
