@@ -7,7 +7,7 @@
 use actgraph_builder::{BuildInput, Method, MovementSettings, StateSettings, build_action_graph};
 use actgraph_knowledge::{ActionRegistry, load_knowledge};
 use actgraph_scene::{
-    KnowledgeSource, LoadOptions, Scene, SubsystemRegistry, WorldGeometry, WorldGeometryOptions,
+    KnowledgeSource, LoadOptions, Scene, SubsystemRegistry, WorldGeometry, WorldGeometrySettings,
     parse_scene_str,
 };
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
@@ -71,7 +71,7 @@ fn bench(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("world_states", max), &states, |b, states| {
             b.iter(|| {
                 // the geometry is part of the build, as in the pipeline
-                let world = WorldGeometry::new(&scene, &WorldGeometryOptions::default());
+                let world = WorldGeometry::new(&scene, &WorldGeometrySettings::default());
                 let input = BuildInput {
                     scene: &scene,
                     world: &world,

@@ -7,7 +7,7 @@ use crate::field::{FieldGrid, FieldKernel, FieldPerson, ObstaclePotential};
 use crate::settings::ModelSpec;
 use crate::{HriError, HriKnowledge, ModelRegistry, ReliabilityModel};
 use actgraph_geometry::ObstacleSet;
-use actgraph_scene::{Scene, WorldGeometry, WorldGeometryOptions};
+use actgraph_scene::{Scene, WorldGeometry, WorldGeometrySettings};
 use std::path::{Path, PathBuf};
 
 /// Everything a field evaluation of one scene needs.
@@ -134,7 +134,7 @@ impl HriSetup {
             }
             _ => (knowledge.task_weights.default, "default".to_string()),
         };
-        let world = WorldGeometry::new(scene, &WorldGeometryOptions::default());
+        let world = WorldGeometry::new(scene, &WorldGeometrySettings::default());
         let walls = !world.has_virtual_bounds();
         let obstacles = world.initial().clone();
         let area = match (scene.bounds, obstacles.grid()) {

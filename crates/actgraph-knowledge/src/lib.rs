@@ -37,7 +37,7 @@ pub use plugin::{
     default_execution_poses, evenly_spaced_poses, pose_toward,
 };
 pub use record::{ActionKnowledge, Effect};
-pub use wdag::{Prohibition, ProhibitionOptions, WdagKnowledge, is_wdag_knowledge, load_wdag_knowledge};
+pub use wdag::{Prohibition, ProhibitionSettings, WdagKnowledge, is_wdag_knowledge, load_wdag_knowledge};
 
 /// Re-exported so action plugins can `inventory::submit!` without naming the crate.
 pub use inventory;

@@ -22,7 +22,7 @@ use crate::load::AffordanceKnowledge;
 use crate::plugin::{ActionRegistry, MatchContext};
 use crate::record::{Effect, TARGET};
 use crate::wdag::{
-    ActionEffect, ActionKind as WdagKind, Prohibition, ProhibitionOptions, WdagAction, WdagKnowledge,
+    ActionEffect, ActionKind as WdagKind, Prohibition, ProhibitionSettings, WdagAction, WdagKnowledge,
     is_wdag_source, load_wdag_knowledge,
 };
 use actgraph_scene::scene_graph::{Binding, ObjectId, StateChange, WorldState};
@@ -228,7 +228,7 @@ impl Knowledge {
         state: &WorldState,
         capabilities: &[&str],
         plugins: &ActionRegistry,
-        options: &ProhibitionOptions,
+        options: &ProhibitionSettings,
     ) -> Result<Association, KnowledgeError> {
         let mut out = Association::default();
         let mut candidates = self.affordance_matches(state, capabilities);
@@ -359,7 +359,7 @@ impl Knowledge {
     fn pattern_association(
         &self,
         state: &WorldState,
-        options: &ProhibitionOptions,
+        options: &ProhibitionSettings,
     ) -> (Vec<Match>, Vec<Match>, Vec<Prohibition>) {
         let mut matches = Vec::new();
         let mut prohibitions: Vec<Prohibition> = Vec::new();

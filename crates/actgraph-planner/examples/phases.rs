@@ -6,7 +6,7 @@ use actgraph_builder::MovementSettings;
 use actgraph_builder::movement::{build_movement_graph, corner_nodes, generalized_voronoi, simplify};
 use actgraph_geometry::delaunay::voronoi;
 use actgraph_geometry::sampling::boundary_sites;
-use actgraph_scene::{LoadOptions, SubsystemRegistry, WorldGeometry, WorldGeometryOptions, load_scene};
+use actgraph_scene::{LoadOptions, SubsystemRegistry, WorldGeometry, WorldGeometrySettings, load_scene};
 use std::time::Instant;
 
 use actgraph_plugin_mobile_base as _;
@@ -33,7 +33,7 @@ fn main() {
             .unwrap_or_else(|e| panic!("{e}"));
     let s = MovementSettings::default();
     let fp = &scene.robot.footprint;
-    let world = time("world geometry", || WorldGeometry::new(&scene, &WorldGeometryOptions::default()));
+    let world = time("world geometry", || WorldGeometry::new(&scene, &WorldGeometrySettings::default()));
     let set = world.initial();
     let sites = time("sampling", || boundary_sites(set, s.sample_spacing));
     time("voronoi", || voronoi(&sites));

@@ -5,7 +5,7 @@
 
 use actgraph_builder::{MovementSettings, build_geometric};
 use actgraph_planner::{PlanSettings, plan_strategies};
-use actgraph_scene::{LoadOptions, SubsystemRegistry, WorldGeometry, WorldGeometryOptions, load_scene};
+use actgraph_scene::{LoadOptions, SubsystemRegistry, WorldGeometry, WorldGeometrySettings, load_scene};
 use std::time::Instant;
 
 use actgraph_plugin_mobile_base as _;
@@ -28,7 +28,7 @@ fn main() {
         let mut world = None;
         for _ in 0..reps {
             let t0 = Instant::now();
-            let w = WorldGeometry::new(&scene, &WorldGeometryOptions::default());
+            let w = WorldGeometry::new(&scene, &WorldGeometrySettings::default());
             let g = build_geometric(&scene, &w, &MovementSettings::default());
             best_build = best_build.min(t0.elapsed().as_secs_f64() * 1e3);
             graph = Some(g);

@@ -9,7 +9,7 @@ use actgraph_plugin_mobile_base as _;
 use actgraph_plugin_speaker as _;
 
 use actgraph_render::{FigureOptions, graph_svg, plan_svg, write_atomically};
-use actgraph_scene::{LoadOptions, SubsystemRegistry, WorldGeometry, WorldGeometryOptions, load_scene};
+use actgraph_scene::{LoadOptions, SubsystemRegistry, WorldGeometry, WorldGeometrySettings, load_scene};
 use std::path::PathBuf;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -23,7 +23,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &PathBuf::from(scene_path),
         &LoadOptions { subsystems: &registry, check_positions: true },
     )?;
-    let world = WorldGeometry::new(&scene, &WorldGeometryOptions::default());
+    let world = WorldGeometry::new(&scene, &WorldGeometrySettings::default());
     let t0 = std::time::Instant::now();
     let graph = actgraph_builder::build_geometric(&scene, &world, &Default::default());
     let strategies = actgraph_planner::plan_strategies(

@@ -159,7 +159,7 @@ mod tests {
     use actgraph_geometry::{Aabb, Point};
     use actgraph_geometry::{Footprint, Pose2, Shape};
     use actgraph_planner::Step;
-    use actgraph_scene::{Goal, Object, Robot, Task, WorldGeometryOptions};
+    use actgraph_scene::{Goal, Object, Robot, Task, WorldGeometrySettings};
     use std::path::PathBuf;
 
     fn scene() -> Scene {
@@ -303,7 +303,7 @@ mod tests {
     #[test]
     fn graph_figure_has_a_dot_per_node_and_escapes_text() {
         let s = scene();
-        let w = WorldGeometry::new(&s, &WorldGeometryOptions::default());
+        let w = WorldGeometry::new(&s, &WorldGeometrySettings::default());
         let g = graph();
         let st = strategies();
         let svg = graph_svg(&s, &w, &g, Some(&st[1]), &FigureOptions::default());
@@ -318,7 +318,7 @@ mod tests {
     #[test]
     fn plan_figure_has_a_panel_per_layer() {
         let s = scene();
-        let w = WorldGeometry::new(&s, &WorldGeometryOptions::default());
+        let w = WorldGeometry::new(&s, &WorldGeometrySettings::default());
         let g = graph();
         let st = strategies();
         let opts = FigureOptions { title: Some("Fig".into()), ..Default::default() };
@@ -339,7 +339,7 @@ mod tests {
     #[test]
     fn panels_wrap_after_three() {
         let s = scene();
-        let w = WorldGeometry::new(&s, &WorldGeometryOptions::default());
+        let w = WorldGeometry::new(&s, &WorldGeometrySettings::default());
         let mut s = s;
         s.robot.footprint = Footprint::new(Shape::Box([0.4, 0.3])).unwrap();
         let mut g = graph();
@@ -368,7 +368,7 @@ mod tests {
     #[test]
     fn big_scale_is_clamped() {
         let s = scene();
-        let w = WorldGeometry::new(&s, &WorldGeometryOptions::default());
+        let w = WorldGeometry::new(&s, &WorldGeometrySettings::default());
         let g = graph();
         let v = view(&s, &w, &g, &FigureOptions { pixels_per_metre: 10_000.0, title: None });
         assert!(v.width <= 2400.0 + 1e-9 && v.height <= 2400.0 + 1e-9);

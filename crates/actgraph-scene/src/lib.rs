@@ -23,9 +23,9 @@ pub use error::SceneError;
 pub use load::{LoadOptions, load_scene, parse_scene_str};
 pub use model::{Goal, HriSettings, KnowledgeSource, Object, Relation, Robot, Scene, Task};
 pub use registry::{Registration, Registry, RegistryError};
-pub use scene_graph::{SceneGraphOptions, StateSet, WorldModel, WorldState};
+pub use scene_graph::{SceneGraphSettings, StateSet, WorldModel, WorldState};
 pub use subsystem::{Subsystem, SubsystemRegistration, SubsystemRegistry};
-pub use world::{WorldGeometry, WorldGeometryOptions};
+pub use world::{WorldGeometry, WorldGeometrySettings};
 
 /// Re-exported so plugin crates need only this crate to register subsystems.
 pub use inventory;

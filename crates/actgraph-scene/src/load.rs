@@ -2,7 +2,7 @@
 
 use crate::model::{Goal, HriSettings, KnowledgeSource, Object, Relation, Robot, Scene, Task};
 use crate::raw::{RawHri, RawScene};
-use crate::world::{WorldGeometry, WorldGeometryOptions};
+use crate::world::{WorldGeometry, WorldGeometrySettings};
 use crate::{SceneError, SubsystemRegistry};
 use actgraph_geometry::shape::validate_polygon;
 use actgraph_geometry::{Aabb, Footprint, PlacedShape, Point, Pose2, Shape};
@@ -443,7 +443,7 @@ fn validate_hri(h: &RawHri, path: &Path, ids: &BTreeMap<String, usize>) -> Resul
 }
 
 fn check_positions(scene: &Scene, path: &Path) -> Result<(), SceneError> {
-    let world = WorldGeometry::new(scene, &WorldGeometryOptions::default());
+    let world = WorldGeometry::new(scene, &WorldGeometrySettings::default());
     let set = world.initial();
     let fp = &scene.robot.footprint;
     let check = |field: &str, what: &str, p: Point| -> Result<(), SceneError> {

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 /// Settings for turning a scene into obstacles.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WorldGeometryOptions {
+pub struct WorldGeometrySettings {
     /// Virtual bounds margin: a scene with neither bounds nor a map is
     /// closed by the box around its obstacles, start and goal grown by
     /// `max(min_margin, footprint_factor * footprint radius)`.
@@ -16,7 +16,7 @@ pub struct WorldGeometryOptions {
     pub footprint_factor: f64,
 }
 
-impl Default for WorldGeometryOptions {
+impl Default for WorldGeometrySettings {
     fn default() -> Self {
         Self { min_margin: 1.0, footprint_factor: 4.0 }
     }
@@ -34,7 +34,7 @@ impl WorldGeometry {
     /// Obstacles of the initial state: every object except those carried or
     /// standing on / in another (see [`Scene::carried_or_supported`]), every
     /// plain polygon, the bounds (or virtual bounds) and the map.
-    pub fn new(scene: &Scene, options: &WorldGeometryOptions) -> Self {
+    pub fn new(scene: &Scene, options: &WorldGeometrySettings) -> Self {
         let skip = scene.carried_or_supported();
         let mut obstacles: Vec<Obstacle> = scene
             .objects

@@ -23,7 +23,7 @@ use actgraph_knowledge::{Knowledge, KnowledgeKind, load_knowledge};
 use actgraph_planner::{PlanSettings, Strategy, best_strategy, plan_strategies};
 use actgraph_scene::scene_graph::WorldState;
 use actgraph_scene::{
-    LoadOptions, RegistryError, Scene, SceneError, WorldGeometry, WorldGeometryOptions, load_scene,
+    LoadOptions, RegistryError, Scene, SceneError, WorldGeometry, WorldGeometrySettings, load_scene,
 };
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -48,8 +48,10 @@ pub struct Planner {
     pub movement: MovementSettings,
     /// Search and shortening settings.
     pub planning: PlanSettings,
-    /// World-state search settings.
+    /// World-state search settings (and the scene graph's).
     pub states: StateSettings,
+    /// How a scene becomes obstacles (the virtual bounds of an open scene).
+    pub geometry: WorldGeometrySettings,
 }
 
 impl Planner {
@@ -60,6 +62,7 @@ impl Planner {
             movement: MovementSettings::default(),
             planning: PlanSettings::default(),
             states: StateSettings::default(),
+            geometry: WorldGeometrySettings::default(),
         }
     }
 
@@ -170,7 +173,7 @@ impl Session<'_> {
     pub fn build(&self, method: Method) -> Result<Built, Error> {
         let scene = &self.scene;
         let t0 = Instant::now();
-        let world = WorldGeometry::new(scene, &WorldGeometryOptions::default());
+        let world = WorldGeometry::new(scene, &self.planner.geometry);
         let knowledge = self.knowledge.as_ref().filter(|_| method != Method::Geometric);
         let Some(knowledge) = knowledge else {
             let graph = build_geometric(scene, &world, &self.planner.movement);

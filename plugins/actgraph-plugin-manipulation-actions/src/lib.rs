@@ -30,8 +30,8 @@ register_action!("manipulation", "remove an object from the way with the arm", R
 
 #[cfg(test)]
 mod tests {
-    use actgraph_knowledge::{ActionRegistry, ProhibitionOptions, load_knowledge};
-    use actgraph_scene::scene_graph::{SceneGraphOptions, WorldModel};
+    use actgraph_knowledge::{ActionRegistry, ProhibitionSettings, load_knowledge};
+    use actgraph_scene::scene_graph::{SceneGraphSettings, WorldModel};
     use actgraph_scene::{KnowledgeSource, LoadOptions, SubsystemRegistry, parse_scene_str};
     use std::path::Path;
 
@@ -49,7 +49,7 @@ mod tests {
         let subs = SubsystemRegistry::empty();
         let opts = LoadOptions { subsystems: &subs, check_positions: false };
         let scene = parse_scene_str(&json.to_string(), false, Path::new("t.json"), &opts).unwrap();
-        let w = WorldModel::from_scene(&scene, &SceneGraphOptions::default()).unwrap().initial_state();
+        let w = WorldModel::from_scene(&scene, &SceneGraphSettings::default()).unwrap().initial_state();
         let k = load_knowledge(
             &KnowledgeSource::Inline(
                 serde_json::json!({"actions": [{"label": "manipulation", "target": "chair",
@@ -59,7 +59,7 @@ mod tests {
         )
         .unwrap();
         let reg = ActionRegistry::from_inventory().unwrap();
-        let a = k.associate(&w, &[], &reg, &ProhibitionOptions::default()).unwrap();
+        let a = k.associate(&w, &[], &reg, &ProhibitionSettings::default()).unwrap();
         let names = |ms: &[actgraph_knowledge::Match]| {
             ms.iter().map(|m| w.model().name(m.target).to_string()).collect::<Vec<_>>()
         };

@@ -51,8 +51,8 @@ register_action!(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use actgraph_knowledge::{ActionRegistry, Knowledge, ProhibitionOptions, load_knowledge};
-    use actgraph_scene::scene_graph::{SceneGraphOptions, WorldModel};
+    use actgraph_knowledge::{ActionRegistry, Knowledge, ProhibitionSettings, load_knowledge};
+    use actgraph_scene::scene_graph::{SceneGraphSettings, WorldModel};
     use actgraph_scene::{KnowledgeSource, Scene, parse_scene_str};
     use std::path::Path;
 
@@ -95,11 +95,11 @@ mod tests {
     #[test]
     fn speech1_removes_the_person_and_speech2_the_chair_and_each_refuses_the_other_record() {
         let s = scene();
-        let w = WorldModel::from_scene(&s, &SceneGraphOptions::default()).unwrap().initial_state();
+        let w = WorldModel::from_scene(&s, &SceneGraphSettings::default()).unwrap().initial_state();
         let reg = ActionRegistry::from_inventory().unwrap();
         let name = |id| w.model().name(id).to_string();
         let k = knowledge("speech1", "speech2");
-        let a = k.associate(&w, &[], &reg, &ProhibitionOptions::default()).unwrap();
+        let a = k.associate(&w, &[], &reg, &ProhibitionSettings::default()).unwrap();
         let removed: Vec<Vec<String>> = a
             .allowed
             .iter()
@@ -109,7 +109,7 @@ mod tests {
         assert!(a.vetoed.is_empty());
         // swapped: each plugin gets the record meant for the other one
         let k = knowledge("speech2", "speech1");
-        let a = k.associate(&w, &[], &reg, &ProhibitionOptions::default()).unwrap();
+        let a = k.associate(&w, &[], &reg, &ProhibitionSettings::default()).unwrap();
         assert!(a.allowed.is_empty());
         assert_eq!(a.vetoed.len(), 2);
     }

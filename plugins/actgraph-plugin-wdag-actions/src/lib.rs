@@ -95,8 +95,8 @@ register_action!(
 mod tests {
     use super::*;
     use actgraph_geometry::{Footprint, Pose2, Shape};
-    use actgraph_knowledge::{ActionRegistry, Knowledge, ProhibitionOptions, load_knowledge};
-    use actgraph_scene::scene_graph::{SceneGraphOptions, WorldModel};
+    use actgraph_knowledge::{ActionRegistry, Knowledge, ProhibitionSettings, load_knowledge};
+    use actgraph_scene::scene_graph::{SceneGraphSettings, WorldModel};
     use actgraph_scene::{KnowledgeSource, Object, Robot, Scene, Task};
     use std::path::{Path, PathBuf};
 
@@ -152,10 +152,10 @@ mod tests {
         let k = knowledge();
         let reg = ActionRegistry::from_inventory().unwrap();
         for (radius, allowed) in [(0.04, true), (0.18, false)] {
-            let w = WorldModel::from_scene(&scene(radius), &SceneGraphOptions::default())
+            let w = WorldModel::from_scene(&scene(radius), &SceneGraphSettings::default())
                 .unwrap()
                 .initial_state();
-            let a = k.associate(&w, &[], &reg, &ProhibitionOptions::default()).unwrap();
+            let a = k.associate(&w, &[], &reg, &ProhibitionSettings::default()).unwrap();
             let label = |m: &actgraph_knowledge::Match| k.action_of(m).label.clone();
             assert_eq!(a.allowed.iter().any(|m| label(m) == "pick_up"), allowed);
             assert_eq!(a.vetoed.iter().any(|m| label(m) == "pick_up"), !allowed);
@@ -173,7 +173,7 @@ mod tests {
     fn execution_poses_are_evenly_spaced_at_the_appropriate_distance() {
         let k = knowledge();
         let place = k.action("place").unwrap();
-        let w = WorldModel::from_scene(&scene(0.04), &SceneGraphOptions::default()).unwrap().initial_state();
+        let w = WorldModel::from_scene(&scene(0.04), &SceneGraphSettings::default()).unwrap().initial_state();
         let table = w.model().find("table1").unwrap();
         let pose = w.pose(table).unwrap();
         let shape = w.placed_shape(table).unwrap();

@@ -10,8 +10,8 @@ use super::{ActionBuild, BuildError, BuildInput, NodeSharing, Policy, StateInfo,
 use crate::build::link_start_and_goal;
 use crate::graph::{ActionGraph, Layer, LayerAction, NodeId, NodeKind};
 use actgraph_geometry::{Disc, Pose2};
-use actgraph_knowledge::{Association, Match, ProhibitionOptions};
-use actgraph_scene::scene_graph::{SceneGraphOptions, StateSet, WorldModel, WorldState};
+use actgraph_knowledge::{Association, Match, ProhibitionSettings};
+use actgraph_scene::scene_graph::{StateSet, WorldModel, WorldState};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 
@@ -76,7 +76,7 @@ struct Build<'a, 'i> {
 
 /// Builds the graph (see the module documentation of [`super`]).
 pub(crate) fn build(input: &BuildInput<'_>, policy: Policy) -> Result<ActionBuild, BuildError> {
-    let model = WorldModel::from_scene(input.scene, &SceneGraphOptions::default())?;
+    let model = WorldModel::from_scene(input.scene, &input.states.scene_graph)?;
     let w0 = model.initial_state();
     let mut b = Build {
         input,
@@ -133,7 +133,7 @@ impl Build<'_, '_> {
     /// The association and keep-out discs of every state of a level.
     fn associate_level(&self, from: usize, to: usize) -> Result<Vec<(Association, Vec<Disc>)>, BuildError> {
         let k = self.input.knowledge;
-        let options = ProhibitionOptions { keep_out: self.input.states.keep_out };
+        let options = ProhibitionSettings { keep_out: self.input.states.keep_out };
         (from..to)
             .map(|j| {
                 let d = &self.found[j];

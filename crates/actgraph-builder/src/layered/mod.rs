@@ -51,7 +51,7 @@ use crate::method::Method;
 use crate::settings::MovementSettings;
 use actgraph_geometry::ObstacleSet;
 use actgraph_knowledge::{ActionRegistry, Knowledge, KnowledgeError, KnowledgeKind};
-use actgraph_scene::scene_graph::WorldState;
+use actgraph_scene::scene_graph::{SceneGraphSettings, WorldState};
 use actgraph_scene::{Scene, SceneError, WorldGeometry};
 use serde::{Deserialize, Serialize};
 
@@ -72,11 +72,20 @@ pub struct StateSettings {
     /// Keep-out distance of every prohibition, metres from the protected
     /// object's boundary (None: the knowledge's).
     pub keep_out: Option<f64>,
+    /// How the scene graph of a world state is made (the `around` /
+    /// `beside` bands, the pose grid of world-state equality).
+    #[serde(skip)]
+    pub scene_graph: SceneGraphSettings,
 }
 
 impl Default for StateSettings {
     fn default() -> Self {
-        Self { max_world_states: DEFAULT_MAX_WORLD_STATES, max_depth: None, keep_out: None }
+        Self {
+            max_world_states: DEFAULT_MAX_WORLD_STATES,
+            max_depth: None,
+            keep_out: None,
+            scene_graph: SceneGraphSettings::default(),
+        }
     }
 }
 

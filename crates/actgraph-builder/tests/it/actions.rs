@@ -13,7 +13,7 @@ use actgraph_builder::{
 };
 use actgraph_geometry::{Point, Pose2};
 use actgraph_planner::{PlanSettings, plan_strategies};
-use actgraph_scene::{LoadOptions, Scene, WorldGeometry, WorldGeometryOptions, parse_scene_str};
+use actgraph_scene::{LoadOptions, Scene, WorldGeometry, WorldGeometrySettings, parse_scene_str};
 use proptest::prelude::*;
 use std::path::Path;
 
@@ -29,7 +29,7 @@ const FIXTURES: [&str; 6] = [
 fn build(scene: &Scene, method: Method, settings: &MovementSettings) -> ActionBuild {
     let (knowledge, plugins) = scene_knowledge(scene).expect("knowledge loads").expect("scene has knowledge");
     let capabilities = robot_capabilities(scene).expect("subsystems known");
-    let world = WorldGeometry::new(scene, &WorldGeometryOptions::default());
+    let world = WorldGeometry::new(scene, &WorldGeometrySettings::default());
     let input = BuildInput {
         scene,
         world: &world,

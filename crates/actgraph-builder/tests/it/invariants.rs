@@ -15,12 +15,12 @@ use crate::common::{FloodFill, Fp, RoomSpec, arb_room, rasterised, two_free_poin
 use crate::pipeline::plan_scene;
 use actgraph_builder::{Method, MovementSettings, build_geometric};
 use actgraph_geometry::{Point, Pose2};
-use actgraph_scene::{Scene, WorldGeometry, WorldGeometryOptions};
+use actgraph_scene::{Scene, WorldGeometry, WorldGeometrySettings};
 use proptest::prelude::*;
 
 /// Node clearance and edge sweeps of the geometric graph of `scene`.
 fn check_graph(scene: &Scene) -> Result<(), TestCaseError> {
-    let world = WorldGeometry::new(scene, &WorldGeometryOptions::default());
+    let world = WorldGeometry::new(scene, &WorldGeometrySettings::default());
     let set = world.initial();
     let fp = &scene.robot.footprint;
     let r = fp.radius();
@@ -99,7 +99,7 @@ pub(crate) fn check_plan(scene: &Scene) -> Result<Option<f64>, TestCaseError> {
 /// The connectivity property between two free points of the scene's
 /// free space (picked from `probes`); returns (flood fill connects, planner connects).
 fn check_connectivity(scene: &Scene, fp: Fp, probes: &[(f64, f64)]) -> Result<(bool, bool), TestCaseError> {
-    let world = WorldGeometry::new(scene, &WorldGeometryOptions::default());
+    let world = WorldGeometry::new(scene, &WorldGeometrySettings::default());
     let set = world.initial();
     let r = scene.robot.footprint.radius();
     let Some((p, q)) = two_free_points(set, probes, r + 0.15) else {
@@ -141,7 +141,7 @@ fn check_room(room: &RoomSpec, probes: &[(f64, f64)]) -> Result<(), TestCaseErro
 /// Graph, path and connectivity invariants of one scene (cases whose start
 /// or goal collide are rejected).
 fn check_scene(scene: &Scene, footprint: Fp, probes: &[(f64, f64)]) -> Result<(), TestCaseError> {
-    let world = WorldGeometry::new(scene, &WorldGeometryOptions::default());
+    let world = WorldGeometry::new(scene, &WorldGeometrySettings::default());
     let set = world.initial();
     let fp = &scene.robot.footprint;
     prop_assume!(set.footprint_collision(&scene.robot.pose.position(), fp).is_none());

@@ -5,6 +5,7 @@
 
 mod actions;
 mod common;
+mod effects;
 mod exact_reference;
 mod invariants;
 mod pipeline;

@@ -9,7 +9,7 @@ use actgraph_builder::{
 use actgraph_geometry::ObstacleSet;
 use actgraph_knowledge::{ActionRegistry, Knowledge, load_knowledge};
 use actgraph_planner::{PlanSettings, Strategy, best_strategy, plan_strategies};
-use actgraph_scene::{Scene, SubsystemRegistry, WorldGeometry, WorldGeometryOptions};
+use actgraph_scene::{Scene, SubsystemRegistry, WorldGeometry, WorldGeometrySettings};
 
 /// The scene's knowledge, checked against the linked action plugins, with
 /// the registry (None without knowledge).
@@ -53,7 +53,7 @@ pub(crate) fn plan_scene(
     movement: &MovementSettings,
     planning: &PlanSettings,
 ) -> Result<Planned, String> {
-    let world = WorldGeometry::new(scene, &WorldGeometryOptions::default());
+    let world = WorldGeometry::new(scene, &WorldGeometrySettings::default());
     let knowledge = if method == Method::Geometric { None } else { scene_knowledge(scene)? };
     let (graph, obstacles) = match &knowledge {
         None => (build_geometric(scene, &world, movement), vec![world.initial().clone()]),

@@ -10,7 +10,7 @@ use actgraph_builder::{
 };
 use actgraph_knowledge::{ActionRegistry, load_knowledge};
 use actgraph_scene::KnowledgeSource;
-use actgraph_scene::{LoadOptions, Scene, WorldGeometry, WorldGeometryOptions, parse_scene_str};
+use actgraph_scene::{LoadOptions, Scene, WorldGeometry, WorldGeometrySettings, parse_scene_str};
 use proptest::prelude::*;
 use std::path::Path;
 
@@ -80,7 +80,7 @@ fn build(scene: &Scene, max: usize) -> ActionBuild {
     let knowledge =
         load_knowledge(&KnowledgeSource::File(knowledge_path()), &scene.source).expect("knowledge loads");
     let plugins = ActionRegistry::from_inventory().expect("plugins");
-    let world = WorldGeometry::new(scene, &WorldGeometryOptions::default());
+    let world = WorldGeometry::new(scene, &WorldGeometrySettings::default());
     let states = StateSettings { max_world_states: max, ..Default::default() };
     let settings = MovementSettings::default();
     let input = BuildInput {

@@ -83,3 +83,29 @@ fn plan_svg_draws_one_panel_per_layer() {
     }
     assert!(text.contains("chair2 removed") && text.contains("action: manipulation"));
 }
+
+#[test]
+fn an_associated_action_without_execution_position_is_a_warning_with_the_reason() {
+    // the person stands in a corner: every eq. 2.3 pose 4.2 m from their centre is outside the room
+    let dir = TempDir::new("no-position");
+    let scene = dir.write(
+        "scene.json",
+        r#"{"name": "corner", "bounds": {"min": [0.0, 0.0], "max": [3.0, 3.0]},
+            "objects": [{"id": "person1", "label": "person", "pose": [0.4, 0.4, 0.0], "shape": {"circle": 0.2}}],
+            "robot": {"pose": [2.5, 2.5, 0.0], "footprint": {"circle": 0.2}, "subsystems": ["speaker"]},
+            "knowledge": {"actions": [{"label": "speech1", "requires": ["speech"], "target": "person",
+               "appropriate_distance": 4.0, "influenced": "target", "effect": "removed", "cost": 0.3}]},
+            "task": {"goal": {"position": [2.5, 0.5]}}}"#,
+    );
+    let r = json_without_timing(&stdout_of(&["plan", s(&scene), "--json"], 0));
+    let warnings = r["warnings"].as_array().expect("a warnings list");
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    let w = warnings[0].as_str().unwrap();
+    assert!(w.starts_with("speech1 person1 (layer 0): no execution position: all "), "{w}");
+    assert!(w.contains("rejected"), "{w}");
+    let text = stdout_of(&["plan", s(&scene)], 0);
+    assert!(text.contains("warning: speech1 person1 (layer 0): no execution position"), "{text}");
+    // with a reachable distance there is no warning
+    let ok = json_without_timing(&stdout_of(&["plan", "fixtures/scenes/astron-exp3-3.4.json", "--json"], 0));
+    assert_eq!(ok["warnings"], serde_json::json!([]));
+}

@@ -19,7 +19,7 @@ pub struct ActionMatch {
 
 /// Settings of prohibitions that override the knowledge file.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct ProhibitionOptions {
+pub struct ProhibitionSettings {
     /// Keep-out distance for every prohibition, metres from the protected
     /// object's boundary (None: the record's `keep_out`, else the file's,
     /// else [`DEFAULT_KEEP_OUT`](super::DEFAULT_KEEP_OUT)).
@@ -98,7 +98,7 @@ impl WdagKnowledge {
     /// the state: the target of every match of a prohibition's
     /// precondition, with its keep-out zone; sorted by object id, one
     /// entry per object. Objects at the robot cannot be protected.
-    pub fn prohibitions(&self, state: &WorldState, options: &ProhibitionOptions) -> Vec<Prohibition> {
+    pub fn prohibitions(&self, state: &WorldState, options: &ProhibitionSettings) -> Vec<Prohibition> {
         let mut out: Vec<Prohibition> = Vec::new();
         for (i, a) in self.actions.iter().enumerate().filter(|(_, a)| a.kind == ActionKind::Prohibition) {
             let keep_out = options.keep_out.or(a.keep_out).unwrap_or(self.keep_out);
@@ -119,7 +119,7 @@ impl WdagKnowledge {
     /// Association (step 2 of Fig. 3.1): the matches of every executable
     /// action, split into allowed ones and those that bind an object a
     /// prohibition protects, with the prohibitions themselves.
-    pub fn associate(&self, state: &WorldState, options: &ProhibitionOptions) -> Association {
+    pub fn associate(&self, state: &WorldState, options: &ProhibitionSettings) -> Association {
         let prohibitions = self.prohibitions(state, options);
         let (prohibited, allowed) = self
             .matches(state)

@@ -12,7 +12,7 @@
 //!
 //! ```text
 //! let k = load_wdag_knowledge(&source, &scene.source)?;
-//! let assoc = k.associate(&w_j, &ProhibitionOptions::default());
+//! let assoc = k.associate(&w_j, &ProhibitionSettings::default());
 //! // assoc.prohibitions: no action edges on these objects, keep the path out of each zone
 //! for m in &assoc.allowed {
 //!     let a = k.action_of(m);               // d^a, N^p, cost, label
@@ -40,7 +40,7 @@ pub use action::{
     ActionEffect, ActionKind, DEFAULT_ACTION_POSITIONS, DEFAULT_KEEP_OUT, Role, SourceFormat, WdagAction,
     WdagKnowledge,
 };
-pub use associate::{ActionMatch, Association, Prohibition, ProhibitionOptions};
+pub use associate::{ActionMatch, Association, Prohibition, ProhibitionSettings};
 pub use load::{
     import_matrix_record, is_wdag_knowledge, is_wdag_source, load_wdag_file, load_wdag_knowledge,
     parse_wdag_knowledge,

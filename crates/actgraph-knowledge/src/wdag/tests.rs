@@ -3,7 +3,7 @@
 
 use super::*;
 use actgraph_geometry::{Footprint, Point, Pose2, Shape};
-use actgraph_scene::scene_graph::{Location, Predicate, SceneGraphOptions, WorldModel};
+use actgraph_scene::scene_graph::{Location, Predicate, SceneGraphSettings, WorldModel};
 use actgraph_scene::{Object, Robot, Scene, Task};
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
@@ -225,9 +225,9 @@ fn prohibition_splits_the_association() {
          "roles": [{"name": "p", "label": "person"}, {"name": "d", "label": "desk"}],
          "target": "p", "precondition": [["p", "beside", "d"]]}]}))
     .unwrap();
-    let m = WorldModel::from_scene(&scene(), &SceneGraphOptions::default()).unwrap();
+    let m = WorldModel::from_scene(&scene(), &SceneGraphSettings::default()).unwrap();
     let w = m.initial_state();
-    let a = k.associate(&w, &ProhibitionOptions::default());
+    let a = k.associate(&w, &ProhibitionSettings::default());
     let p1 = m.find("person1").unwrap();
     let p2 = m.find("person2").unwrap();
     assert_eq!(a.prohibitions.len(), 1);
@@ -240,7 +240,7 @@ fn prohibition_splits_the_association() {
     assert!(a.in_keep_out(&Point::new(0.0, 4.7)) && !a.in_keep_out(&Point::new(0.0, 4.9)));
     let d = a.prohibitions[0].zone_disc();
     assert!((d.center - Point::new(0.0, 3.7)).norm() < 1e-12 && (d.radius - 1.1).abs() < 1e-12);
-    let a = k.associate(&w, &ProhibitionOptions { keep_out: Some(0.1) });
+    let a = k.associate(&w, &ProhibitionSettings { keep_out: Some(0.1) });
     assert_eq!(a.prohibitions[0].keep_out, 0.1);
     // speech deletes the person it is said to
     let after = k.predict(&w, &a.allowed[0]);

@@ -3,10 +3,12 @@
 //! prohibition and the Fig. 4.12 importer.
 
 use actgraph_knowledge::wdag::{
-    ActionKind, ActionMatch, ProhibitionOptions, SourceFormat, WdagKnowledge, is_wdag_knowledge,
+    ActionKind, ActionMatch, ProhibitionSettings, SourceFormat, WdagKnowledge, is_wdag_knowledge,
     load_wdag_file, load_wdag_knowledge,
 };
-use actgraph_scene::scene_graph::{Location, Predicate, SceneGraphOptions, StateSet, WorldModel, WorldState};
+use actgraph_scene::scene_graph::{
+    Location, Predicate, SceneGraphSettings, StateSet, WorldModel, WorldState,
+};
 use actgraph_scene::{
     KnowledgeSource, LoadOptions, Relation, Scene, Subsystem, SubsystemRegistration, SubsystemRegistry,
     parse_scene_str,
@@ -84,7 +86,7 @@ fn scene(holding: bool, desk: bool) -> Scene {
 }
 
 fn w0(holding: bool, desk: bool) -> WorldState {
-    WorldModel::from_scene(&scene(holding, desk), &SceneGraphOptions::default()).unwrap().initial_state()
+    WorldModel::from_scene(&scene(holding, desk), &SceneGraphSettings::default()).unwrap().initial_state()
 }
 
 /// `label(target: role objects...)` of each match, for readable asserts.
@@ -193,7 +195,7 @@ fn closure(k: &WdagKnowledge, w: WorldState) -> StateSet {
     let mut j = 0;
     while j < set.len() {
         let s = set.get(j).unwrap().clone();
-        for x in k.associate(&s, &ProhibitionOptions::default()).allowed {
+        for x in k.associate(&s, &ProhibitionSettings::default()).allowed {
             set.insert(k.predict(&s, &x));
         }
         j += 1;
@@ -230,7 +232,7 @@ fn dont_disturb_protects_a_person_at_a_desk() {
     let k = knowledge();
     let s = w0(true, true);
     let m = s.model();
-    let a = k.associate(&s, &ProhibitionOptions::default());
+    let a = k.associate(&s, &ProhibitionSettings::default());
     let p2 = m.find("person2").unwrap();
     assert_eq!(a.prohibitions.iter().map(|p| m.name(p.object)).collect::<Vec<_>>(), ["person2"]);
     assert_eq!(a.prohibitions[0].keep_out, 1.0);
@@ -246,7 +248,7 @@ fn dont_disturb_protects_a_person_at_a_desk() {
     let c = m.object(p2).pose.unwrap().position();
     assert!(a.in_keep_out(&(c + actgraph_geometry::Vector::new(1.2, 0.0))));
     assert!(!a.in_keep_out(&(c + actgraph_geometry::Vector::new(1.4, 0.0))));
-    let narrow = k.associate(&s, &ProhibitionOptions { keep_out: Some(0.2) });
+    let narrow = k.associate(&s, &ProhibitionSettings { keep_out: Some(0.2) });
     assert!(!narrow.in_keep_out(&(c + actgraph_geometry::Vector::new(0.6, 0.0))));
 }
 

@@ -15,7 +15,7 @@ use actgraph_geometry::Point;
 use actgraph_planner::{Strategy, best_strategy, plan_strategies};
 use actgraph_render::{FigureOptions, graph_svg, plan_svg, write_atomically};
 use actgraph_scene::{
-    LoadOptions, Scene, SubsystemRegistry, WorldGeometry, WorldGeometryOptions, parse_scene_str,
+    LoadOptions, Scene, SubsystemRegistry, WorldGeometry, WorldGeometrySettings, parse_scene_str,
 };
 use std::path::{Path, PathBuf};
 
@@ -92,7 +92,7 @@ fn plan(scene: &Scene, g: &ActionGraph, sets: &[&actgraph_geometry::ObstacleSet]
 #[test]
 fn geometric_graph_figures_are_well_formed() {
     let scene = load(ROOM, Path::new("test.json"));
-    let world = WorldGeometry::new(&scene, &WorldGeometryOptions::default());
+    let world = WorldGeometry::new(&scene, &WorldGeometrySettings::default());
     let graph = actgraph_builder::build_geometric(&scene, &world, &Default::default());
     let strategies = plan(&scene, &graph, &[world.initial()]);
     let best = best_strategy(&strategies);
@@ -172,7 +172,7 @@ fn two_layer_graph(scene: &Scene, world: &WorldGeometry) -> ActionGraph {
 #[test]
 fn layered_plan_figure_has_a_panel_per_layer() {
     let scene = load(ROOM, Path::new("test.json"));
-    let world = WorldGeometry::new(&scene, &WorldGeometryOptions::default());
+    let world = WorldGeometry::new(&scene, &WorldGeometrySettings::default());
     let graph = two_layer_graph(&scene, &world);
     let set1 = world.without(&["person1"]);
     let strategies = plan(&scene, &graph, &[world.initial(), &set1]);
@@ -210,7 +210,7 @@ fn occupancy_map_is_drawn_once_and_reused() {
       "task": {"goal": {"position": [1.8, 0.5]}}
     }"#;
     let scene = load(text, &maps.join("scene.json"));
-    let world = WorldGeometry::new(&scene, &WorldGeometryOptions::default());
+    let world = WorldGeometry::new(&scene, &WorldGeometrySettings::default());
     let graph = actgraph_builder::build_geometric(&scene, &world, &Default::default());
     let strategies = plan(&scene, &graph, &[world.initial()]);
     let best = best_strategy(&strategies);

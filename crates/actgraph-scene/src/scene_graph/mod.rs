@@ -17,7 +17,7 @@
 //! matching, [`EffectPattern::apply`] is PredictWorldState.
 //!
 //! ```text
-//! let model = WorldModel::from_scene(&scene, &SceneGraphOptions::default())?;
+//! let model = WorldModel::from_scene(&scene, &SceneGraphSettings::default())?;
 //! let w0 = model.initial_state();
 //! let mut states = StateSet::new();
 //! states.insert(w0.clone());
@@ -38,7 +38,7 @@ mod state;
 mod tests;
 
 pub use model::{ObjectInfo, ObjectKind, WorldModel};
-pub use options::{DistanceBand, DistanceRule, SceneGraphOptions};
+pub use options::{DistanceBand, DistanceRule, SceneGraphSettings};
 pub use pattern::{Binding, EffectPattern, Pattern, PatternError, PatternRelation, RoleSpec};
 pub use relation::{ObjectId, Predicate, Triple};
 pub use set::StateSet;

@@ -2,7 +2,7 @@
 //! scene graph of the initial world state `W_0`.
 
 use super::geometry::shape_contains;
-use super::options::SceneGraphOptions;
+use super::options::SceneGraphSettings;
 use super::relation::{ObjectId, Predicate, Triple};
 use super::state::{WorldState, geometric_relations};
 use crate::{Scene, SceneError};
@@ -63,7 +63,7 @@ impl ObjectInfo {
 #[derive(Debug)]
 pub struct WorldModel {
     source: PathBuf,
-    options: SceneGraphOptions,
+    options: SceneGraphSettings,
     objects: Vec<ObjectInfo>,
     robot: ObjectId,
     grippers: Vec<ObjectId>,
@@ -95,7 +95,7 @@ impl WorldModel {
     /// Errors name the scene file: an option out of range
     /// (`scene_graph.<option>`), a robot or subsystem name that is also an
     /// object id, a relation naming an unknown id.
-    pub fn from_scene(scene: &Scene, options: &SceneGraphOptions) -> Result<Arc<WorldModel>, SceneError> {
+    pub fn from_scene(scene: &Scene, options: &SceneGraphSettings) -> Result<Arc<WorldModel>, SceneError> {
         let file = &scene.source;
         options.validate().map_err(|(name, m)| SceneError::new(file, format!("scene_graph.{name}"), m))?;
         let mut infos: Vec<ObjectInfo> =
@@ -274,7 +274,7 @@ impl WorldModel {
     }
 
     /// The settings the model was built with.
-    pub fn options(&self) -> &SceneGraphOptions {
+    pub fn options(&self) -> &SceneGraphSettings {
         &self.options
     }
 
@@ -340,7 +340,7 @@ impl WorldModel {
     }
 
     /// The gripper subsystems the robot has, in the order of
-    /// [`SceneGraphOptions::grippers`].
+    /// [`SceneGraphSettings::grippers`].
     pub fn grippers(&self) -> &[ObjectId] {
         &self.grippers
     }

@@ -39,7 +39,7 @@ impl DistanceBand {
 /// (Fig. 3.2) where it gives a value and the project's choice otherwise;
 /// `docs/wdag.md` lists them.
 #[derive(Debug, Clone, PartialEq)]
-pub struct SceneGraphOptions {
+pub struct SceneGraphSettings {
     /// How `around` / `beside` distances are measured (default: boundary).
     pub distance: DistanceRule,
     /// The `beside` band (default [0.0, 1.0) m).
@@ -71,7 +71,7 @@ pub struct SceneGraphOptions {
     pub yaw_grid: f64,
 }
 
-impl Default for SceneGraphOptions {
+impl Default for SceneGraphSettings {
     fn default() -> Self {
         Self {
             distance: DistanceRule::Boundary,
@@ -87,7 +87,7 @@ impl Default for SceneGraphOptions {
     }
 }
 
-impl SceneGraphOptions {
+impl SceneGraphSettings {
     /// Checks the values; the error names the option and what is wrong.
     pub fn validate(&self) -> Result<(), (&'static str, String)> {
         for (name, b) in [("beside", self.beside), ("around", self.around)] {
@@ -119,15 +119,15 @@ mod tests {
 
     #[test]
     fn defaults_are_the_documented_ones() {
-        let o = SceneGraphOptions::default();
+        let o = SceneGraphSettings::default();
         assert_eq!(o.distance, DistanceRule::Boundary);
         assert!(o.beside.contains(0.0) && !o.beside.contains(1.0));
         assert!(o.around.contains(1.0) && !o.around.contains(2.0));
         assert!(o.validate().is_ok());
         assert_eq!(o.reach(), 2.0);
-        let bad = SceneGraphOptions { pose_grid: 0.0, ..SceneGraphOptions::default() };
+        let bad = SceneGraphSettings { pose_grid: 0.0, ..SceneGraphSettings::default() };
         assert_eq!(bad.validate().unwrap_err().0, "pose_grid");
-        let bad = SceneGraphOptions { around: DistanceBand::new(2.0, 1.0), ..SceneGraphOptions::default() };
+        let bad = SceneGraphSettings { around: DistanceBand::new(2.0, 1.0), ..SceneGraphSettings::default() };
         assert_eq!(bad.validate().unwrap_err().0, "around");
     }
 }

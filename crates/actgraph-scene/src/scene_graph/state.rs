@@ -4,7 +4,7 @@
 
 use super::geometry::shape_gap;
 use super::model::{ObjectKind, WorldModel};
-use super::options::{DistanceRule, SceneGraphOptions};
+use super::options::{DistanceRule, SceneGraphSettings};
 use super::relation::{ObjectId, Predicate, Triple};
 use crate::Relation;
 use actgraph_geometry::pose::normalize_angle;
@@ -154,7 +154,7 @@ fn support_in(rel: &[Triple], id: ObjectId) -> Option<&Triple> {
 /// `around` / `beside` triples (both directions) between each object of
 /// `changed` and each object of `all` (both sorted), by the options' rule.
 pub(crate) fn geometric_relations<'a>(
-    options: &SceneGraphOptions,
+    options: &SceneGraphSettings,
     changed: &[ObjectId],
     all: &[ObjectId],
     shape_of: &dyn Fn(ObjectId) -> (Cow<'a, PlacedShape>, Pose2),

@@ -57,7 +57,7 @@ fn has(s: &WorldState, a: &str, p: &str, b: &str) -> bool {
 
 #[test]
 fn initial_scene_graph_has_the_relations_of_fig_3_2() {
-    let m = WorldModel::from_scene(&kitchen(false), &SceneGraphOptions::default()).unwrap();
+    let m = WorldModel::from_scene(&kitchen(false), &SceneGraphSettings::default()).unwrap();
     let s = m.initial_state();
     // objects: 5 environment objects, the robot, 3 subsystems, sorted by id
     assert_eq!(m.len(), 9);
@@ -87,19 +87,19 @@ fn initial_scene_graph_has_the_relations_of_fig_3_2() {
 
 #[test]
 fn centre_distance_rule_is_configurable() {
-    let o = SceneGraphOptions { distance: DistanceRule::Centre, ..SceneGraphOptions::default() };
+    let o = SceneGraphSettings { distance: DistanceRule::Centre, ..SceneGraphSettings::default() };
     let s = WorldModel::from_scene(&kitchen(false), &o).unwrap().initial_state();
     // centres 0.6 m apart: still beside; tables' centres 3.0 m apart: nothing
     assert!(has(&s, "person1", "beside", "tableA"));
     assert!(!has(&s, "tableA", "around", "tableB"));
-    let bad = SceneGraphOptions { yaw_grid: -1.0, ..SceneGraphOptions::default() };
+    let bad = SceneGraphSettings { yaw_grid: -1.0, ..SceneGraphSettings::default() };
     let e = WorldModel::from_scene(&kitchen(false), &bad).unwrap_err();
     assert_eq!(e.field, "scene_graph.yaw_grid");
 }
 
 #[test]
 fn holding_puts_the_object_at_the_robot() {
-    let m = WorldModel::from_scene(&kitchen(true), &SceneGraphOptions::default()).unwrap();
+    let m = WorldModel::from_scene(&kitchen(true), &SceneGraphSettings::default()).unwrap();
     let s = m.initial_state();
     let bottle = m.find("bottle1").unwrap();
     assert!(has(&s, "bottle1", "held", "manipulator"));
@@ -116,16 +116,16 @@ fn holding_puts_the_object_at_the_robot() {
 fn given_relations_complete_the_graph_and_bad_ids_are_named() {
     let mut sc = kitchen(false);
     sc.relations = vec![relation("bottle1", "on", "tableB"), relation("person1", "working_at", "tableA")];
-    let s = WorldModel::from_scene(&sc, &SceneGraphOptions::default()).unwrap().initial_state();
+    let s = WorldModel::from_scene(&sc, &SceneGraphSettings::default()).unwrap().initial_state();
     // a given support wins over geometry
     assert!(has(&s, "bottle1", "on", "tableB") && !has(&s, "bottle1", "on", "tableA"));
     assert!(has(&s, "person1", "working_at", "tableA"));
     sc.relations = vec![relation("bottle1", "on", "nowhere")];
-    let e = WorldModel::from_scene(&sc, &SceneGraphOptions::default()).unwrap_err();
+    let e = WorldModel::from_scene(&sc, &SceneGraphSettings::default()).unwrap_err();
     assert_eq!(e.field, "relations[0][2]");
     let mut sc = kitchen(false);
     sc.objects[0].id = "speaker".into();
-    let e = WorldModel::from_scene(&sc, &SceneGraphOptions::default()).unwrap_err();
+    let e = WorldModel::from_scene(&sc, &SceneGraphSettings::default()).unwrap_err();
     assert_eq!(e.field, "robot.subsystems[1]");
 }
 
@@ -141,7 +141,7 @@ fn change(m: &WorldModel, add: &[[&str; 3]], remove: &[[&str; 3]], delete: &[&st
 
 #[test]
 fn pick_up_and_place_back_is_the_initial_state() {
-    let m = WorldModel::from_scene(&kitchen(false), &SceneGraphOptions::default()).unwrap();
+    let m = WorldModel::from_scene(&kitchen(false), &SceneGraphSettings::default()).unwrap();
     let w0 = m.initial_state();
     let w1 = w0.apply(&change(
         &m,
@@ -181,7 +181,7 @@ fn deleting_cascades_and_drops_relations() {
     let mut sc = kitchen(false);
     sc.objects.push(object("cup1", "cup", [0.0, 3.6, 0.0], Shape::Circle(0.04)));
     sc.relations = vec![relation("cup1", "held", "person1")];
-    let m = WorldModel::from_scene(&sc, &SceneGraphOptions::default()).unwrap();
+    let m = WorldModel::from_scene(&sc, &SceneGraphSettings::default()).unwrap();
     let w0 = m.initial_state();
     let (person, cup) = (m.find("person1").unwrap(), m.find("cup1").unwrap());
     assert_eq!(w0.location(cup), Location::Environment);
@@ -197,7 +197,7 @@ fn deleting_cascades_and_drops_relations() {
 
 #[test]
 fn geometric_relations_are_not_settable_and_free_follows_held() {
-    let m = WorldModel::from_scene(&kitchen(false), &SceneGraphOptions::default()).unwrap();
+    let m = WorldModel::from_scene(&kitchen(false), &SceneGraphSettings::default()).unwrap();
     let w0 = m.initial_state();
     let w1 = w0.apply(&change(
         &m,
@@ -211,27 +211,27 @@ fn geometric_relations_are_not_settable_and_free_follows_held() {
 
 #[test]
 fn key_rounds_free_standing_poses_to_the_grid() {
-    let m = WorldModel::from_scene(&kitchen(false), &SceneGraphOptions::default()).unwrap();
+    let m = WorldModel::from_scene(&kitchen(false), &SceneGraphSettings::default()).unwrap();
     let mut sc = kitchen(false);
     sc.objects[4].pose = Pose2::new(-1.51, 1.01, 0.3); // chair1, a circle: yaw ignored
-    let m2 = WorldModel::from_scene(&sc, &SceneGraphOptions::default()).unwrap();
+    let m2 = WorldModel::from_scene(&sc, &SceneGraphSettings::default()).unwrap();
     assert_eq!(m.initial_state().key(), m2.initial_state().key());
     assert_eq!(m.initial_state().fingerprint(), m2.initial_state().fingerprint());
     assert_ne!(m.initial_state(), m2.initial_state(), "states of different models never compare equal");
     sc.objects[4].pose = Pose2::new(-1.4, 1.0, 0.0);
-    let m3 = WorldModel::from_scene(&sc, &SceneGraphOptions::default()).unwrap();
+    let m3 = WorldModel::from_scene(&sc, &SceneGraphSettings::default()).unwrap();
     assert_ne!(m.initial_state().key(), m3.initial_state().key());
     // the heading of a box counts (5° cells)
     let mut sc = kitchen(false);
     sc.objects[1].pose.yaw = 0.5;
-    let m4 = WorldModel::from_scene(&sc, &SceneGraphOptions::default()).unwrap();
+    let m4 = WorldModel::from_scene(&sc, &SceneGraphSettings::default()).unwrap();
     assert_ne!(m.initial_state().key(), m4.initial_state().key());
     let _ = Arc::strong_count(&m4);
 }
 
 #[test]
 fn patterns_match_by_label_location_and_relations() {
-    let m = WorldModel::from_scene(&kitchen(false), &SceneGraphOptions::default()).unwrap();
+    let m = WorldModel::from_scene(&kitchen(false), &SceneGraphSettings::default()).unwrap();
     let w0 = m.initial_state();
     let role = |label: &str, at: Option<Location>| RoleSpec { label: label.into(), at };
     let rel = |s, p: &str, o| PatternRelation { subject: s, predicate: Predicate::parse(p), object: o };
@@ -257,4 +257,51 @@ fn patterns_match_by_label_location_and_relations() {
     assert!(has(&w1, "bottle1", "held", "manipulator") && !has(&w1, "bottle1", "on", "tableA"));
     assert!(!has(&w1, "manipulator", "free", "manipulator"));
     assert!(pick.matches(&w1).is_empty());
+}
+
+#[test]
+fn a_move_changes_the_obstacle_the_key_and_the_relations_of_the_moved_object() {
+    let m = WorldModel::from_scene(&kitchen(false), &SceneGraphSettings::default()).unwrap();
+    let w0 = m.initial_state();
+    let chair = m.find("chair1").unwrap();
+    assert!(w0.replaced_obstacles().is_empty());
+    // pushed next to table B: beside it now
+    let to = Pose2::new(3.0, 2.2, 0.0);
+    let w1 = w0.apply(&StateChange { moves: vec![(chair, to)], ..StateChange::default() });
+    assert_ne!(w1, w0);
+    assert_eq!(w1.pose(chair), Some(to));
+    assert!(has(&w1, "chair1", "beside", "tableB") && !has(&w0, "chair1", "beside", "tableB"));
+    let replaced = w1.replaced_obstacles();
+    assert_eq!(replaced.len(), 1);
+    assert_eq!(replaced[0].0, chair);
+    assert!((replaced[0].1.center() - to.position()).norm() < 1e-12);
+    assert_eq!(w1.changes_from(&w0), ["chair1 moved to [3, 2.2, 0]"]);
+    // moving it back is the initial state again
+    let back =
+        w1.apply(&StateChange { moves: vec![(chair, Pose2::new(-1.5, 1.0, 0.0))], ..StateChange::default() });
+    assert_eq!(back, w0);
+    assert!(back.replaced_obstacles().is_empty());
+}
+
+#[test]
+fn an_object_state_changes_its_shape_and_is_part_of_the_key() {
+    let m = WorldModel::from_scene(&kitchen(false), &SceneGraphSettings::default()).unwrap();
+    let w0 = m.initial_state();
+    let table = m.find("tableB").unwrap();
+    let folded = ObjectState { name: "folded".into(), shape: Shape::Box([0.6, 0.6]) };
+    let w1 = w0.apply(&StateChange { states: vec![(table, folded.clone())], ..StateChange::default() });
+    assert_ne!(w1, w0);
+    assert_ne!(w1.fingerprint(), w0.fingerprint());
+    assert_eq!(w1.object_state(table), Some(&folded));
+    assert_eq!(w1.shape(table), Some(&Shape::Box([0.6, 0.6])));
+    assert!((w1.placed_shape(table).unwrap().aabb().width() - 0.6).abs() < 1e-12);
+    assert!(w1.canonical_text().contains("tableB is folded\n"));
+    assert_eq!(w1.changes_from(&w0), ["tableB folded"]);
+    assert_eq!(w1.replaced_obstacles().len(), 1);
+    // the same change again is the same state
+    let again = w0.apply(&StateChange { states: vec![(table, folded)], ..StateChange::default() });
+    assert_eq!(again, w1);
+    // removing it drops its state
+    let gone = w1.apply(&StateChange::removing([table]));
+    assert!(gone.object_state(table).is_none() && gone.is_deleted(table));
 }

@@ -3,7 +3,7 @@
 
 use actgraph_geometry::{Footprint, Pose2, Shape};
 use actgraph_scene::scene_graph::{
-    Location, ObjectKind, Predicate, SceneGraphOptions, StateChange, StateSet, Triple, WorldModel,
+    Location, ObjectKind, Predicate, SceneGraphSettings, StateChange, StateSet, Triple, WorldModel,
 };
 use actgraph_scene::{
     LoadOptions, Object, Relation, Robot, Scene, SubsystemRegistry, Task, WorldState, load_scene,
@@ -36,7 +36,7 @@ fn holds(s: &WorldState, a: &str, p: &str, b: &str) -> bool {
 #[test]
 fn the_default_scene_as_a_scene_graph() {
     let scene = default_scene();
-    let m = WorldModel::from_scene(&scene, &SceneGraphOptions::default()).unwrap();
+    let m = WorldModel::from_scene(&scene, &SceneGraphSettings::default()).unwrap();
     let w0 = m.initial_state();
     // 5 objects + the robot + 3 subsystems (eqs. 3.1–3.3)
     assert_eq!(m.len(), 9);
@@ -62,7 +62,7 @@ fn the_default_scene_as_a_scene_graph() {
 
 #[test]
 fn derived_states_are_small_and_dedupe() {
-    let m = WorldModel::from_scene(&default_scene(), &SceneGraphOptions::default()).unwrap();
+    let m = WorldModel::from_scene(&default_scene(), &SceneGraphSettings::default()).unwrap();
     let w0 = m.initial_state();
     let id = |n: &str| m.find(n).unwrap();
     let t = |a: &str, p: &str, b: &str| Triple::new(id(a), Predicate::parse(p), id(b));
@@ -186,7 +186,7 @@ proptest! {
             pr.iter().map(|&i| relations[i].clone()).collect(),
             holding,
         );
-        let o = SceneGraphOptions::default();
+        let o = SceneGraphSettings::default();
         let (ma, mb) = (WorldModel::from_scene(&a, &o).unwrap(), WorldModel::from_scene(&b, &o).unwrap());
         let (wa, wb) = (ma.initial_state(), mb.initial_state());
         prop_assert_eq!(wa.key(), wb.key());
