@@ -88,3 +88,55 @@ fn a_moved_object_leads_into_a_patched_layer_and_the_plan_uses_the_freed_gap() {
     assert!(cost > 5.0 + 0.5 && cost < 6.5, "straight 5 m + the push, got {cost}");
     assert!(s[1].steps.iter().any(|st| st.action == "push_aside"));
 }
+
+use actgraph_builder::movement::{build_movement_graph, patch_movement_graph_change};
+use actgraph_geometry::{Aabb, Footprint, Obstacle, ObstacleKind, ObstacleSet, PlacedShape, Point};
+use proptest::prelude::*;
+
+/// A 6 x 3 m room split by a wall at x = 2 with a gap plugged by a chair.
+fn split_room() -> ObstacleSet {
+    let wall = |name: &str, y0: f64, y1: f64| {
+        let v = vec![Point::new(1.9, y0), Point::new(2.1, y0), Point::new(2.1, y1), Point::new(1.9, y1)];
+        Obstacle::new(name, ObstacleKind::Object, PlacedShape::Polygon { vertices: v })
+    };
+    let chair = Obstacle::new(
+        "chair",
+        ObstacleKind::Object,
+        PlacedShape::Circle { center: Point::new(2.0, 1.5), radius: 0.25 },
+    );
+    ObstacleSet::new(
+        vec![wall("w1", 0.0, 1.2), wall("w2", 1.8, 3.0), chair],
+        Some(Aabb::new(Point::new(0.0, 0.0), Point::new(6.0, 3.0))),
+        None,
+        1.0,
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    /// Wherever the chair is moved, the patched graph keeps every node's
+    /// clearance and every edge's sweep free in the new set.
+    #[test]
+    fn a_patched_graph_after_a_move_is_collision_free(x in 0.4f64..5.6, y in 0.4f64..2.6, r in 0.1f64..0.45) {
+        let fp = Footprint::circle(0.2).unwrap();
+        let settings = MovementSettings { patch_max_fraction: 1.0, ..MovementSettings::default() };
+        let prior_set = split_room();
+        let prior = build_movement_graph(&prior_set, &fp, &settings);
+        let moved = Obstacle::new("chair", ObstacleKind::Object, PlacedShape::Circle { center: Point::new(x, y), radius: r });
+        let occupied = [moved.aabb];
+        let post = prior_set.without(&["chair"]).with_extra(vec![moved]);
+        let freed = [Aabb::new(Point::new(1.75, 1.25), Point::new(2.25, 1.75))];
+        let g = patch_movement_graph_change(&prior, &post, &freed, &occupied, &fp, &settings)
+            .expect("a window of the whole room is allowed");
+        prop_assert!(!g.edges.is_empty());
+        for (i, p) in g.points.iter().enumerate() {
+            prop_assert!(post.clearance(p, 1.0) >= 0.2 - 1e-9, "node {} at {:?}", i, p);
+            prop_assert!(g.clearance[i] <= post.clearance(p, 10.0) + 1e-9);
+        }
+        for &(a, b, _) in &g.edges {
+            let (pa, pb) = (g.points[a as usize], g.points[b as usize]);
+            prop_assert!(post.sweep_free(&pa, &pb, &fp), "edge {:?} - {:?}", pa, pb);
+        }
+    }
+}
