@@ -151,6 +151,19 @@ fn origin(source: &KnowledgeSource, scene: &Path) -> Origin {
     }
 }
 
+impl AffordanceKnowledge {
+    /// Chapter 2 knowledge from a parsed value; `file` and `prefix`
+    /// (`knowledge.` for inline knowledge) name the place in errors.
+    pub fn from_value(value: &serde_json::Value, file: &Path, prefix: &str) -> Result<Self, SceneError> {
+        let origin = Origin { file: file.to_path_buf(), prefix: prefix.to_string() };
+        let mut k: AffordanceKnowledge = serde_path_to_error::deserialize(value.clone())
+            .map_err(|e| origin.error(e.path().to_string(), e.into_inner().to_string()))?;
+        k.origin = origin;
+        k.validate()?;
+        Ok(k)
+    }
+}
+
 /// Loads and validates Chapter 2 knowledge. Errors name the knowledge file
 /// (or the scene file with field `knowledge.*` for inline knowledge).
 pub fn load_affordance_knowledge(

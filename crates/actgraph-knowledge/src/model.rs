@@ -23,7 +23,7 @@ use crate::plugin::{ActionRegistry, MatchContext};
 use crate::record::{Effect, TARGET};
 use crate::wdag::{
     ActionEffect, ActionKind as WdagKind, Prohibition, ProhibitionSettings, WdagAction, WdagKnowledge,
-    is_wdag_source, load_wdag_knowledge,
+    is_wdag_knowledge, parse_wdag_knowledge, read_knowledge_value,
 };
 use actgraph_scene::scene_graph::{Binding, ObjectId, StateChange, WorldState};
 use actgraph_scene::{KnowledgeSource, SceneError};
@@ -510,13 +510,20 @@ impl WdagKnowledge {
 /// object), whichever chapter's format it is in, and lowers it into the one
 /// action model. Errors name the knowledge file (or the scene file with
 /// field `knowledge.*` for inline knowledge) and the field.
+///
+/// A file is read and parsed once; its format is told by its shape
+/// ([`is_wdag_knowledge`](crate::wdag::is_wdag_knowledge)).
 pub fn load_knowledge(source: &KnowledgeSource, scene: &Path) -> Result<Knowledge, SceneError> {
-    let prefix = match source {
-        KnowledgeSource::Inline(_) => "knowledge.",
-        KnowledgeSource::File(_) => "",
-    };
-    if is_wdag_source(source) {
-        return Ok(load_wdag_knowledge(source, scene)?.lower(prefix));
+    match source {
+        KnowledgeSource::Inline(v) => lower_value(v, scene, "knowledge."),
+        KnowledgeSource::File(p) => lower_value(&read_knowledge_value(p)?, p, ""),
     }
-    Ok(crate::load::load_affordance_knowledge(source, scene)?.lower())
+}
+
+/// Parses either format from a value and lowers it.
+fn lower_value(value: &serde_json::Value, file: &Path, prefix: &str) -> Result<Knowledge, SceneError> {
+    if is_wdag_knowledge(value) {
+        return Ok(parse_wdag_knowledge(value, file, prefix)?.lower(prefix));
+    }
+    Ok(AffordanceKnowledge::from_value(value, file, prefix)?.lower())
 }

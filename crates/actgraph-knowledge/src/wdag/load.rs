@@ -94,6 +94,13 @@ pub fn parse_wdag_knowledge(value: &Value, file: &Path, prefix: &str) -> Result<
 /// Reads a WDAG knowledge file (`.json`, or `.yaml` / `.yml`); errors name
 /// the file and the field, or the line for syntax errors.
 pub fn load_wdag_file(path: &Path) -> Result<WdagKnowledge, SceneError> {
+    parse_wdag_knowledge(&read_knowledge_value(path)?, path, "")
+}
+
+/// Reads a knowledge file of either format into a JSON value (`.json`, or
+/// `.yaml` / `.yml`): the file is read and parsed once. Errors name the
+/// file, and the line for syntax errors.
+pub fn read_knowledge_value(path: &Path) -> Result<Value, SceneError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| SceneError::new(path, "", format!("cannot read the knowledge file: {e}")))?;
     if text.trim().is_empty() {
@@ -114,7 +121,7 @@ pub fn load_wdag_file(path: &Path) -> Result<WdagKnowledge, SceneError> {
             )
         })?
     };
-    parse_wdag_knowledge(&value, path, "")
+    Ok(value)
 }
 
 /// A parser message without its trailing ` at line L column C` (the field says where).

@@ -43,5 +43,5 @@ pub use action::{
 pub use associate::{ActionMatch, Association, Prohibition, ProhibitionSettings};
 pub use load::{
     import_matrix_record, is_wdag_knowledge, is_wdag_source, load_wdag_file, load_wdag_knowledge,
-    parse_wdag_knowledge,
+    parse_wdag_knowledge, read_knowledge_value,
 };
