@@ -15,7 +15,14 @@ pub fn build_geometric(scene: &Scene, world: &WorldGeometry, settings: &Movement
     let mut g = ActionGraph::default();
     let base = g.add_movement_layer(0, &mg);
     let goal = link_start_and_goal(&mut g, 0, base, &mg, set, scene, settings);
-    g.layers.push(Layer { index: 0, removed: Vec::new(), goal, movement: mg.stats, actions: Vec::new() });
+    g.layers.push(Layer {
+        index: 0,
+        removed: Vec::new(),
+        goal,
+        movement: mg.stats,
+        actions: Vec::new(),
+        replaced: Vec::new(),
+    });
     g
 }
 

@@ -121,6 +121,22 @@ pub struct Layer {
     pub movement: MovementStats,
     /// The actions associated in this layer's world state.
     pub actions: Vec<LayerAction>,
+    /// Objects that stand somewhere else or are in another state than in
+    /// the initial one, with their shape here (for figures; not in the
+    /// graph's JSON, whose `removed` and the world-state report say it).
+    #[serde(skip)]
+    pub replaced: Vec<ReplacedObject>,
+}
+
+/// An object of a layer that moved or changed its state and shape.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReplacedObject {
+    /// The object's id.
+    pub id: String,
+    /// Its named state (`open`), None when it only moved.
+    pub state: Option<String>,
+    /// Its shape in the layer, in the map frame.
+    pub shape: actgraph_geometry::PlacedShape,
 }
 
 /// One action associated in a layer: its binding and its execution positions.

@@ -16,7 +16,10 @@ pub mod refine;
 pub mod settings;
 
 pub use build::build_geometric;
-pub use graph::{ARRIVAL, ActionGraph, Edge, EdgeKind, Layer, LayerAction, MOVEMENT, Node, NodeId, NodeKind};
+pub use graph::{
+    ARRIVAL, ActionGraph, Edge, EdgeKind, Layer, LayerAction, MOVEMENT, Node, NodeId, NodeKind,
+    ReplacedObject,
+};
 pub use layered::{
     ActionBuild, BuildError, BuildInput, DEFAULT_MAX_WORLD_STATES, StateInfo, StateSettings, StatesInfo,
     build_action_graph,

@@ -66,8 +66,14 @@ pub(crate) fn graph_svg(
         subtitle.push_str(&format!("; highlighted {}", cost_text(s)));
     }
     draw_title(&mut svg, &title, &subtitle, width - 2.0 * MARGIN);
-    let panel =
-        Panel { filter: None, removed: &[], strategy: highlight, execution_rings: false, emphasis: false };
+    let panel = Panel {
+        filter: None,
+        removed: &[],
+        replaced: &[],
+        strategy: highlight,
+        execution_rings: false,
+        emphasis: false,
+    };
     draw_panel(&mut svg, scene, world, graph, &v, (MARGIN, map_top), &panel);
     scale_bar::draw_scale_bar(&mut svg, v.ppm, (MARGIN, map_top + v.height + 14.0));
     legend::draw_legend(&mut svg, &entries, (MARGIN + v.width + GAP, map_top));
@@ -86,10 +92,11 @@ pub(crate) fn plan_svg(
     let v = view(scene, world, graph, opts);
     let best_s = best.and_then(|id| strategies.iter().find(|s| s.id == id));
     let entries = legend::legend_entries(scene, world, graph, best_s, true);
-    let layers: Vec<(u32, &[String])> = if graph.layers.is_empty() {
-        vec![(0, &[][..])]
+    type Shown<'g> = (u32, &'g [String], &'g [actgraph_builder::ReplacedObject]);
+    let layers: Vec<Shown<'_>> = if graph.layers.is_empty() {
+        vec![(0, &[][..], &[][..])]
     } else {
-        graph.layers.iter().map(|l| (l.index, l.removed.as_slice())).collect()
+        graph.layers.iter().map(|l| (l.index, l.removed.as_slice(), l.replaced.as_slice())).collect()
     };
     let cols = layers.len().clamp(1, MAX_COLUMNS);
     let rows = layers.len().div_ceil(cols);
@@ -112,13 +119,17 @@ pub(crate) fn plan_svg(
     }
     draw_title(&mut svg, &title, &subtitle, width - 2.0 * MARGIN);
 
-    for (i, (index, removed)) in layers.iter().enumerate() {
+    for (i, (index, removed, replaced)) in layers.iter().enumerate() {
         let (col, row) = (i % cols, i / cols);
         let x = MARGIN + col as f64 * (v.width + GAP);
         let y = top + row as f64 * (cell_h + GAP);
         let mut head = format!("layer {index}");
-        if !removed.is_empty() {
-            let r: Vec<String> = removed.iter().map(|r| format!("{r} removed")).collect();
+        let mut r: Vec<String> = removed.iter().map(|r| format!("{r} removed")).collect();
+        r.extend(replaced.iter().map(|o| match &o.state {
+            Some(s) => format!("{} {s}", o.id),
+            None => format!("{} moved", o.id),
+        }));
+        if !r.is_empty() {
             head.push_str(&format!(" \u{2014} {}", r.join(", ")));
         }
         svg.text(
@@ -141,6 +152,7 @@ pub(crate) fn plan_svg(
         let panel = Panel {
             filter: Some(*index),
             removed,
+            replaced,
             strategy: best_s,
             execution_rings: true,
             emphasis: is_best_goal,
@@ -218,13 +230,21 @@ mod tests {
         let stats = Default::default();
         ActionGraph {
             layers: vec![
-                Layer { index: 0, removed: vec![], goal: Some(2), movement: stats, actions: vec![] },
+                Layer {
+                    index: 0,
+                    removed: vec![],
+                    goal: Some(2),
+                    movement: stats,
+                    actions: vec![],
+                    replaced: vec![],
+                },
                 Layer {
                     index: 1,
                     removed: vec!["chair1".into()],
                     goal: Some(5),
                     movement: stats,
                     actions: vec![],
+                    replaced: Vec::new(),
                 },
             ],
             nodes: vec![
@@ -350,6 +370,7 @@ mod tests {
                 goal: None,
                 movement: Default::default(),
                 actions: vec![],
+                replaced: Vec::new(),
             });
         }
         let svg = plan_svg(&s, &w, &g, &[], None, &FigureOptions::default());

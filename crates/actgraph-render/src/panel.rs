@@ -39,6 +39,9 @@ pub(crate) struct Panel<'a> {
     pub(crate) filter: LayerFilter,
     /// Objects removed in this layer (drawn dashed and faded).
     pub(crate) removed: &'a [String],
+    /// Objects moved or reshaped in this layer (their initial shape dashed
+    /// and faded, their shape here solid).
+    pub(crate) replaced: &'a [actgraph_builder::ReplacedObject],
     /// The strategy drawn thick.
     pub(crate) strategy: Option<&'a Strategy>,
     /// Whether execution positions get rings.
@@ -74,7 +77,7 @@ pub(crate) fn draw_panel(
         svg.raw(&format!("<use xlink:href=\"#{MAP_ID}\"/>\n"));
     }
     scene_layer::draw_plain_obstacles(svg, set, &t);
-    scene_layer::draw_objects(svg, scene, p.removed, &t);
+    scene_layer::draw_objects(svg, scene, p.removed, p.replaced, &t);
     scene_layer::draw_bounds(svg, set, world.has_virtual_bounds(), &t);
     graph_layer::draw_edges(svg, graph, p.filter, &t);
     if p.execution_rings {

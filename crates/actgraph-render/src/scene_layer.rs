@@ -46,9 +46,17 @@ pub(crate) fn draw_plain_obstacles(svg: &mut Svg, set: &ObstacleSet, t: &Transfo
 }
 
 /// Objects coloured by label. Objects in `removed` are dashed and faded;
+/// objects in `replaced` (moved, or in another state such as an open door)
+/// are dashed and faded where they were and solid in their shape here;
 /// objects that are not base obstacles (standing on or held) are drawn
 /// last, solid, so they show on top of their support.
-pub(crate) fn draw_objects(svg: &mut Svg, scene: &Scene, removed: &[String], t: &Transform) {
+pub(crate) fn draw_objects(
+    svg: &mut Svg,
+    scene: &Scene,
+    removed: &[String],
+    replaced: &[actgraph_builder::ReplacedObject],
+    t: &Transform,
+) {
     let loose = scene.carried_or_supported();
     let is_loose = |id: &str| loose.contains(&id);
     let ordered = scene
@@ -61,7 +69,16 @@ pub(crate) fn draw_objects(svg: &mut Svg, scene: &Scene, removed: &[String], t: 
         let colour = palette::label_color(&o.label);
         let mut d = PathData::new();
         shape_path(&mut d, &o.shape.placed(&o.pose), t);
-        let gone = removed.contains(&o.id);
+        let now = replaced.iter().find(|r| r.id == o.id);
+        let gone = removed.contains(&o.id) || now.is_some();
+        if let Some(r) = now {
+            let mut here = PathData::new();
+            shape_path(&mut here, &r.shape, t);
+            svg.path(
+                &here,
+                &format!("fill=\"{colour}\" fill-opacity=\"0.55\" stroke=\"{colour}\" stroke-width=\"1.2\""),
+            );
+        }
         let style = if gone {
             format!(
                 "fill=\"{colour}\" fill-opacity=\"0.12\" stroke=\"{colour}\" stroke-width=\"1.2\" stroke-dasharray=\"4 3\" stroke-opacity=\"0.8\""

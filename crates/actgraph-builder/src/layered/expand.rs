@@ -8,7 +8,7 @@ use super::placement::{Placed, place};
 use super::positions::{Feasibility, links_of};
 use super::{ActionBuild, BuildError, BuildInput, NodeSharing, Policy, StateInfo, StatesInfo, namo};
 use crate::build::link_start_and_goal;
-use crate::graph::{ActionGraph, Layer, LayerAction, NodeId, NodeKind};
+use crate::graph::{ActionGraph, Layer, LayerAction, NodeId, NodeKind, ReplacedObject};
 use actgraph_geometry::{Disc, Pose2};
 use actgraph_knowledge::{Association, Match, ProhibitionSettings};
 use actgraph_scene::scene_graph::{StateSet, WorldModel, WorldState};
@@ -238,6 +238,15 @@ impl Build<'_, '_> {
             goal,
             movement: self.configs[ci].movement.stats,
             actions: summaries,
+            replaced: w
+                .replaced_obstacles()
+                .into_iter()
+                .map(|(id, shape)| ReplacedObject {
+                    id: model.name(id).to_string(),
+                    state: w.object_state(id).map(|s| s.name.clone()),
+                    shape,
+                })
+                .collect(),
         });
         self.info.push(StateInfo {
             layer,

@@ -36,6 +36,7 @@ fn two_layers() -> (ActionGraph, ObstacleSet) {
         goal: Some(goal0),
         movement: Default::default(),
         actions: vec![],
+        replaced: Vec::new(),
     });
     g.layers.push(Layer {
         index: 1,
@@ -43,6 +44,7 @@ fn two_layers() -> (ActionGraph, ObstacleSet) {
         goal: Some(goal1),
         movement: Default::default(),
         actions: vec![],
+        replaced: Vec::new(),
     });
     let set =
         ObstacleSet::new(vec![], Some(Aabb::new(Point::new(0.0, 0.0), Point::new(5.0, 1.0))), None, 1.0);

@@ -165,6 +165,7 @@ fn two_layer_graph(scene: &Scene, world: &WorldGeometry) -> ActionGraph {
         goal: Some(g1),
         movement: mg.stats,
         actions: Vec::new(),
+        replaced: Vec::new(),
     });
     g
 }
