@@ -3,6 +3,7 @@
 //! Loaded from the file named by a scene's `hri.knowledge`, or the defaults.
 
 use crate::HriError;
+use actgraph_scene::load::show_number;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -239,67 +240,106 @@ impl HriKnowledge {
         Ok(k)
     }
 
+    /// Checks every number against its range (`docs/hri.md` lists them).
     fn validate(&self, path: &Path) -> Result<(), HriError> {
-        let pos = |v: f64, f: &str| {
-            if v.is_finite() && v > 0.0 {
+        // (0, max]: a positive quantity with a physical ceiling far above
+        // any real robot's, so a typo (`1e9`) or a unit slip is caught.
+        let pos = |v: f64, f: &str, max: f64| {
+            if v.is_finite() && v > 0.0 && v <= max {
                 Ok(())
             } else {
-                Err(HriError::new(path, f, format!("must be a positive number, got {v}")))
+                Err(HriError::new(path, f, format!("must be in (0, {max}], got {}", show_number(v))))
             }
         };
-        let unit = |v: f64, f: &str| {
-            if v.is_finite() && (0.0..=1.0).contains(&v) {
+        // [0, max].
+        let non_neg = |v: f64, f: &str, max: f64| {
+            if v.is_finite() && (0.0..=max).contains(&v) {
                 Ok(())
             } else {
-                Err(HriError::new(path, f, format!("must be in [0, 1], got {v}")))
+                Err(HriError::new(path, f, format!("must be in [0, {max}], got {}", show_number(v))))
             }
         };
+        let unit = |v: f64, f: &str| non_neg(v, f, 1.0);
         for (t, w) in &self.task_weights.tasks {
             unit(*w, &format!("task_weights.tasks.{t}"))?;
         }
         unit(self.task_weights.default, "task_weights.default")?;
-        pos(self.obstacle.decay, "obstacle.decay")?;
-        pos(self.obstacle.cutoff, "obstacle.cutoff")?;
-        pos(self.reliability.depth_scale, "reliability.depth_scale")?;
+        pos(self.obstacle.decay, "obstacle.decay", MAX_LENGTH)?;
+        pos(self.obstacle.cutoff, "obstacle.cutoff", MAX_LENGTH)?;
+        pos(self.reliability.depth_scale, "reliability.depth_scale", MAX_LENGTH)?;
         unit(self.reliability.min_joint_confidence, "reliability.min_joint_confidence")?;
-        if !(self.reliability.decay_rate.is_finite() && self.reliability.decay_rate >= 0.0) {
-            return Err(HriError::new(path, "reliability.decay_rate", "must be a finite number >= 0"));
-        }
+        non_neg(self.reliability.decay_rate, "reliability.decay_rate", MAX_RATE)?;
         unit(self.reliability.initial_held, "reliability.initial_held")?;
         let c = &self.camera;
-        for (v, f) in [
-            (c.fx, "camera.fx"),
-            (c.fy, "camera.fy"),
-            (c.width, "camera.width"),
-            (c.height, "camera.height"),
-            (c.max_range, "camera.max_range"),
-        ] {
-            pos(v, f)?;
+        for (v, f) in
+            [(c.fx, "camera.fx"), (c.fy, "camera.fy"), (c.width, "camera.width"), (c.height, "camera.height")]
+        {
+            pos(v, f, MAX_PIXELS)?;
         }
+        for (v, f) in [(c.cx, "camera.cx"), (c.cy, "camera.cy")] {
+            non_neg(v, f, MAX_PIXELS)?;
+        }
+        for (k, v) in c.position.iter().enumerate() {
+            let f = format!("camera.position[{k}]");
+            if !(v.is_finite() && v.abs() <= MAX_LENGTH) {
+                return Err(HriError::new(
+                    path,
+                    f,
+                    format!("must be in [-{MAX_LENGTH}, {MAX_LENGTH}], got {}", show_number(*v)),
+                ));
+            }
+        }
+        if !(c.pitch.is_finite() && c.pitch.abs() <= std::f64::consts::FRAC_PI_2) {
+            return Err(HriError::new(
+                path,
+                "camera.pitch",
+                format!("must be in [-pi/2, pi/2], got {}", show_number(c.pitch)),
+            ));
+        }
+        pos(c.max_range, "camera.max_range", MAX_LENGTH)?;
         let a = &self.approach;
-        for (v, f) in [
-            (a.perception_hz, "approach.perception_hz"),
-            (a.planning_hz, "approach.planning_hz"),
-            (a.dt, "approach.dt"),
-            (a.max_speed, "approach.max_speed"),
-            (a.max_turn_rate, "approach.max_turn_rate"),
-            (a.lookahead, "approach.lookahead"),
-            (a.goal_tolerance, "approach.goal_tolerance"),
-            (a.max_duration, "approach.max_duration"),
-        ] {
-            pos(v, f)?;
+        pos(a.perception_hz, "approach.perception_hz", MAX_RATE)?;
+        pos(a.planning_hz, "approach.planning_hz", MAX_RATE)?;
+        pos(a.dt, "approach.dt", 1.0)?;
+        pos(a.max_speed, "approach.max_speed", MAX_SPEED)?;
+        pos(a.max_turn_rate, "approach.max_turn_rate", MAX_TURN_RATE)?;
+        pos(a.lookahead, "approach.lookahead", MAX_LENGTH)?;
+        pos(a.goal_tolerance, "approach.goal_tolerance", MAX_LENGTH)?;
+        pos(a.max_duration, "approach.max_duration", MAX_DURATION)?;
+        if a.max_duration / a.dt > MAX_APPROACH_STEPS {
+            return Err(HriError::new(
+                path,
+                "approach.dt",
+                format!(
+                    "max_duration / dt = {} steps is more than {MAX_APPROACH_STEPS}: make dt larger or \
+                     max_duration shorter",
+                    show_number((a.max_duration / a.dt).ceil())
+                ),
+            ));
         }
         unit(a.stop_fraction, "approach.stop_fraction")?;
         unit(a.detection_threshold, "approach.detection_threshold")?;
-        if !(a.noise_std.is_finite() && a.noise_std >= 0.0) {
-            return Err(HriError::new(path, "approach.noise_std", "must be a finite number >= 0"));
-        }
-        if !(a.clearance_margin.is_finite() && a.clearance_margin >= 0.0) {
-            return Err(HriError::new(path, "approach.clearance_margin", "must be a finite number >= 0"));
-        }
+        unit(a.noise_std, "approach.noise_std")?;
+        non_neg(a.clearance_margin, "approach.clearance_margin", MAX_LENGTH)?;
         Ok(())
     }
 }
+
+/// The largest length (m) of an HRI setting (decay lengths, ranges,
+/// distances, camera position).
+pub const MAX_LENGTH: f64 = 100.0;
+/// The largest rate (Hz, 1/s) of an HRI setting.
+pub const MAX_RATE: f64 = 1000.0;
+/// The largest camera size or focal length, pixels.
+pub const MAX_PIXELS: f64 = 100_000.0;
+/// The largest translational speed limit, m/s.
+pub const MAX_SPEED: f64 = 10.0;
+/// The largest turn-rate limit, rad/s.
+pub const MAX_TURN_RATE: f64 = 100.0;
+/// The longest simulated approach, seconds (one hour).
+pub const MAX_DURATION: f64 = 3600.0;
+/// The most simulation steps of one approach (`max_duration / dt`).
+pub const MAX_APPROACH_STEPS: f64 = 1_000_000.0;
 
 #[cfg(test)]
 mod tests {

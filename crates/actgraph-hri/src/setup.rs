@@ -6,7 +6,7 @@
 use crate::field::{FieldGrid, FieldKernel, FieldPerson, ObstaclePotential};
 use crate::settings::ModelSpec;
 use crate::{HriError, HriKnowledge, ModelRegistry, ReliabilityModel};
-use actgraph_geometry::ObstacleSet;
+use actgraph_geometry::{Aabb, ObstacleSet};
 use actgraph_scene::{Scene, WorldGeometry, WorldGeometryOptions};
 use std::path::{Path, PathBuf};
 
@@ -37,6 +37,29 @@ pub struct HriSetup {
     pub footprint_radius: f64,
 }
 
+/// The field's grid spacing (m) when the scene's `hri.grid_resolution` does
+/// not give one.
+pub const DEFAULT_GRID_RESOLUTION: f64 = 0.05;
+
+/// The field grid over `area` at `resolution`, or a message when it would
+/// have more than `max_cells` cells (the `max_grid_cells` limit). The count
+/// is taken in floating point first, so no size overflows whatever the
+/// numbers (a non-positive or non-finite resolution is refused too).
+pub fn limited_grid(area: &Aabb, resolution: f64, max_cells: usize) -> Result<FieldGrid, String> {
+    if !(resolution.is_finite() && resolution > 0.0) {
+        return Err(format!("the grid resolution must be a positive number, got {resolution}"));
+    }
+    let n = |len: f64| (len / resolution + 1e-9).floor().max(1.0);
+    let (w, h) = (n(area.width()), n(area.height()));
+    let cells = w * h;
+    if !(cells.is_finite() && cells <= max_cells as f64) {
+        let what = format!("grid cells ({w} x {h} at {resolution} m)");
+        let count = if cells < usize::MAX as f64 { cells as usize } else { usize::MAX };
+        return Err(actgraph_scene::limits::exceeded_message("max_grid_cells", max_cells, count, &what));
+    }
+    Ok(FieldGrid::over(area, resolution))
+}
+
 /// Makes a model from a spec; errors name `file` and `field.*`.
 pub fn model_from_spec(
     registry: &ModelRegistry,
@@ -54,7 +77,7 @@ impl HriSetup {
     pub fn new(scene: &Scene, registry: &ModelRegistry) -> Result<Self, HriError> {
         let src = &scene.source;
         let hri = scene.hri.clone();
-        let (knowledge, knowledge_file) = match hri.as_ref().and_then(|h| h.extra.get("knowledge")) {
+        let (knowledge, knowledge_file) = match hri.as_ref().and_then(|h| h.knowledge.as_ref()) {
             None => (HriKnowledge::default(), None),
             Some(serde_json::Value::String(p)) => {
                 let base = src.parent().unwrap_or(Path::new("."));
@@ -68,8 +91,7 @@ impl HriSetup {
                 }
                 (HriKnowledge::load(&path)?, Some(path))
             }
-            Some(serde_json::Value::Object(_)) => {
-                let v = &hri.as_ref().expect("checked").extra["knowledge"];
+            Some(v @ serde_json::Value::Object(_)) => {
                 let k = HriKnowledge::parse(&v.to_string(), src).map_err(|e| {
                     HriError::new(src, format!("hri.knowledge.{}", e.field).trim_end_matches('.'), e.message)
                 })?;
@@ -142,15 +164,15 @@ impl HriSetup {
             (None, Some(g)) => g.grid().extent(),
             (None, None) => obstacles.extent(),
         };
-        let res = hri.as_ref().and_then(|h| h.grid_resolution).unwrap_or(0.05);
-        let grid = FieldGrid::over(&area, res);
-        if grid.len() > 50_000_000 {
-            return Err(HriError::new(
-                src,
-                "hri.grid_resolution",
-                format!("{} x {} cells is too many for the field", grid.width, grid.height),
-            ));
-        }
+        let res = hri.as_ref().and_then(|h| h.grid_resolution).unwrap_or(DEFAULT_GRID_RESOLUTION);
+        let grid = limited_grid(&area, res, scene.limits.max_grid_cells).map_err(|m| {
+            let field = if hri.as_ref().is_some_and(|h| h.grid_resolution.is_some()) {
+                "hri.grid_resolution"
+            } else {
+                "hri"
+            };
+            HriError::new(src, field, m)
+        })?;
         Ok(Self {
             knowledge,
             knowledge_file,

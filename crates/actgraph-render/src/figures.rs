@@ -194,6 +194,7 @@ mod tests {
             knowledge: None,
             task: Task { goal: Goal { position: Some(Point::new(3.5, 2.5)), relations: vec![] } },
             hri: None,
+            limits: Default::default(),
         }
     }
 

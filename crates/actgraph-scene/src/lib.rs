@@ -10,6 +10,7 @@
 //! knowledge, actions, graphs, planners or the command line.
 
 pub mod error;
+pub mod limits;
 pub mod load;
 pub mod model;
 pub mod raw;
@@ -20,7 +21,10 @@ pub mod subsystem;
 pub mod world;
 
 pub use error::SceneError;
-pub use load::{LoadOptions, load_scene, parse_scene_str};
+pub use limits::{LimitOverrides, Limits};
+pub use load::{
+    LoadOptions, load_scene, load_scene_with_limits, parse_scene_str, parse_scene_str_with_limits,
+};
 pub use model::{Goal, HriSettings, KnowledgeSource, Object, Relation, Robot, Scene, Task};
 pub use scene_graph::{SceneGraphOptions, StateSet, WorldModel, WorldState};
 pub use subsystem::{Subsystem, SubsystemRegistration, SubsystemRegistry};

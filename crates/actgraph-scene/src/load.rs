@@ -1,5 +1,6 @@
 //! Reading and validating scene files.
 
+use crate::limits::{LimitOverrides, Limits};
 use crate::model::{Goal, HriSettings, KnowledgeSource, Object, Relation, Robot, Scene, Task};
 use crate::raw::{RawHri, RawScene};
 use crate::world::{WorldGeometry, WorldGeometryOptions};
@@ -20,12 +21,23 @@ pub struct LoadOptions<'a> {
     pub check_positions: bool,
 }
 
-/// Reads, parses and validates a scene file (`.json`, `.yaml`, `.yml`).
+/// Reads, parses and validates a scene file (`.json`, `.yaml`, `.yml`)
+/// under the default limits and the scene's own `limits` block.
 pub fn load_scene(path: &Path, options: &LoadOptions<'_>) -> Result<Scene, SceneError> {
+    load_scene_with_limits(path, options, &LimitOverrides::default())
+}
+
+/// [`load_scene`] with limits given from outside the scene (a command-line
+/// option), which win over the scene's `limits` block.
+pub fn load_scene_with_limits(
+    path: &Path,
+    options: &LoadOptions<'_>,
+    overrides: &LimitOverrides,
+) -> Result<Scene, SceneError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| SceneError::new(path, "", format!("cannot read the file: {e}")))?;
     let yaml = matches!(path.extension().and_then(|e| e.to_str()), Some("yaml" | "yml"));
-    parse_scene_str(&text, yaml, path, options)
+    parse_scene_str_with_limits(&text, yaml, path, options, overrides)
 }
 
 /// Parses and validates scene text. `path` names the file in messages and
@@ -36,11 +48,23 @@ pub fn parse_scene_str(
     path: &Path,
     options: &LoadOptions<'_>,
 ) -> Result<Scene, SceneError> {
+    parse_scene_str_with_limits(text, yaml, path, options, &LimitOverrides::default())
+}
+
+/// [`parse_scene_str`] with limits given from outside the scene, which win
+/// over the scene's `limits` block.
+pub fn parse_scene_str_with_limits(
+    text: &str,
+    yaml: bool,
+    path: &Path,
+    options: &LoadOptions<'_>,
+    overrides: &LimitOverrides,
+) -> Result<Scene, SceneError> {
     if text.trim().is_empty() {
         return Err(SceneError::new(path, "", "the file is empty"));
     }
     let raw: RawScene = if yaml { parse_yaml(text, path)? } else { parse_json(text, path)? };
-    let scene = validate(raw, path, options)?;
+    let scene = validate(raw, path, options, overrides)?;
     if options.check_positions {
         check_positions(&scene, path)?;
     }
@@ -165,6 +189,13 @@ fn strip_position(msg: &str) -> String {
     }
 }
 
+/// A number for a message: plain when it reads well, else in exponent form
+/// (`1e308`, not 309 digits).
+pub fn show_number(x: f64) -> String {
+    let a = x.abs();
+    if a != 0.0 && !(1e-4..1e7).contains(&a) { format!("{x:e}") } else { format!("{x}") }
+}
+
 fn finite(path: &Path, field: &str, v: &[f64]) -> Result<(), SceneError> {
     if let Some(x) = v.iter().find(|x| !x.is_finite()) {
         return Err(SceneError::new(path, field, format!("must be a finite number, got {x}")));
@@ -185,20 +216,75 @@ fn coordinates(path: &Path, field: &str, v: &[f64]) -> Result<(), SceneError> {
         return Err(SceneError::new(
             path,
             field,
-            format!("{x} is out of range: coordinates are limited to +-{MAX_COORDINATE} m"),
+            format!("{} is out of range: coordinates are limited to +-{MAX_COORDINATE} m", show_number(*x)),
         ));
     }
     Ok(())
 }
 
-/// A validated shape no larger than [`MAX_COORDINATE`].
+/// The largest magnitude of a yaw, radians: one turn either way. Larger
+/// values are usually degrees written where radians belong.
+pub const MAX_YAW: f64 = std::f64::consts::TAU;
+
+/// The smallest circle radius and box side, metres (1 mm): anything smaller
+/// is a typo or a unit mistake, and it would be thinner than the map cells
+/// and the boundary sampling can see.
+pub const MIN_SHAPE_SIZE: f64 = 1.0e-3;
+
+/// The finest `hri.grid_resolution`, metres (1 mm).
+pub const MIN_GRID_RESOLUTION: f64 = 1.0e-3;
+
+/// The coarsest `hri.grid_resolution`, metres.
+pub const MAX_GRID_RESOLUTION: f64 = 10.0;
+
+/// A pose: finite, position within [`MAX_COORDINATE`], yaw within [`MAX_YAW`].
+fn pose(path: &Path, field: &str, p: &Pose2) -> Result<(), SceneError> {
+    finite(path, field, &[p.x, p.y, p.yaw])?;
+    coordinates(path, field, &[p.x, p.y])?;
+    yaw(path, field, p.yaw)
+}
+
+/// A yaw within [`MAX_YAW`].
+pub(crate) fn yaw(path: &Path, field: &str, yaw: f64) -> Result<(), SceneError> {
+    if yaw.abs() > MAX_YAW {
+        return Err(SceneError::new(
+            path,
+            field,
+            format!(
+                "yaw {} is out of range: it must be radians within +-2 pi (+-{MAX_YAW:.6})",
+                show_number(yaw)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// A validated shape no larger than [`MAX_COORDINATE`], whose radius or
+/// sides are at least [`MIN_SHAPE_SIZE`].
 fn shape_size(path: &Path, field: &str, shape: &Shape) -> Result<(), SceneError> {
+    let small = match shape {
+        Shape::Circle(r) => (*r < MIN_SHAPE_SIZE).then(|| format!("the circle radius {} m", show_number(*r))),
+        Shape::Box([sx, sy]) => {
+            (sx.min(*sy) < MIN_SHAPE_SIZE).then(|| format!("the box side {} m", show_number(sx.min(*sy))))
+        }
+        Shape::Polygon(_) => None,
+    };
+    if let Some(what) = small {
+        return Err(SceneError::new(
+            path,
+            field,
+            format!("{what} is below the smallest size, {MIN_SHAPE_SIZE} m"),
+        ));
+    }
     let r = shape.circumradius();
     if r.is_nan() || r > MAX_COORDINATE {
         return Err(SceneError::new(
             path,
             field,
-            format!("the shape is too large ({r} m from its origin; the limit is {MAX_COORDINATE} m)"),
+            format!(
+                "the shape is too large ({} m from its origin; the limit is {MAX_COORDINATE} m)",
+                show_number(r)
+            ),
         ));
     }
     Ok(())
@@ -209,7 +295,21 @@ fn resolve(base: &Path, rel: &str) -> PathBuf {
     if p.is_absolute() { p.to_path_buf() } else { base.parent().unwrap_or(Path::new(".")).join(p) }
 }
 
-fn validate(raw: RawScene, path: &Path, options: &LoadOptions<'_>) -> Result<Scene, SceneError> {
+fn validate(
+    raw: RawScene,
+    path: &Path,
+    options: &LoadOptions<'_>,
+    overrides: &LimitOverrides,
+) -> Result<Scene, SceneError> {
+    let scene_limits = raw.limits.unwrap_or_default();
+    if let Some(name) = scene_limits.first_zero() {
+        return Err(SceneError::new(path, format!("limits.{name}"), "must be at least 1"));
+    }
+    let limits = Limits::default().overridden(&scene_limits).overridden(overrides);
+    for (field, n) in [("objects", raw.objects.len()), ("obstacles", raw.obstacles.len())] {
+        limits.check("max_objects", n, field).map_err(|m| SceneError::new(path, field, m))?;
+    }
+
     let name = raw
         .name
         .clone()
@@ -238,7 +338,7 @@ fn validate(raw: RawScene, path: &Path, options: &LoadOptions<'_>) -> Result<Sce
                     format!("map file not found: {}", yaml.display()),
                 ));
             }
-            let grid = crate::ros_map::load_ros_map(&yaml)?;
+            let grid = crate::ros_map::load_ros_map_limited(&yaml, limits.max_map_pixels)?;
             Some((yaml, Arc::new(grid)))
         }
     };
@@ -272,9 +372,7 @@ fn validate(raw: RawScene, path: &Path, options: &LoadOptions<'_>) -> Result<Sce
         if o.label.trim().is_empty() {
             return Err(SceneError::new(path, format!("objects[{i}].label"), "must not be empty"));
         }
-        let pose_field = format!("objects[{i}].pose");
-        finite(path, &pose_field, &[o.pose.x, o.pose.y, o.pose.yaw])?;
-        coordinates(path, &pose_field, &[o.pose.x, o.pose.y])?;
+        pose(path, &format!("objects[{i}].pose"), &o.pose)?;
         let shape_field = format!("objects[{i}].shape");
         o.shape.validate().map_err(|e| SceneError::new(path, &shape_field, e.to_string()))?;
         shape_size(path, &shape_field, &o.shape)?;
@@ -288,8 +386,7 @@ fn validate(raw: RawScene, path: &Path, options: &LoadOptions<'_>) -> Result<Sce
 
     // robot
     let r = &raw.robot;
-    finite(path, "robot.pose", &[r.pose.x, r.pose.y, r.pose.yaw])?;
-    coordinates(path, "robot.pose", &[r.pose.x, r.pose.y])?;
+    pose(path, "robot.pose", &r.pose)?;
     let footprint = Footprint::new(r.footprint.clone())
         .map_err(|e| SceneError::new(path, "robot.footprint", e.to_string()))?;
     shape_size(path, "robot.footprint", &r.footprint)?;
@@ -396,6 +493,7 @@ fn validate(raw: RawScene, path: &Path, options: &LoadOptions<'_>) -> Result<Sce
         knowledge,
         task,
         hri,
+        limits,
     })
 }
 
@@ -425,20 +523,30 @@ fn validate_hri(h: &RawHri, path: &Path, ids: &BTreeMap<String, usize>) -> Resul
         }
     }
     if let Some(g) = h.grid_resolution
-        && (!g.is_finite() || g <= 0.0)
+        && !(g.is_finite() && (MIN_GRID_RESOLUTION..=MAX_GRID_RESOLUTION).contains(&g))
     {
         return Err(SceneError::new(
             path,
             "hri.grid_resolution",
-            format!("must be a positive number, got {g}"),
+            format!("must be in [{MIN_GRID_RESOLUTION}, {MAX_GRID_RESOLUTION}] m, got {}", show_number(g)),
         ));
+    }
+    match &h.knowledge {
+        None | Some(serde_json::Value::String(_) | serde_json::Value::Object(_)) => {}
+        Some(v) => {
+            return Err(SceneError::new(
+                path,
+                "hri.knowledge",
+                format!("expected a file path or an object, got {v}"),
+            ));
+        }
     }
     Ok(HriSettings {
         task: h.task.clone(),
         w_s: h.w_s,
         held_reliability: h.held_reliability.clone(),
         grid_resolution: h.grid_resolution,
-        extra: h.extra.clone(),
+        knowledge: h.knowledge.clone(),
     })
 }
 

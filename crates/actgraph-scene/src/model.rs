@@ -1,5 +1,6 @@
 //! The validated scene: what every later stage works with.
 
+use crate::limits::Limits;
 use actgraph_geometry::{Aabb, Footprint, OccupancyGrid, Point, Pose2, Shape};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -30,6 +31,9 @@ pub struct Scene {
     pub task: Task,
     /// Approaching-people settings.
     pub hri: Option<HriSettings>,
+    /// The resource limits in force (defaults, the scene's `limits` block,
+    /// then overrides given to the loader).
+    pub limits: Limits,
 }
 
 /// One object of the environment.
@@ -113,8 +117,9 @@ pub struct HriSettings {
     pub held_reliability: BTreeMap<String, f64>,
     /// Grid spacing in metres.
     pub grid_resolution: Option<f64>,
-    /// Other settings (for the approach loop), as written.
-    pub extra: BTreeMap<String, serde_json::Value>,
+    /// The HRI knowledge as written: a file path (relative to the scene
+    /// file) or an inline object; `None`: the defaults.
+    pub knowledge: Option<serde_json::Value>,
 }
 
 impl Scene {

@@ -1,6 +1,7 @@
 //! The scene file exactly as written (serde shapes of the contract). Only
 //! [`crate::load`] turns these into the validated [`crate::Scene`].
 
+use crate::limits::LimitOverrides;
 use actgraph_geometry::{Pose2, Shape};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -38,6 +39,9 @@ pub struct RawScene {
     /// Approaching-people settings.
     #[serde(default)]
     pub hri: Option<RawHri>,
+    /// Resource limits raised or lowered for this scene.
+    #[serde(default)]
+    pub limits: Option<LimitOverrides>,
     /// Free-form metadata, ignored by actgraph.
     #[serde(default)]
     pub meta: Option<serde_json::Value>,
@@ -114,10 +118,9 @@ pub struct RawGoal {
     pub relations: Vec<[String; 3]>,
 }
 
-/// The `hri` block. Keys other than the four below are kept in `extra`
-/// for the approach loop (so no `deny_unknown_fields` here: serde does not
-/// support it together with `flatten`, and it refused every extra key).
+/// The `hri` block.
 #[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RawHri {
     /// `taking_orders` or `serving_drinks`.
     #[serde(default)]
@@ -131,7 +134,7 @@ pub struct RawHri {
     /// Grid spacing of the field in metres.
     #[serde(default)]
     pub grid_resolution: Option<f64>,
-    /// Further settings for the approach loop, passed through.
-    #[serde(flatten)]
-    pub extra: BTreeMap<String, serde_json::Value>,
+    /// The HRI knowledge: a file path (relative to the scene) or an inline object.
+    #[serde(default)]
+    pub knowledge: Option<serde_json::Value>,
 }

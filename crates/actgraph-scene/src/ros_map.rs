@@ -4,10 +4,13 @@
 //! # YAML
 //! The fields are those of map_server:
 //! * `image`: the image file, relative to the YAML file's folder, or absolute.
-//! * `resolution`: metres per pixel, finite and positive.
+//! * `resolution`: metres per pixel, in `[0.001, 10]`
+//!   ([`MIN_MAP_RESOLUTION`], [`MAX_MAP_RESOLUTION`]).
 //! * `origin`: `[x, y, yaw]`, the pose of the lower-left corner of the
-//!   lower-left pixel. The yaw is honoured (the grid is turned by it), as Nav2
-//!   does; ROS 1 consumers often ignore it.
+//!   lower-left pixel; `x`, `y` within the scene's coordinate range
+//!   (±[`crate::load::MAX_COORDINATE`] m, and so must be the whole map),
+//!   `yaw` within ±2π. The yaw is honoured (the grid is turned by it), as
+//!   Nav2 does; ROS 1 consumers often ignore it.
 //! * `negate`: `0`/`1` or `false`/`true`.
 //! * `occupied_thresh`, `free_thresh`: in `[0, 1]`, with
 //!   `free_thresh <= occupied_thresh`.
@@ -22,9 +25,11 @@
 //! is the average of its colour channels (as map_server and Nav2 do, not a
 //! luminance); alpha is ignored. 8-bit samples are used as they are; 16-bit
 //! images are first reduced to 8 bits, and a PGM with a `maxval` other than
-//! 255 is stretched to `0..=255` by the decoder. The decoder may allocate at
-//! most 256 MiB (a grey map of 16384 x 16384 pixels); a larger image is an
-//! error, not an out-of-memory abort.
+//! 255 is stretched to `0..=255` by the decoder. The image may have at most
+//! `max_map_pixels` pixels ([`crate::Limits`], 16 000 000 by default), read
+//! from its header before anything is decoded, and the decoder may allocate
+//! at most 8 bytes per allowed pixel; a larger image is an error naming the
+//! limit, not an out-of-memory abort.
 //!
 //! # Cells
 //! Image row 0 is the top of the map, so it becomes the grid's last row
@@ -59,9 +64,15 @@ use crate::error::SceneError;
 /// The most a map YAML file may hold; a larger file is not map metadata.
 const MAX_YAML_BYTES: u64 = 1 << 20;
 
-/// The most memory (bytes) the image decoder may allocate, 256 MiB: a grey
-/// map of 16384 x 16384 pixels (820 m x 820 m at 0.05 m).
-const MAX_IMAGE_BYTES: u64 = 256 << 20;
+/// The finest map resolution, metres per pixel (1 mm).
+pub const MIN_MAP_RESOLUTION: f64 = 1.0e-3;
+
+/// The coarsest map resolution, metres per pixel.
+pub const MAX_MAP_RESOLUTION: f64 = 10.0;
+
+/// Bytes the decoder may allocate per allowed pixel: RGBA with 16-bit
+/// samples, the largest pixel the decoder produces.
+const BYTES_PER_PIXEL: u64 = 8;
 
 /// How pixel values become cells (the YAML's `mode`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
@@ -178,15 +189,23 @@ impl CellRule {
     }
 }
 
-/// Loads a map_server YAML and its image.
+/// Loads a map_server YAML and its image under the default
+/// `max_map_pixels` ([`crate::limits::DEFAULT_MAX_MAP_PIXELS`]).
 ///
 /// The grid has the image's size, the YAML's resolution and origin pose, and
 /// one cell per pixel (see the module documentation for the rules). Errors
 /// name the YAML file and field, or the image file (field `image`).
 pub fn load_ros_map(yaml_path: &Path) -> Result<OccupancyGrid, SceneError> {
+    load_ros_map_limited(yaml_path, crate::limits::DEFAULT_MAX_MAP_PIXELS)
+}
+
+/// [`load_ros_map`] for an image of at most `max_pixels` pixels (the
+/// `max_map_pixels` limit): a larger image is refused from its header,
+/// before it is decoded, with a message naming the limit.
+pub fn load_ros_map_limited(yaml_path: &Path, max_pixels: usize) -> Result<OccupancyGrid, SceneError> {
     let text = read_yaml_text(yaml_path)?;
     let meta = parse_map_yaml(yaml_path, &text)?;
-    let img = decode_image(&meta.image)?;
+    let img = decode_image(&meta.image, max_pixels)?;
     let (width, height) = (img.width() as usize, img.height() as usize);
     if width == 0 || height == 0 {
         return Err(SceneError::new(
@@ -195,11 +214,36 @@ pub fn load_ros_map(yaml_path: &Path) -> Result<OccupancyGrid, SceneError> {
             format!("the image has no pixels ({width} x {height})"),
         ));
     }
+    check_extent(yaml_path, &meta, width, height)?;
     let cells = classify_image(&img, &meta.rule).ok_or_else(|| {
         SceneError::new(&meta.image, "image", "the decoded pixel data is shorter than the image")
     })?;
     OccupancyGrid::new(width, height, meta.resolution, meta.origin, cells)
         .map_err(|e| SceneError::new(&meta.image, "image", format!("cannot build the grid: {e}")))
+}
+
+/// The map's corners must lie within the scene's coordinate range.
+fn check_extent(yaml_path: &Path, meta: &MapMeta, width: usize, height: usize) -> Result<(), SceneError> {
+    let (w, h) = (width as f64 * meta.resolution, height as f64 * meta.resolution);
+    let o = &meta.origin;
+    let max = crate::load::MAX_COORDINATE;
+    let far = [(w, 0.0), (0.0, h), (w, h)]
+        .iter()
+        .map(|&(x, y)| o.transform_point(&actgraph_geometry::Point::new(x, y)))
+        .map(|p| p.x.abs().max(p.y.abs()))
+        .fold(0.0, f64::max);
+    if far > max {
+        return Err(SceneError::new(
+            yaml_path,
+            "resolution",
+            format!(
+                "the map ({width} x {height} pixels at {} m) reaches {far:.1} m from the origin of the map \
+                 frame; coordinates are limited to +-{max} m",
+                meta.resolution
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Reads the YAML file as UTF-8 text, refusing huge files.
@@ -237,10 +281,14 @@ fn parse_map_yaml(yaml_path: &Path, text: &str) -> Result<MapMeta, SceneError> {
     let image = folder.join(image);
 
     let resolution = raw.resolution.ok_or_else(|| missing("resolution"))?;
-    if !resolution.is_finite() || resolution <= 0.0 {
+    if !(resolution.is_finite() && (MIN_MAP_RESOLUTION..=MAX_MAP_RESOLUTION).contains(&resolution)) {
         return Err(err(
             "resolution",
-            format!("must be a finite positive number of metres per pixel, not {resolution}"),
+            format!(
+                "must be a number of metres per pixel in [{MIN_MAP_RESOLUTION}, {MAX_MAP_RESOLUTION}], \
+                 not {}",
+                crate::load::show_number(resolution)
+            ),
         ));
     }
 
@@ -260,6 +308,18 @@ fn parse_map_yaml(yaml_path: &Path, text: &str) -> Result<MapMeta, SceneError> {
             format!("must hold finite numbers, not [{}, {}, {}]", origin.x, origin.y, origin.yaw),
         ));
     }
+    let max = crate::load::MAX_COORDINATE;
+    if origin.x.abs() > max || origin.y.abs() > max {
+        return Err(err(
+            "origin",
+            format!(
+                "[{}, {}] is out of range: coordinates are limited to +-{max} m",
+                crate::load::show_number(origin.x),
+                crate::load::show_number(origin.y)
+            ),
+        ));
+    }
+    crate::load::yaw(yaml_path, "origin", origin.yaw)?;
 
     let negate = raw.negate.ok_or_else(|| missing("negate"))?.0;
     let occupied_thresh = raw.occupied_thresh.ok_or_else(|| missing("occupied_thresh"))?;
@@ -313,24 +373,45 @@ fn located_error(yaml_path: &Path, e: &serde_yaml_ng::Error) -> SceneError {
     }
 }
 
-/// Opens and decodes the image, by its content (falling back to the file
-/// extension), within `MAX_IMAGE_BYTES`.
-fn decode_image(path: &Path) -> Result<DynamicImage, SceneError> {
+/// Opens an image reader that knows the format, by the content (falling
+/// back to the file extension).
+fn open_image(path: &Path) -> Result<image::ImageReader<std::io::BufReader<std::fs::File>>, SceneError> {
     let err = |msg: String| SceneError::new(path, "image", msg);
     let reader =
         image::ImageReader::open(path).map_err(|e| err(format!("cannot read the map image: {e}")))?;
-    let mut reader =
-        reader.with_guessed_format().map_err(|e| err(format!("cannot read the map image: {e}")))?;
+    let reader = reader.with_guessed_format().map_err(|e| err(format!("cannot read the map image: {e}")))?;
     if reader.format().is_none() {
         return Err(err("not a PGM or PNG image".into()));
     }
+    Ok(reader)
+}
+
+/// Opens and decodes the image, refusing more than `max_pixels` pixels from
+/// the header and letting the decoder allocate at most
+/// [`BYTES_PER_PIXEL`] bytes per allowed pixel.
+fn decode_image(path: &Path, max_pixels: usize) -> Result<DynamicImage, SceneError> {
+    let err = |msg: String| SceneError::new(path, "image", msg);
     let mut limits = image::Limits::default();
-    limits.max_alloc = Some(MAX_IMAGE_BYTES);
+    let max_alloc = (max_pixels as u64).saturating_mul(BYTES_PER_PIXEL);
+    limits.max_alloc = Some(max_alloc);
+    let mut header = open_image(path)?;
+    header.limits(limits.clone());
+    let (w, h) = header.into_dimensions().map_err(|e| err(format!("cannot decode the map image: {e}")))?;
+    let pixels = u64::from(w) * u64::from(h);
+    if pixels > max_pixels as u64 {
+        let what = format!("pixels ({w} x {h})");
+        let count = usize::try_from(pixels).unwrap_or(usize::MAX);
+        return Err(err(crate::limits::exceeded_message("max_map_pixels", max_pixels, count, &what)));
+    }
+    let mut reader = open_image(path)?;
     reader.limits(limits);
     reader.decode().map_err(|e| match e {
-        image::ImageError::Limits(_) => {
-            err(format!("the image is too large: decoding it needs more than {} MiB", MAX_IMAGE_BYTES >> 20))
-        }
+        image::ImageError::Limits(_) => err(format!(
+            "the image is too large: decoding it needs more than {} MiB (8 bytes per pixel of the \
+             limit max_map_pixels = {max_pixels}; raise it with \"limits\": {{\"max_map_pixels\": N}} in \
+             the scene file)",
+            max_alloc >> 20
+        )),
         image::ImageError::IoError(io) if io.kind() == std::io::ErrorKind::UnexpectedEof => {
             err(format!("cannot decode the map image: the file is truncated ({io})"))
         }

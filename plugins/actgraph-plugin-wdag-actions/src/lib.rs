@@ -236,6 +236,7 @@ mod tests {
             knowledge: None,
             task: Task::default(),
             hri: None,
+            limits: Default::default(),
         }
     }
 

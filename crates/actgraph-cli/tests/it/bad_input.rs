@@ -414,3 +414,117 @@ fn affordance_range_that_is_not_a_range() {
     );
     bad(s(&scene), "knowledge.affordances[0].object_set.near.range[1]", &["invalid type"]);
 }
+
+/// Runs `field SCENE --json --png OUT` and `approach SCENE --json --svg OUT`
+/// and checks both as [`bad_naming`] does.
+fn bad_hri(scene: &str, field: &str, needles: &[&str]) {
+    let out_dir = TempDir::new("bad-hri-out");
+    let (png, svg) = (out_dir.join("out.png"), out_dir.join("out.svg"));
+    let commands: [&[&str]; 2] =
+        [&["field", scene, "--json", "--png", s(&png)], &["approach", scene, "--json", "--svg", s(&svg)]];
+    for args in commands {
+        let what = format!("actgraph {}", args.join(" "));
+        check_run(&actgraph(args), &what, scene, field, needles);
+        assert!(listing(out_dir.path()).is_empty(), "{what}: files left: {:?}", listing(out_dir.path()));
+    }
+}
+
+/// [`bad`] and [`bad_hri`]: every command refuses the scene the same way.
+fn bad_everywhere(scene: &str, field: &str, needles: &[&str]) {
+    bad(scene, field, needles);
+    bad_hri(scene, field, needles);
+}
+
+#[test]
+fn issue_13_hri_block_rejects_unknown_keys() {
+    bad_everywhere(&fixture("hri-unknown-key.json"), "hri.w_S", &["unknown field `w_S`", "`w_s`"]);
+}
+
+#[test]
+fn issue_13_grid_resolution_that_crashed_the_field() {
+    // 2^63 and 1e308 panicked in field.rs; 1e-308 and 1e9 asked for 1.1 TB and aborted
+    for (name, shown) in [
+        ("hri-grid-resolution-2e63.json", "9.223372036854776e18"),
+        ("hri-grid-resolution-1e308.json", "1e308"),
+        ("hri-grid-resolution-1e-308.json", "1e-308"),
+        ("hri-grid-resolution-1e9.json", "1e9"),
+    ] {
+        bad_everywhere(&fixture(name), "hri.grid_resolution", &["must be in [0.001, 10] m", shown]);
+    }
+}
+
+#[test]
+fn issue_13_too_many_grid_cells_names_the_limit() {
+    bad_hri(
+        &fixture("too-many-grid-cells.json"),
+        "hri.grid_resolution",
+        &[
+            "6000000 grid cells (2000 x 3000 at 0.002 m)",
+            "exceed the limit max_grid_cells = 4000000",
+            r#"raise it with "limits": {"max_grid_cells": N} in the scene file"#,
+        ],
+    );
+}
+
+#[test]
+fn issue_13_raising_max_grid_cells_lets_the_field_run() {
+    let text = std::fs::read_to_string(root().join(fixture("too-many-grid-cells.json"))).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["limits"] = serde_json::json!({"max_grid_cells": 6_000_000});
+    let dir = TempDir::new("raised");
+    let scene = dir.write("raised.json", v.to_string());
+    let run = actgraph(["field", s(&scene), "--json"]);
+    assert_eq!(run.code, Some(0), "{run:#?}");
+    let report = crate::common::json(&run.stdout);
+    assert_eq!(report["grid"]["width"], 2000, "{report}");
+    assert_eq!(report["grid"]["height"], 3000, "{report}");
+}
+
+#[test]
+fn issue_13_limits_block_is_checked() {
+    bad_everywhere(
+        &fixture("limits-unknown-key.json"),
+        "limits.max_grid_cell",
+        &["unknown field `max_grid_cell`", "`max_grid_cells`"],
+    );
+    bad_everywhere(&fixture("limits-zero.json"), "limits.max_objects", &["must be at least 1"]);
+}
+
+#[test]
+fn issue_13_too_many_objects_names_the_limit() {
+    bad_everywhere(
+        &fixture("too-many-objects.json"),
+        "objects",
+        &["3 objects exceed the limit max_objects = 2", r#""limits": {"max_objects": N}"#],
+    );
+}
+
+#[test]
+fn issue_13_yaw_and_radius_ranges() {
+    bad_everywhere(&fixture("yaw-in-degrees.json"), "robot.pose", &["yaw 90 is out of range", "2 pi"]);
+    bad_everywhere(
+        &fixture("radius-below-1mm.json"),
+        "objects[0].shape",
+        &["the circle radius 1e-9 m is below the smallest size, 0.001 m"],
+    );
+}
+
+#[test]
+fn issue_13_map_resolution_out_of_range() {
+    bad_naming(
+        &fixture("map-resolution-out-of-range.json"),
+        "fixtures/bad/maps/coarse.yaml",
+        "resolution",
+        &["in [0.001, 10]", "not 50"],
+    );
+}
+
+#[test]
+fn issue_13_too_many_map_pixels_names_the_limit() {
+    bad_naming(
+        &fixture("too-many-map-pixels.json"),
+        "fixtures/bad/maps/free-40x20.pgm",
+        "image",
+        &["800 pixels (40 x 20) exceed the limit max_map_pixels = 100", r#""limits": {"max_map_pixels": N}"#],
+    );
+}

@@ -155,3 +155,65 @@ fn knowledge_file_action_models_are_checked() {
     let m = models().create(&spec.model, &spec.params).unwrap();
     assert!((m.evaluate(0.6, 0.0) - 0.46).abs() < 1e-9);
 }
+
+#[test]
+fn issue_13_the_grid_is_capped_by_max_grid_cells() {
+    // 4 m x 4 m at 1 mm: 16 million cells, above the default 4 million
+    let s = inline_scene(r#"{"grid_resolution": 0.001}"#);
+    let e = HriSetup::new(&s, &models()).unwrap_err();
+    assert_eq!(e.field, "hri.grid_resolution", "{e}");
+    assert!(e.message.contains("16000000 grid cells (4000 x 4000 at 0.001 m)"), "{e}");
+    assert!(
+        e.message.contains(
+            r#"exceed the limit max_grid_cells = 4000000; raise it with "limits": {"max_grid_cells": N}"#
+        ),
+        "{e}"
+    );
+    // the scene's limits block raises (or lowers) the cap
+    let s = inline_scene(r#"{"grid_resolution": 0.01}, "limits": {"max_grid_cells": 159999}"#);
+    let e = HriSetup::new(&s, &models()).unwrap_err();
+    assert!(e.message.contains("160000 grid cells"), "{e}");
+    let s = inline_scene(r#"{"grid_resolution": 0.01}, "limits": {"max_grid_cells": 160000}"#);
+    let setup = HriSetup::new(&s, &models()).unwrap();
+    assert_eq!((setup.grid.width, setup.grid.height), (400, 400));
+}
+
+#[test]
+fn limited_grid_never_overflows() {
+    use actgraph_geometry::{Aabb, Point};
+    use actgraph_hri::setup::limited_grid;
+    let area = Aabb::new(Point::new(-1e4, -1e4), Point::new(1e4, 1e4));
+    for res in [1e-308, 1e-9, f64::MIN_POSITIVE] {
+        let e = limited_grid(&area, res, usize::MAX).unwrap_err();
+        assert!(e.contains("exceed the limit max_grid_cells"), "{res}: {e}");
+    }
+    for res in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        assert!(limited_grid(&area, res, usize::MAX).unwrap_err().contains("positive"), "{res}");
+    }
+    let g = limited_grid(&area, 1e308, 1).unwrap();
+    assert_eq!((g.width, g.height), (1, 1));
+}
+
+#[test]
+fn hri_knowledge_numbers_are_range_checked() {
+    use actgraph_hri::HriKnowledge;
+    for (text, field) in [
+        // a tiny step would have made the approach loop run for ever
+        (r#"{"approach": {"dt": 1e-300}}"#, "approach.dt"),
+        (r#"{"approach": {"dt": 0.001, "max_duration": 3600}}"#, "approach.dt"),
+        (r#"{"approach": {"max_duration": 1e9}}"#, "approach.max_duration"),
+        (r#"{"approach": {"max_speed": 1e6}}"#, "approach.max_speed"),
+        (r#"{"approach": {"noise_std": 2}}"#, "approach.noise_std"),
+        (r#"{"obstacle": {"cutoff": 1e300}}"#, "obstacle.cutoff"),
+        (r#"{"camera": {"pitch": 3}}"#, "camera.pitch"),
+        (r#"{"camera": {"cx": -1}}"#, "camera.cx"),
+        (r#"{"camera": {"position": [0, 0, 1e9]}}"#, "camera.position[2]"),
+        (r#"{"reliability": {"decay_rate": 1e9}}"#, "reliability.decay_rate"),
+    ] {
+        let e = HriKnowledge::parse(text, Path::new("k.json")).unwrap_err();
+        assert_eq!(e.field, field, "{text}: {e}");
+        assert!(e.message.len() < 120, "{text}: {e}");
+    }
+    let k = HriKnowledge::parse(r#"{"approach": {"dt": 0.01, "max_duration": 600}}"#, Path::new("k.json"));
+    assert!(k.is_ok(), "{k:?}");
+}

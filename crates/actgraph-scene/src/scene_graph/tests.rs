@@ -33,6 +33,7 @@ fn scene(objects: Vec<Object>, relations: Vec<Relation>, holding: Option<&str>) 
         knowledge: None,
         task: Task::default(),
         hri: None,
+        limits: crate::Limits::default(),
     }
 }
 

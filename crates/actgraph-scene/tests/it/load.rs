@@ -392,3 +392,121 @@ fn hri_settings() {
         "hri.held_reliability.nobody",
     );
 }
+
+#[test]
+fn hri_block_rejects_unknown_keys() {
+    // a typo used to fall back to the defaults silently
+    let e = err("k.json", &scene_with(r#", "hri": {"w_S": 0.3}"#), "hri.w_S");
+    assert!(e.message.contains("unknown field `w_S`") && e.message.contains("`w_s`"), "{e}");
+    err("k.json", &scene_with(r#", "hri": {"held_reliabilty": {}}"#), "hri.held_reliabilty");
+    let yaml = "robot: {pose: [0, 0.5, 0], footprint: {circle: 0.2}}\nhri: {grid_resolutoin: 0.1}\n";
+    err("k.yaml", yaml, "hri.grid_resolutoin");
+    // the known keys still load, `knowledge` as a path or an object
+    let s = parse("ok.json", &scene_with(r#", "hri": {"knowledge": {"approach": {"seed": 3}}, "w_s": 0.2}"#))
+        .unwrap();
+    assert!(s.hri.as_ref().unwrap().knowledge.as_ref().unwrap().is_object());
+    let e = err("k.json", &scene_with(r#", "hri": {"knowledge": 3}"#), "hri.knowledge");
+    assert!(e.message.contains("a file path or an object"), "{e}");
+}
+
+#[test]
+fn issue_13_grid_resolution_is_range_checked() {
+    // 2^63 and 1e308 panicked in the field, 1e-308 and 1e9 asked for 1.1 TB
+    for g in ["9223372036854775808", "1e308", "1e-308", "1e9", "0.0005", "10.5", "-0.05"] {
+        let e = err(
+            "g.json",
+            &scene_with(&format!(r#", "hri": {{"grid_resolution": {g}}}"#)),
+            "hri.grid_resolution",
+        );
+        assert!(e.message.contains("must be in [0.001, 10] m"), "{g}: {e}");
+        assert!(e.message.len() < 80, "{g}: the number is shown short: {e}");
+    }
+    for g in ["0.001", "0.05", "10"] {
+        parse("g.json", &scene_with(&format!(r#", "hri": {{"grid_resolution": {g}}}"#))).unwrap();
+    }
+}
+
+#[test]
+fn yaw_and_sizes_are_range_checked() {
+    let e = err("y.json", &scene_with("").replace("[0.0, 0.5, 0.0]", "[0.0, 0.5, 90.0]"), "robot.pose");
+    assert!(e.message.contains("yaw 90 is out of range") && e.message.contains("2 pi"), "{e}");
+    let obj = one_object(r#"{"circle": 0.25}"#).replace("[1.0, 3.0, 0.0]", "[1.0, 3.0, -7.0]");
+    err("y.json", &scene_with(&obj), "objects[0].pose");
+    parse("y.json", &scene_with("").replace("[0.0, 0.5, 0.0]", "[0.0, 0.5, -6.283]")).unwrap();
+    let e = err("r.json", &scene_with(&one_object(r#"{"circle": 1e-9}"#)), "objects[0].shape");
+    assert!(e.message.contains("below the smallest size, 0.001 m"), "{e}");
+    err("r.json", &scene_with(&one_object(r#"{"box": [1.0, 0.0005]}"#)), "objects[0].shape");
+    err("r.json", &scene_with("").replace("0.2}", "0.0001}"), "robot.footprint");
+}
+
+/// `n` objects in a row along y = 3 (discs of 0.01 m, 0.05 m apart).
+fn many_objects(n: usize) -> String {
+    let objects: Vec<String> = (0..n)
+        .map(|i| {
+            let x = -1.5 + 0.05 * (i % 60) as f64;
+            let y = 2.0 + 0.05 * (i / 60) as f64;
+            format!(r#"{{"id": "o{i}", "label": "pin", "pose": [{x:.2}, {y:.2}, 0.0], "shape": {{"circle": 0.01}}}}"#)
+        })
+        .collect();
+    format!(r#", "objects": [{}]"#, objects.join(", "))
+}
+
+#[test]
+fn the_limits_block_is_parsed_and_checked() {
+    let s = parse("l.json", &scene_with("")).unwrap();
+    assert_eq!(s.limits, actgraph_scene::Limits::default());
+    let s = parse(
+        "l.json",
+        &scene_with(
+            r#", "limits": {"max_grid_cells": 9000000, "max_world_states": 3, "max_graph_nodes": 500}"#,
+        ),
+    )
+    .unwrap();
+    assert_eq!(
+        (s.limits.max_grid_cells, s.limits.max_world_states, s.limits.max_graph_nodes),
+        (9_000_000, 3, 500)
+    );
+    assert_eq!(s.limits.max_objects, actgraph_scene::limits::DEFAULT_MAX_OBJECTS);
+    let e = err("l.json", &scene_with(r#", "limits": {"max_object": 5}"#), "limits.max_object");
+    assert!(e.message.contains("`max_objects`"), "{e}");
+    err("l.json", &scene_with(r#", "limits": {"max_objects": -1}"#), "limits.max_objects");
+    err("l.json", &scene_with(r#", "limits": {"max_objects": 1.5}"#), "limits.max_objects");
+    let e = err("l.json", &scene_with(r#", "limits": {"max_map_pixels": 0}"#), "limits.max_map_pixels");
+    assert!(e.message.contains("at least 1"), "{e}");
+}
+
+#[test]
+fn too_many_objects_names_the_limit_and_how_to_raise_it() {
+    let text = scene_with(&format!(r#"{}, "limits": {{"max_objects": 10}}"#, many_objects(11)));
+    let e = err("o.json", &text, "objects");
+    assert!(e.message.contains("11 objects exceed the limit max_objects = 10"), "{e}");
+    assert!(e.message.contains(r#""limits": {"max_objects": N}"#), "{e}");
+    parse("o.json", &scene_with(&format!(r#"{}, "limits": {{"max_objects": 11}}"#, many_objects(11))))
+        .unwrap();
+    // the default cap
+    let n = actgraph_scene::limits::DEFAULT_MAX_OBJECTS + 1;
+    let e = err("o.json", &scene_with(&many_objects(n)), "objects");
+    assert!(e.message.contains(&format!("{n} objects exceed the limit max_objects = {}", n - 1)), "{e}");
+    // obstacles are capped by the same number
+    let obstacle = r#"{"polygon": [[1.5, 1.0], [1.9, 1.0], [1.9, 1.4]]}"#;
+    let text =
+        scene_with(&format!(r#", "obstacles": [{obstacle}, {obstacle}], "limits": {{"max_objects": 1}}"#));
+    err("o.json", &text, "obstacles");
+}
+
+#[test]
+fn overrides_win_over_the_scene_s_limits() {
+    let reg = registry();
+    let opts = LoadOptions { subsystems: &reg, check_positions: true };
+    let text = scene_with(&format!(r#"{}, "limits": {{"max_objects": 3}}"#, many_objects(5)));
+    let mut o = actgraph_scene::LimitOverrides::default();
+    o.set_assignment("max_objects=5").unwrap();
+    let s =
+        actgraph_scene::parse_scene_str_with_limits(&text, false, Path::new("o.json"), &opts, &o).unwrap();
+    assert_eq!(s.limits.max_objects, 5);
+    o.set_assignment("max_objects=4").unwrap();
+    let e = actgraph_scene::parse_scene_str_with_limits(&text, false, Path::new("o.json"), &opts, &o)
+        .map(|s| s.name)
+        .unwrap_err();
+    assert_eq!(e.field, "objects", "{e}");
+}

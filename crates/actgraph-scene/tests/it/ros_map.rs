@@ -223,7 +223,7 @@ fn garbage_image() {
     assert_eq!((&e.file, e.field.as_str()), (&dir.join("map.pgm"), "image"));
     let (e, dir) = load_err("huge", GOOD_YAML, Some(b"P5\n200000 200000\n255\n\0\0"));
     assert_eq!((&e.file, e.field.as_str()), (&dir.join("map.pgm"), "image"));
-    assert!(e.message.contains("too large"), "{e}");
+    assert!(e.message.contains("exceed the limit max_map_pixels"), "{e}");
 }
 
 #[test]
@@ -252,4 +252,57 @@ fn absolute_image_path() {
     assert_eq!(g.counts(), (2, 1, 1));
     let _ = std::fs::remove_dir_all(&img_dir);
     let _ = std::fs::remove_dir_all(&yaml_dir);
+}
+
+/// A folder with `map.yaml` (the given resolution and origin) and a
+/// `w x h` free `map.pgm`.
+fn small_map(tag: &str, resolution: &str, origin: &str, w: usize, h: usize) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("actgraph-ros-map-range-{}-{tag}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut pgm = format!("P5\n{w} {h}\n255\n").into_bytes();
+    pgm.extend(std::iter::repeat_n(254u8, w * h));
+    std::fs::write(dir.join("map.pgm"), pgm).unwrap();
+    let yaml = format!(
+        "image: map.pgm\nresolution: {resolution}\norigin: {origin}\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n"
+    );
+    std::fs::write(dir.join("map.yaml"), yaml).unwrap();
+    dir
+}
+
+#[test]
+fn resolution_and_origin_are_range_checked() {
+    for (tag, res, origin, field) in [
+        ("fine", "0.0001", "[0, 0, 0]", "resolution"),
+        ("coarse", "11", "[0, 0, 0]", "resolution"),
+        ("far", "0.05", "[2e4, 0, 0]", "origin"),
+        ("yaw", "0.05", "[0, 0, 7]", "origin"),
+        // 40 pixels at 10 m reach 400 m: fine; 2000 at 10 m reach 20 km: not
+        ("huge", "10", "[0, 0, 0]", "resolution"),
+    ] {
+        let w = if tag == "huge" { 2000 } else { 4 };
+        let dir = small_map(tag, res, origin, w, 2);
+        let e = actgraph_scene::ros_map::load_ros_map(&dir.join("map.yaml")).unwrap_err();
+        assert_eq!((e.file.clone(), e.field.as_str()), (dir.join("map.yaml"), field), "{tag}: {e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    let dir = small_map("ok", "10", "[-100, -100, 6.28]", 40, 2);
+    assert!(actgraph_scene::ros_map::load_ros_map(&dir.join("map.yaml")).is_ok());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn too_many_map_pixels_are_refused_before_decoding() {
+    let dir = small_map("pixels", "0.05", "[0, 0, 0]", 30, 20);
+    let y = dir.join("map.yaml");
+    let e = actgraph_scene::ros_map::load_ros_map_limited(&y, 599).unwrap_err();
+    assert_eq!((e.file.clone(), e.field.as_str()), (dir.join("map.pgm"), "image"), "{e}");
+    assert!(e.message.contains("600 pixels (30 x 20) exceed the limit max_map_pixels = 599"), "{e}");
+    assert!(e.message.contains(r#""limits": {"max_map_pixels": N}"#), "{e}");
+    assert!(actgraph_scene::ros_map::load_ros_map_limited(&y, 600).is_ok());
+    // a header that claims 4 billion pixels is refused from the header alone
+    std::fs::write(dir.join("map.pgm"), b"P5\n65535 65535\n255\n\0\0\0").unwrap();
+    let e = actgraph_scene::ros_map::load_ros_map(&y).unwrap_err();
+    assert!(e.message.contains("exceed the limit max_map_pixels = 16000000"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -140,6 +140,7 @@ fn scene(objects: Vec<Object>, relations: Vec<Relation>, holding: Option<String>
         knowledge: None,
         task: Task::default(),
         hri: None,
+        limits: Default::default(),
     }
 }
 
