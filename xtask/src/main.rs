@@ -4,7 +4,9 @@
 //!   under `fixtures/expect/`, shows progress, prints a table and exits
 //!   non-zero when an expectation breaks.
 //! * `cargo xtask peer [--scenes DIR]`: runs the Python peer and actgraph
-//!   side by side on the same scenes and prints the timing ratio table.
+//!   side by side on the same scenes (both as cold processes), checks
+//!   feasibility and cost against the peer and the exact reference, and
+//!   prints the tables.
 //! * `cargo xtask refine [--filter TEXT]`: the Clarabel action-position
 //!   refinement on the execution positions of the fixtures' best plans.
 

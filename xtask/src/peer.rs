@@ -1,47 +1,63 @@
-//! `cargo xtask peer`: side-by-side timings with the Python peer
-//! (`../shared/peers/python`, scipy Voronoi + shapely + networkx).
+//! `cargo xtask peer`: actgraph and the Python peer (`../shared/peers/python`,
+//! scipy Voronoi + shapely + networkx) side by side, checking results as well
+//! as time.
 //!
-//! For every scene, one after the other in the same run, the peer's
-//! `baseline.py plan SCENE --json` is run `--repeat` times (its in-process
-//! `timing_ms.build`, the minimum is kept) and so is our
-//! `actgraph_planner::build` with `Method::Geometric` (in this process, the
-//! same span: from the parsed scene, map decoded, to the finished graph;
-//! the minimum is kept). The table gives the counts and costs of both, the
-//! build times and their ratio against the target of 20x, and the planning
-//! time of `plan_strategies` on our graph. The run fails (exit 1) when a
-//! build ratio is below the target.
+//! **Timing: both sides the same way, as cold processes.** For every scene,
+//! interleaved, the peer's `baseline.py plan SCENE --json` and our release
+//! binary's `actgraph plan SCENE --method geometric --json` are each started
+//! `--repeat` times as fresh processes, and each reports its own in-process
+//! timer over the same span: `timing_ms.build`, from the parsed scene (map
+//! decoded) to the finished graph. The minimum over the runs is kept.
+//! Interpreter start-up, imports and file parsing are outside the span on
+//! both sides. `timing_ms.plan` is shown but not comparable: the peer's is
+//! one networkx Dijkstra, ours the any-angle search with path shortening.
 //!
-//! The multimodal potential field is compared the same way: the peer's
-//! `baseline.py field SCENE --json` (`timing_ms.field`) against ours from
-//! the parsed scene to the minima (`HriSetup::new`, the model tables, the
-//! obstacle potential, the evaluation, the plain and the footprint-free
-//! minimum), twice per repeat: on one core (`ObstaclePotential::compute`,
-//! `evaluate`) and as the CLI runs it (`HriSetup::obstacle_potential` and
-//! `evaluate_parallel`: rows on both cores for grids of 32 768 cells or
-//! more). The peer's numpy runs on one core. Its target (issue 5: at least
-//! 10x) is judged on the one-core time, shown but does not decide the exit
-//! code; `--no-field` leaves it out. The minima are compared by position
-//! and by value: our field at the peer's minimum cell against our minimum
-//! (0 when the two cells tie in our field).
+//! **Results are checked, not only time.** A scene fails (exit 1) when
+//! * the two sides disagree on feasibility (exit 0 with a path against exit 3
+//!   without one), or our side refuses a scene the peer accepts;
+//! * our cost is more than 10 % above the peer's `smoothed_path` cost (its
+//!   graph path shortened by line of sight with the same sweep test, the
+//!   like-for-like figure: ours is after any-angle search and shortening),
+//!   or more than 10 % above the exact shortest path of the disc
+//!   (`tools/exact_check.py` of the peer: a visibility graph in the grown
+//!   obstacle space, computed once per scene with a time limit,
+//!   `--reference-timeout`; scenes with a map or without bounds have none);
+//! * our cost is more than 1 % *below* the exact reference (a path that cuts
+//!   through an obstacle);
+//! * the build ratio (peer over ours) is below the target of 20x.
+//!
+//! The peer's raw graph-path cost is shown beside its smoothed one.
+//!
+//! The multimodal potential field is compared the same way (not gating):
+//! the peer's `baseline.py field SCENE --json` against our `actgraph field
+//! SCENE --json`, both cold processes reporting `timing_ms.field` (the
+//! obstacle potential and the people terms), ours once with
+//! `RAYON_NUM_THREADS=1` (the judged one-core time: the peer's numpy runs on
+//! one core, target 10x) and once as the CLI runs by default (both cores for
+//! large grids). The minima are compared by position and by value: our
+//! field at the peer's minimum cell against our minimum (0 when the two
+//! cells tie), from one untimed in-process evaluation. `--no-field` leaves it
+//! out.
 //!
 //! The peer runs in a virtual environment (default `target/peer-venv`),
 //! created with `python3 -m venv` and `pip install -r requirements.txt`
-//! when it is missing.
+//! when it is missing. Our binary is built first with `cargo build
+//! --release -p actgraph-cli`.
 //!
 //! Timings need optimised code: a debug build of the xtask (what the
 //! `cargo xtask` alias runs) starts the release build of itself and
 //! hands the job to it.
 
 use actgraph_builder::{Method, MovementSettings};
-use actgraph_hri::field::{Field, ObstaclePotential, evaluate, evaluate_parallel};
+use actgraph_hri::field::{Field, evaluate_parallel};
 use actgraph_hri::{HriSetup, ModelRegistry};
-use actgraph_planner::{PlanSettings, best_strategy, build, plan_strategies};
+use actgraph_planner::build;
 use actgraph_scene::{LoadOptions, Scene, SubsystemRegistry, load_scene, parse_scene_str};
 use anyhow::{Context, bail};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use actgraph_plugin_expression_reliability as _;
@@ -52,6 +68,13 @@ use actgraph_plugin_voice_reliability as _;
 const TARGET_RATIO: f64 = 20.0;
 /// The field target of issue 5 (shown, not gating).
 const FIELD_TARGET_RATIO: f64 = 10.0;
+/// Our cost may be at most this fraction above the peer's smoothed cost and
+/// above the exact reference.
+const COST_TOLERANCE: f64 = 0.10;
+/// Our cost more than this fraction below the exact reference means a path
+/// through an obstacle (the reference's polygonised circles make it at most
+/// a few millimetres short of the true optimum).
+const BELOW_REFERENCE_TOLERANCE: f64 = 0.01;
 
 /// Arguments of `cargo xtask peer`.
 #[derive(Debug, clap::Args)]
@@ -60,7 +83,7 @@ pub(crate) struct PeerArgs {
     /// scenes, its occupancy examples and `fixtures/scenes/small-house.json`.
     #[arg(long)]
     pub(crate) scenes: Option<PathBuf>,
-    /// Runs per scene and side; the minimum time is kept.
+    /// Cold runs per scene and side; the minimum time is kept.
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..))]
     pub(crate) repeat: u32,
     /// Also write the results to this JSON file.
@@ -73,6 +96,11 @@ pub(crate) struct PeerArgs {
     /// Leave out the potential-field comparison.
     #[arg(long)]
     pub(crate) no_field: bool,
+    /// Seconds the exact reference (`tools/exact_check.py`) may take per
+    /// scene; 0 leaves it out. Larger scenes are too slow for its all-pairs
+    /// visibility test and go without it.
+    #[arg(long, default_value_t = 20)]
+    pub(crate) reference_timeout: u64,
 }
 
 /// Both sides of the field comparison on one scene.
@@ -81,17 +109,16 @@ struct FieldRow {
     /// Grid `[width, height]` (ours; the peer's shape is `[ny, nx]`).
     cells: [usize; 2],
     peer_ms: f64,
-    /// Ours on one core.
+    /// Ours with `RAYON_NUM_THREADS=1`.
     ours_ms: f64,
-    /// Of `ours_ms` (the same run): `HriSetup::new` (models, people, the
-    /// world geometry with a map's distance transform), the model tables,
-    /// the obstacle potential, the evaluation with the minima.
-    ours_parts_ms: [f64; 4],
-    /// Ours as the CLI runs it (both cores for large grids).
+    /// Of `ours_ms` (the same run): the obstacle potential and the people
+    /// terms; and the model tables before them (outside `timing_ms.field`).
+    ours_parts_ms: [f64; 3],
+    /// Ours as the CLI runs by default (both cores for large grids).
     ours_cli_ms: f64,
     /// Peer over ours on one core (the judged ratio).
     ratio: f64,
-    /// Peer over ours as the CLI runs it.
+    /// Peer over ours as the CLI runs by default.
     ratio_cli: f64,
     pass: bool,
     /// Distance between the two minima (m).
@@ -110,23 +137,38 @@ struct FieldRow {
 #[derive(Debug, Clone, Serialize)]
 struct PeerResult {
     exit: i32,
+    feasible: bool,
     sites: Option<u64>,
     nodes: u64,
     edges: u64,
+    /// The graph path's cost.
+    cost: Option<f64>,
+    /// The graph path shortened by line of sight (`smoothed_path.cost`).
+    smoothed_cost: Option<f64>,
+    build_ms: f64,
+    plan_ms: f64,
+}
+
+/// What our binary reported (minimum times over the runs).
+#[derive(Debug, Clone, Serialize)]
+struct OurResult {
+    exit: i32,
+    feasible: bool,
+    /// Boundary samples of the GVD (from one untimed in-process build).
+    sites: Option<usize>,
+    nodes: u64,
+    edges: u64,
+    /// The best strategy's cost (after any-angle search and shortening).
     cost: Option<f64>,
     build_ms: f64,
     plan_ms: f64,
 }
 
-/// What we measured (minimum times over the runs).
+/// The exact shortest path of the disc, or why there is none.
 #[derive(Debug, Clone, Serialize)]
-struct OurResult {
-    sites: usize,
-    nodes: usize,
-    edges: usize,
+struct Reference {
     cost: Option<f64>,
-    build_ms: f64,
-    plan_ms: f64,
+    note: Option<String>,
 }
 
 /// One compared scene.
@@ -136,20 +178,29 @@ struct Row {
     path: PathBuf,
     peer: PeerResult,
     ours: OurResult,
+    reference: Reference,
     /// Peer build over ours.
     ratio: f64,
+    /// The build ratio reaches the target.
+    time_pass: bool,
+    /// Feasibility and cost agree (`failures` is empty).
+    results_pass: bool,
     pass: bool,
+    /// Why the results do not agree.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    failures: Vec<String>,
     /// The field comparison, when both sides computed it.
     field: Option<FieldRow>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     notes: Vec<String>,
 }
 
-/// A scene left out, and why.
+/// A scene left out, and why; `fails` when it was our side that failed.
 #[derive(Debug, Clone, Serialize)]
 struct Skipped {
     scene: PathBuf,
     reason: String,
+    fails: bool,
 }
 
 /// The whole run, as written by `--json`.
@@ -157,13 +208,19 @@ struct Skipped {
 struct Report {
     unix_time: u64,
     repeat: u32,
+    timing: &'static str,
     target_ratio: f64,
+    cost_tolerance: f64,
     load_before: Option<[f64; 3]>,
     load_after: Option<[f64; 3]>,
     rows: Vec<Row>,
     skipped: Vec<Skipped>,
     field_target_ratio: f64,
 }
+
+/// How both sides are timed, for the table and the JSON.
+const TIMING: &str = "both sides as cold processes, each reporting its in-process timing_ms \
+    (build: parsed scene to finished graph); minimum over the runs";
 
 pub(crate) fn run(root: &Path, args: &PeerArgs) -> anyhow::Result<bool> {
     if cfg!(debug_assertions) {
@@ -181,6 +238,7 @@ pub(crate) fn run(root: &Path, args: &PeerArgs) -> anyhow::Result<bool> {
     }
     let venv = args.venv.clone().unwrap_or_else(|| root.join("target/peer-venv"));
     let python = ensure_venv(&peer, &venv)?;
+    let ours = our_binary(root)?;
     let scenes = scene_list(root, &peer, args.scenes.as_deref())?;
     if scenes.is_empty() {
         bail!("no scenes to compare");
@@ -197,6 +255,7 @@ pub(crate) fn run(root: &Path, args: &PeerArgs) -> anyhow::Result<bool> {
     if let Some(l) = load_before {
         println!("load average before: {:.2} {:.2} {:.2}", l[0], l[1], l[2]);
     }
+    let scratch = root.join("target/peer-scenes");
 
     let bar = ProgressBar::new(scenes.len() as u64 * per_scene);
     bar.set_style(
@@ -207,19 +266,26 @@ pub(crate) fn run(root: &Path, args: &PeerArgs) -> anyhow::Result<bool> {
     let mut skipped = Vec::new();
     for path in &scenes {
         let name = path.file_stem().unwrap_or_default().to_string_lossy().into_owned();
-        let side = Sides { python: &python, peer: &peer, repeat, bar: &bar };
+        let side = Sides {
+            python: &python,
+            peer: &peer,
+            ours: &ours,
+            scratch: &scratch,
+            repeat,
+            bar: &bar,
+            reference_timeout: Duration::from_secs(args.reference_timeout),
+        };
         let done = bar.position();
         match compare(&side, path, &name, &reg, models.as_ref()) {
-            Ok(row) => {
-                bar.set_position(done + per_scene);
-                rows.push(row);
-            }
-            Err(reason) => {
+            Ok(row) => rows.push(row),
+            Err(skip) => {
+                let fails = matches!(skip, Skip::Ours(_));
+                let reason = skip.reason();
                 bar.println(format!("note: skipping {name}: {reason}"));
-                bar.set_position(done + per_scene);
-                skipped.push(Skipped { scene: path.clone(), reason });
+                skipped.push(Skipped { scene: path.clone(), reason, fails });
             }
         }
+        bar.set_position(done + per_scene);
     }
     bar.finish_and_clear();
     let load_after = load_average();
@@ -232,8 +298,18 @@ pub(crate) fn run(root: &Path, args: &PeerArgs) -> anyhow::Result<bool> {
     if busy {
         println!("the machine was busy (1-minute load above 1.0): these numbers are preliminary");
     }
-    let passed = rows.iter().filter(|r| r.pass).count();
-    println!("{passed} of {} scenes reach the {TARGET_RATIO}x build target", rows.len());
+    let timed = rows.iter().filter(|r| r.time_pass).count();
+    let agreed = rows.iter().filter(|r| r.results_pass).count();
+    let ours_failed = skipped.iter().filter(|s| s.fails).count();
+    println!("{timed} of {} scenes reach the {TARGET_RATIO}x build target", rows.len());
+    println!(
+        "{agreed} of {} scenes agree on results (feasibility; cost within {:.0} % of the peer's smoothed path and the exact reference)",
+        rows.len(),
+        COST_TOLERANCE * 100.0
+    );
+    if ours_failed > 0 {
+        println!("{ours_failed} scenes failed on our side (see `skipped` above)");
+    }
 
     if let Some(file) = &args.json {
         let report = Report {
@@ -242,7 +318,9 @@ pub(crate) fn run(root: &Path, args: &PeerArgs) -> anyhow::Result<bool> {
                 .map(|d| d.as_secs())
                 .unwrap_or(0),
             repeat,
+            timing: TIMING,
             target_ratio: TARGET_RATIO,
+            cost_tolerance: COST_TOLERANCE,
             load_before,
             load_after,
             rows: rows.clone(),
@@ -253,7 +331,27 @@ pub(crate) fn run(root: &Path, args: &PeerArgs) -> anyhow::Result<bool> {
         std::fs::write(file, text + "\n").with_context(|| format!("writing {}", file.display()))?;
         println!("wrote {}", file.display());
     }
-    Ok(passed == rows.len())
+    Ok(!rows.is_empty() && rows.iter().all(|r| r.pass) && ours_failed == 0)
+}
+
+/// Builds our release binary and returns its path.
+fn our_binary(root: &Path) -> anyhow::Result<PathBuf> {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    println!("ours: cargo build --release -q -p actgraph-cli");
+    let status = Command::new(cargo)
+        .args(["build", "--release", "-q", "-p", "actgraph-cli"])
+        .current_dir(root)
+        .status()
+        .context("cannot start cargo to build the actgraph binary")?;
+    if !status.success() {
+        bail!("building the actgraph binary failed ({status})");
+    }
+    let target = std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from);
+    let bin = target.join("release/actgraph");
+    if !bin.is_file() {
+        bail!("no actgraph binary at {}", bin.display());
+    }
+    Ok(bin)
 }
 
 /// Runs the job again in the release build of the xtask (timings of a
@@ -379,17 +477,14 @@ fn scene_list(root: &Path, peer: &Path, dir: Option<&Path>) -> anyhow::Result<Ve
 
 /// Loads a scene for us. A JSON scene whose knowledge cannot be read is
 /// loaded without it (the geometric build never reads knowledge, and the
-/// peer ignores it too); the note says so.
+/// peer ignores it too); the note says so, and the stripped scene is what
+/// our binary is run on too.
 fn load_ours(path: &Path, reg: &SubsystemRegistry) -> Result<(Scene, Option<String>), String> {
     let opts = LoadOptions { subsystems: reg, check_positions: true };
     match load_scene(path, &opts) {
         Ok(s) => Ok((s, None)),
         Err(e) if e.field.starts_with("knowledge") && path.extension().is_some_and(|x| x == "json") => {
-            let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
-            let mut v: serde_json::Value = serde_json::from_str(&text).map_err(|e| e.to_string())?;
-            if let Some(o) = v.as_object_mut() {
-                o.remove("knowledge");
-            }
+            let v = without_knowledge(path)?;
             let scene =
                 parse_scene_str(&v.to_string(), false, path, &opts).map_err(|e| format!("ours: {e}"))?;
             Ok((scene, Some(format!("ours without its knowledge ({})", e.message))))
@@ -398,36 +493,106 @@ fn load_ours(path: &Path, reg: &SubsystemRegistry) -> Result<(Scene, Option<Stri
     }
 }
 
-/// The peer's interpreter and folder, the repeat count and the progress bar.
+/// The JSON scene without its `knowledge` member.
+fn without_knowledge(path: &Path) -> Result<serde_json::Value, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
+    let mut v: serde_json::Value = serde_json::from_str(&text).map_err(|e| e.to_string())?;
+    if let Some(o) = v.as_object_mut() {
+        o.remove("knowledge");
+    }
+    Ok(v)
+}
+
+/// The scene file our binary reads: the scene itself, or (when its
+/// knowledge had to go) a copy without it in `scratch`, with the map path
+/// made absolute.
+fn scene_for_binary(path: &Path, stripped: bool, scratch: &Path) -> Result<PathBuf, String> {
+    if !stripped {
+        return Ok(path.to_path_buf());
+    }
+    let mut v = without_knowledge(path)?;
+    let folder = path.parent().unwrap_or(Path::new("."));
+    if let Some(occ) = v.get("occupancy").and_then(serde_json::Value::as_str) {
+        let abs = std::fs::canonicalize(folder.join(occ)).map_err(|e| format!("{occ}: {e}"))?;
+        v["occupancy"] = serde_json::Value::String(abs.to_string_lossy().into_owned());
+    }
+    std::fs::create_dir_all(scratch).map_err(|e| format!("{}: {e}", scratch.display()))?;
+    let out = scratch.join(path.file_name().unwrap_or_default());
+    std::fs::write(&out, v.to_string()).map_err(|e| format!("{}: {e}", out.display()))?;
+    Ok(out)
+}
+
+/// The programs, the repeat count, the progress bar and the reference's
+/// time limit.
 struct Sides<'a> {
     python: &'a Path,
     peer: &'a Path,
+    ours: &'a Path,
+    scratch: &'a Path,
     repeat: u32,
     bar: &'a ProgressBar,
+    reference_timeout: Duration,
+}
+
+/// Why a scene was not compared: the peer failed (left out), or our side
+/// failed (left out and counted as a failure).
+enum Skip {
+    Peer(String),
+    Ours(String),
+}
+
+impl Skip {
+    fn reason(&self) -> String {
+        match self {
+            Skip::Peer(r) => r.clone(),
+            Skip::Ours(r) => format!("ours: {r}"),
+        }
+    }
 }
 
 /// One run of a peer command (`plan` or `field`) with `--json`; exit 0 and
 /// (for `plan`) exit 3, no path, give a report.
 fn run_peer(side: &Sides<'_>, command: &str, scene: &Path) -> Result<serde_json::Value, String> {
-    let out = Command::new(side.python)
-        .arg(side.peer.join("baseline.py"))
+    let mut cmd = Command::new(side.python);
+    cmd.arg(side.peer.join("baseline.py"))
         .arg(command)
         .arg(scene)
         .arg("--json")
         .current_dir(side.peer)
         // these slow a current numpy down (see the machine notes); for this run only
         .env_remove("OPENBLAS_CORETYPE")
-        .env_remove("OPENBLAS_L2_SIZE")
-        .output()
-        .map_err(|e| format!("cannot run the peer: {e}"))?;
+        .env_remove("OPENBLAS_L2_SIZE");
+    json_of(cmd, &format!("the peer's {command}"), command == "plan")
+}
+
+/// One run of our binary with `args`; exit 0 and (for `plan`) exit 3 give a
+/// report. `one_core` sets `RAYON_NUM_THREADS=1`.
+fn run_ours(
+    side: &Sides<'_>,
+    args: &[&str],
+    scene: &Path,
+    one_core: bool,
+) -> Result<serde_json::Value, String> {
+    let mut cmd = Command::new(side.ours);
+    cmd.arg(args[0]).arg(scene).args(&args[1..]);
+    if one_core {
+        cmd.env("RAYON_NUM_THREADS", "1");
+    }
+    json_of(cmd, &format!("actgraph {}", args[0]), args[0] == "plan")
+}
+
+/// Runs `cmd` and parses its stdout as JSON, with its exit code added as
+/// `exit`; exit 3 counts as a report when `exit_3_reports`.
+fn json_of(mut cmd: Command, what: &str, exit_3_reports: bool) -> Result<serde_json::Value, String> {
+    let out = cmd.output().map_err(|e| format!("cannot run {what}: {e}"))?;
     let code = out.status.code().unwrap_or(-1);
-    if code != 0 && !(code == 3 && command == "plan") {
+    if code != 0 && !(code == 3 && exit_3_reports) {
         let err = String::from_utf8_lossy(&out.stderr);
         let last = err.lines().rev().find(|l| !l.trim().is_empty()).unwrap_or("no message");
-        return Err(format!("the peer's {command} exits {code}: {last}"));
+        return Err(format!("{what} exits {code}: {last}"));
     }
-    let mut v: serde_json::Value = serde_json::from_slice(&out.stdout)
-        .map_err(|e| format!("the peer's {command} JSON does not parse: {e}"))?;
+    let mut v: serde_json::Value =
+        serde_json::from_slice(&out.stdout).map_err(|e| format!("{what}: the JSON does not parse: {e}"))?;
     if let Some(o) = v.as_object_mut() {
         o.insert("exit".into(), code.into());
     }
@@ -438,73 +603,191 @@ fn num(v: &serde_json::Value, pointer: &str) -> Option<f64> {
     v.pointer(pointer).and_then(serde_json::Value::as_f64)
 }
 
+fn count(v: &serde_json::Value, pointer: &str) -> Option<u64> {
+    v.pointer(pointer).and_then(serde_json::Value::as_u64)
+}
+
+/// The cost of the strategy `best` names, if any.
+fn best_cost(v: &serde_json::Value) -> Option<f64> {
+    let best = v.get("best")?.as_u64()?;
+    v.get("strategies")?.as_array()?.iter().find(|s| s["id"].as_u64() == Some(best))?.get("cost")?.as_f64()
+}
+
 fn peer_plan(v: &serde_json::Value) -> Result<PeerResult, String> {
-    let count = |p: &str| v.pointer(p).and_then(serde_json::Value::as_u64);
+    let exit = count(v, "/exit").unwrap_or(0) as i32;
+    let cost = best_cost(v);
     Ok(PeerResult {
-        exit: count("/exit").unwrap_or(0) as i32,
-        sites: count("/stats/sites"),
-        nodes: count("/graph/nodes").unwrap_or(0),
-        edges: count("/graph/edges").unwrap_or(0),
-        cost: num(v, "/strategies/0/cost"),
+        exit,
+        feasible: exit == 0 && cost.is_some(),
+        sites: count(v, "/stats/sites"),
+        nodes: count(v, "/graph/nodes").unwrap_or(0),
+        edges: count(v, "/graph/edges").unwrap_or(0),
+        cost,
+        smoothed_cost: num(v, "/smoothed_path/cost"),
         build_ms: num(v, "/timing_ms/build").ok_or("the peer gave no timing_ms.build")?,
         plan_ms: num(v, "/timing_ms/plan").unwrap_or(f64::NAN),
     })
 }
 
-fn ms(d: Duration) -> f64 {
-    d.as_secs_f64() * 1e3
+fn our_plan(v: &serde_json::Value) -> Result<OurResult, String> {
+    let exit = count(v, "/exit").unwrap_or(0) as i32;
+    let cost = best_cost(v);
+    Ok(OurResult {
+        exit,
+        feasible: exit == 0 && cost.is_some(),
+        sites: None,
+        nodes: count(v, "/graph/nodes").unwrap_or(0),
+        edges: count(v, "/graph/edges").unwrap_or(0),
+        cost,
+        build_ms: num(v, "/timing_ms/build").ok_or("actgraph gave no timing_ms.build")?,
+        plan_ms: num(v, "/timing_ms/plan").unwrap_or(f64::NAN),
+    })
 }
 
-/// Both sides on one scene, `repeat` times each, interleaved.
+/// The peer's exact reference (`tools/exact_check.py`'s `reference_cost`)
+/// for one scene, within the time limit.
+fn exact_reference(side: &Sides<'_>, scene: &Path) -> Reference {
+    let none = |note: String| Reference { cost: None, note: Some(note) };
+    if side.reference_timeout.is_zero() {
+        return none("not computed (--reference-timeout 0)".into());
+    }
+    const SCRIPT: &str = "import json, sys\n\
+        peer, scene = sys.argv[1], sys.argv[2]\n\
+        sys.path.insert(0, peer + '/tools'); sys.path.insert(0, peer)\n\
+        import baseline as bl, exact_check as ec\n\
+        sc = bl.load_scene(scene, need_goal=True)\n\
+        if sc.occupancy is not None or sc.bounds is None:\n    print(json.dumps({'skipped': 'a map or no bounds'}))\n\
+        else:\n    c, n = ec.reference_cost(sc)\n    print(json.dumps({'cost': c, 'vertices': n}))\n";
+    let child = Command::new(side.python)
+        .arg("-c")
+        .arg(SCRIPT)
+        .arg(side.peer)
+        .arg(scene)
+        .current_dir(side.peer)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn();
+    let mut child = match child {
+        Ok(c) => c,
+        Err(e) => return none(format!("cannot run the exact reference: {e}")),
+    };
+    let t0 = Instant::now();
+    loop {
+        match child.try_wait() {
+            Ok(Some(_)) => break,
+            Ok(None) if t0.elapsed() > side.reference_timeout => {
+                let _ = child.kill();
+                let _ = child.wait();
+                return none(format!("too slow (over {} s)", side.reference_timeout.as_secs()));
+            }
+            Ok(None) => std::thread::sleep(Duration::from_millis(50)),
+            Err(e) => return none(format!("the exact reference: {e}")),
+        }
+    }
+    let out = match child.wait_with_output() {
+        Ok(o) if o.status.success() => o,
+        Ok(o) => return none(format!("the exact reference exits {}", o.status)),
+        Err(e) => return none(format!("the exact reference: {e}")),
+    };
+    let v: serde_json::Value = match serde_json::from_slice(&out.stdout) {
+        Ok(v) => v,
+        Err(e) => return none(format!("the exact reference's output does not parse: {e}")),
+    };
+    match (v.get("cost").and_then(serde_json::Value::as_f64), v.get("skipped")) {
+        (Some(c), _) => Reference { cost: Some(c), note: None },
+        (None, Some(s)) => none(format!("none for a scene with {}", s.as_str().unwrap_or("?"))),
+        (None, None) => none("no path in the exact reference".into()),
+    }
+}
+
+/// What is wrong with our results next to the peer's and the reference.
+fn result_failures(peer: &PeerResult, ours: &OurResult, reference: &Reference) -> Vec<String> {
+    let mut out = Vec::new();
+    if peer.feasible != ours.feasible {
+        out.push(format!(
+            "feasibility differs: the peer {} (exit {}), ours {} (exit {})",
+            if peer.feasible { "finds a path" } else { "finds none" },
+            peer.exit,
+            if ours.feasible { "finds a path" } else { "finds none" },
+            ours.exit
+        ));
+    }
+    let Some(c) = ours.cost.filter(|_| ours.feasible) else { return out };
+    let above = |what: &str, r: f64, out: &mut Vec<String>| {
+        if c > r * (1.0 + COST_TOLERANCE) {
+            out.push(format!(
+                "cost {c:.3} is {:+.1} % against {what} {r:.3} (allowed: +{:.0} %)",
+                (c / r - 1.0) * 100.0,
+                COST_TOLERANCE * 100.0
+            ));
+        }
+    };
+    if let Some(s) = peer.smoothed_cost {
+        above("the peer's smoothed path", s, &mut out);
+    } else if let Some(p) = peer.cost {
+        above("the peer's path", p, &mut out);
+    }
+    if let Some(r) = reference.cost {
+        above("the exact reference", r, &mut out);
+        if c < r * (1.0 - BELOW_REFERENCE_TOLERANCE) {
+            out.push(format!(
+                "cost {c:.3} is {:.1} % below the exact reference {r:.3}: a path through an obstacle?",
+                (1.0 - c / r) * 100.0
+            ));
+        }
+    }
+    out
+}
+
+/// Both sides on one scene, `repeat` cold runs each, interleaved.
 fn compare(
     side: &Sides<'_>,
     path: &Path,
     name: &str,
     reg: &SubsystemRegistry,
     models: Option<&ModelRegistry>,
-) -> Result<Row, String> {
-    let (scene, note) = load_ours(path, reg)?;
+) -> Result<Row, Skip> {
+    let (scene, note) = load_ours(path, reg).map_err(Skip::Ours)?;
+    let ours_scene = scene_for_binary(path, note.is_some(), side.scratch).map_err(Skip::Ours)?;
     let mut notes: Vec<String> = note.into_iter().collect();
     let (repeat, bar) = (side.repeat, side.bar);
-    let movement = MovementSettings::default();
-    let planning = PlanSettings::default();
     let mut best_peer: Option<PeerResult> = None;
-    let mut best_build = f64::INFINITY;
-    let mut best_plan = f64::INFINITY;
-    let mut ours = None;
+    let mut best_ours: Option<OurResult> = None;
     for r in 0..repeat {
         bar.set_message(format!("{name}: peer plan {}/{repeat}", r + 1));
-        let p = peer_plan(&run_peer(side, "plan", path)?)?;
+        let p = peer_plan(&run_peer(side, "plan", path).map_err(Skip::Peer)?).map_err(Skip::Peer)?;
         best_peer = Some(match best_peer {
             Some(b) if b.build_ms <= p.build_ms => PeerResult { plan_ms: b.plan_ms.min(p.plan_ms), ..b },
             Some(b) => PeerResult { plan_ms: b.plan_ms.min(p.plan_ms), ..p },
             None => p,
         });
-        bar.set_message(format!("{name}: ours build {}/{repeat}", r + 1));
-        let built = build(&scene, Method::Geometric, &movement).map_err(|e| format!("ours: {e}"))?;
-        best_build = best_build.min(ms(built.build_time));
-        let t0 = Instant::now();
-        let strategies =
-            plan_strategies(&built.graph, &[built.world.initial()], &scene.robot.footprint, &planning);
-        best_plan = best_plan.min(ms(t0.elapsed()));
-        let cost = best_strategy(&strategies).and_then(|id| strategies.iter().find(|s| s.id == id)?.cost);
-        let g = &built.graph;
-        ours = Some(OurResult {
-            sites: g.layers.first().map_or(0, |l| l.movement.gvd.sites),
-            nodes: g.nodes.len(),
-            edges: g.edges.len(),
-            cost,
-            build_ms: 0.0,
-            plan_ms: 0.0,
+        bar.set_message(format!("{name}: ours plan {}/{repeat}", r + 1));
+        let args = ["plan", "--method", "geometric", "--json"];
+        let o =
+            our_plan(&run_ours(side, &args, &ours_scene, false).map_err(Skip::Ours)?).map_err(Skip::Ours)?;
+        best_ours = Some(match best_ours {
+            Some(b) if b.build_ms <= o.build_ms => OurResult { plan_ms: b.plan_ms.min(o.plan_ms), ..b },
+            Some(b) => OurResult { plan_ms: b.plan_ms.min(o.plan_ms), ..o },
+            None => o,
         });
         bar.inc(1);
     }
     let peer_r = best_peer.expect("at least one run");
-    let ours = OurResult { build_ms: best_build, plan_ms: best_plan, ..ours.expect("at least one run") };
+    let mut ours = best_ours.expect("at least one run");
+    // the sites count is not in the report: one untimed in-process build
+    ours.sites = build(&scene, Method::Geometric, &MovementSettings::default())
+        .ok()
+        .and_then(|b| b.graph.layers.first().map(|l| l.movement.gvd.sites));
+    bar.set_message(format!("{name}: exact reference"));
+    let reference = exact_reference(side, path);
+    if let Some(n) = &reference.note {
+        notes.push(format!("exact reference: {n}"));
+    }
+    let failures = result_failures(&peer_r, &ours, &reference);
     let ratio = peer_r.build_ms / ours.build_ms;
     let field = match models {
         None => None,
-        Some(m) => match compare_field(side, path, name, &scene, m) {
+        Some(m) => match compare_field(side, path, &ours_scene, name, &scene, m) {
             Ok(f) => Some(f),
             Err(e) => {
                 notes.push(format!("field not compared: {e}"));
@@ -512,63 +795,44 @@ fn compare(
             }
         },
     };
+    let (time_pass, results_pass) = (ratio >= TARGET_RATIO, failures.is_empty());
     Ok(Row {
         scene: name.to_string(),
         path: path.to_path_buf(),
-        pass: ratio >= TARGET_RATIO,
         ratio,
+        time_pass,
+        results_pass,
+        pass: time_pass && results_pass,
+        failures,
         peer: peer_r,
         ours,
+        reference,
         field,
         notes,
     })
 }
 
-/// One run of our field.
+/// Our field, evaluated once in this process (untimed) for the comparison
+/// of the minima.
 struct OurField {
-    total_ms: f64,
-    parts_ms: [f64; 4],
-    cells: [usize; 2],
     field: Field,
     map_term: String,
 }
 
-/// Our field from the parsed scene to the minima, on one core or as the
-/// CLI runs it.
-fn field_ours(scene: &Scene, models: &ModelRegistry, one_core: bool) -> Result<OurField, String> {
-    let t0 = Instant::now();
+/// Our field from the parsed scene, as the CLI computes it.
+fn field_ours(scene: &Scene, models: &ModelRegistry) -> Result<OurField, String> {
     let setup = HriSetup::new(scene, models).map_err(|e| format!("ours: {e}"))?;
-    let t1 = Instant::now();
     let kernel = setup.kernel();
-    let t2 = Instant::now();
-    let po = if one_core {
-        ObstaclePotential::compute(&setup.obstacles, setup.walls, &setup.grid, &setup.knowledge.obstacle)
-    } else {
-        setup.obstacle_potential()
-    };
-    let t3 = Instant::now();
-    let field = if one_core {
-        evaluate(&po, &kernel, &setup.people, setup.w_s)
-    } else {
-        evaluate_parallel(&po, &kernel, &setup.people, setup.w_s)
-    };
-    let free = field.min_where_clear(&po, setup.footprint_radius);
-    let t4 = Instant::now();
-    std::hint::black_box(free);
-    let parts = [ms(t1 - t0), ms(t2 - t1), ms(t3 - t2), ms(t4 - t3)];
-    Ok(OurField {
-        total_ms: ms(t4 - t0),
-        parts_ms: parts,
-        cells: [setup.grid.width, setup.grid.height],
-        field,
-        map_term: format!("{:?}", po.map_term()),
-    })
+    let po = setup.obstacle_potential();
+    let field = evaluate_parallel(&po, &kernel, &setup.people, setup.w_s);
+    Ok(OurField { field, map_term: format!("{:?}", po.map_term()) })
 }
 
-/// The field on one scene, `repeat` times each side, interleaved.
+/// The field on one scene, `repeat` cold runs each side, interleaved.
 fn compare_field(
     side: &Sides<'_>,
     path: &Path,
+    ours_scene: &Path,
     name: &str,
     scene: &Scene,
     models: &ModelRegistry,
@@ -577,10 +841,11 @@ fn compare_field(
     let mut peer_ms = f64::INFINITY;
     let mut ours_ms = f64::INFINITY;
     let mut ours_cli_ms = f64::INFINITY;
-    let mut ours_parts_ms = [f64::NAN; 4];
+    let mut ours_parts_ms = [f64::NAN; 3];
     let mut peer_min = None;
     let mut peer_value = None;
-    let mut ours = None;
+    let mut ours_report = None;
+    let args = ["field", "--json"];
     for r in 0..repeat {
         bar.set_message(format!("{name}: peer field {}/{repeat}", r + 1));
         let v = run_peer(side, "field", path)?;
@@ -591,24 +856,41 @@ fn compare_field(
         };
         peer_value = num(&v, "/minimum/value");
         bar.set_message(format!("{name}: ours field {}/{repeat}", r + 1));
-        let f = field_ours(scene, models, true)?;
-        if f.total_ms < ours_ms {
-            (ours_ms, ours_parts_ms) = (f.total_ms, f.parts_ms);
+        let one = run_ours(side, &args, ours_scene, true)?;
+        let t = num(&one, "/timing_ms/field").ok_or("actgraph gave no timing_ms.field")?;
+        if t < ours_ms {
+            ours_ms = t;
+            ours_parts_ms = [
+                num(&one, "/timing_ms/obstacles").unwrap_or(f64::NAN),
+                num(&one, "/timing_ms/potential").unwrap_or(f64::NAN),
+                num(&one, "/timing_ms/tables").unwrap_or(f64::NAN),
+            ];
         }
-        ours_cli_ms = ours_cli_ms.min(field_ours(scene, models, false)?.total_ms);
-        ours = Some(f);
+        let cli = run_ours(side, &args, ours_scene, false)?;
+        ours_cli_ms =
+            ours_cli_ms.min(num(&cli, "/timing_ms/field").ok_or("actgraph gave no timing_ms.field")?);
+        ours_report = Some(one);
         bar.inc(1);
     }
-    let ours = ours.ok_or("no run")?;
+    let report = ours_report.ok_or("no run")?;
+    let ours_min = [
+        num(&report, "/minimum/position/0").ok_or("no minimum")?,
+        num(&report, "/minimum/position/1").ok_or("no minimum")?,
+    ];
+    let cells = [
+        count(&report, "/grid/width").unwrap_or(0) as usize,
+        count(&report, "/grid/height").unwrap_or(0) as usize,
+    ];
+    // our field's values at the peer's minimum: one untimed evaluation in this process
+    let ours = field_ours(scene, models)?;
     let f = &ours.field;
-    let m = f.min_position();
     let gap = peer_min.map(|p| {
         let (ix, iy) = f.grid.cell_of(&actgraph_geometry::Point::new(p[0], p[1]));
         f64::from(f.values[iy * f.grid.width + ix]) - f64::from(f.min_value())
     });
     let ratio = peer_ms / ours_ms;
     Ok(FieldRow {
-        cells: ours.cells,
+        cells,
         peer_ms,
         ours_ms,
         ours_parts_ms,
@@ -616,11 +898,11 @@ fn compare_field(
         ratio,
         ratio_cli: peer_ms / ours_cli_ms,
         pass: ratio >= FIELD_TARGET_RATIO,
-        minimum_offset: peer_min.map(|p| (p[0] - m.x).hypot(p[1] - m.y)),
+        minimum_offset: peer_min.map(|p| (p[0] - ours_min[0]).hypot(p[1] - ours_min[1])),
         peer_minimum: peer_min,
-        ours_minimum: [m.x, m.y],
+        ours_minimum: ours_min,
         peer_minimum_value: peer_value,
-        ours_minimum_value: f64::from(f.min_value()),
+        ours_minimum_value: num(&report, "/minimum/value").unwrap_or(f64::NAN),
         ours_at_peer_minimum_gap: gap,
         map_term: ours.map_term.clone(),
     })
@@ -630,14 +912,22 @@ fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or_else(|| "none".to_string(), |v| format!("{v:.digits$}"))
 }
 
+/// `ours / other - 1` as a signed percentage, or `-`.
+fn rel(ours: Option<f64>, other: Option<f64>) -> String {
+    match (ours, other) {
+        (Some(o), Some(p)) => format!("{:+.1} %", (o / p - 1.0) * 100.0),
+        _ => "-".to_string(),
+    }
+}
+
 fn print_tables(rows: &[Row], skipped: &[Skipped], repeat: u32, with_field: bool) {
     println!();
-    println!(
-        "Graph build, minimum of {repeat} runs each (peer: its timing_ms.build; ours: actgraph_planner::build)"
-    );
+    println!("Timing: {TIMING} ({repeat} runs per side).");
+    println!();
+    println!("Graph build (peer: baseline.py plan; ours: actgraph plan --method geometric)");
     println!();
     println!(
-        "| scene | sites peer / ours | peer nodes / edges | ours nodes / edges | peer build ms | ours build ms | ratio | target | result |"
+        "| scene | sites peer / ours | peer nodes / edges | ours nodes / edges | peer build ms | ours build ms | ratio | target | time |"
     );
     println!("|---|---:|---:|---:|---:|---:|---:|---:|---|");
     for r in rows {
@@ -645,7 +935,7 @@ fn print_tables(rows: &[Row], skipped: &[Skipped], repeat: u32, with_field: bool
             "| {} | {} / {} | {} / {} | {} / {} | {:.1} | {:.3} | {:.1}x | >= {TARGET_RATIO}x | {} |",
             r.scene,
             r.peer.sites.map_or("?".to_string(), |s| s.to_string()),
-            r.ours.sites,
+            r.ours.sites.map_or("?".to_string(), |s| s.to_string()),
             r.peer.nodes,
             r.peer.edges,
             r.ours.nodes,
@@ -653,42 +943,52 @@ fn print_tables(rows: &[Row], skipped: &[Skipped], repeat: u32, with_field: bool
             r.peer.build_ms,
             r.ours.build_ms,
             r.ratio,
-            if r.pass { "pass" } else { "FAIL" }
+            if r.time_pass { "pass" } else { "FAIL" }
         );
     }
     println!();
-    println!("Path cost (metres) and planning time (minimum of {repeat} runs)");
+    println!(
+        "Results: feasibility and path cost (metres); ours must be within +{:.0} % of the peer's smoothed path and the exact reference",
+        COST_TOLERANCE * 100.0
+    );
     println!();
-    println!("| scene | peer cost | ours cost | ours vs peer | peer plan ms | ours plan ms |");
-    println!("|---|---:|---:|---:|---:|---:|");
+    println!(
+        "| scene | feasible peer / ours | peer path | peer smoothed | exact reference | ours | ours vs peer path | ours vs smoothed | ours vs reference | peer plan ms | ours plan ms | results |"
+    );
+    println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
+    let yes = |b: bool| if b { "yes" } else { "no" };
     for r in rows {
-        let rel = match (r.peer.cost, r.ours.cost) {
-            (Some(p), Some(o)) => format!("{:+.1} %", (o / p - 1.0) * 100.0),
-            _ => "-".to_string(),
-        };
         println!(
-            "| {} | {} | {} | {rel} | {:.1} | {:.3} |",
+            "| {} | {} / {} | {} | {} | {} | {} | {} | {} | {} | {:.1} | {:.3} | {} |",
             r.scene,
+            yes(r.peer.feasible),
+            yes(r.ours.feasible),
             opt(r.peer.cost, 3),
+            opt(r.peer.smoothed_cost, 3),
+            opt(r.reference.cost, 3),
             opt(r.ours.cost, 3),
+            rel(r.ours.cost, r.peer.cost),
+            rel(r.ours.cost, r.peer.smoothed_cost),
+            rel(r.ours.cost, r.reference.cost),
             r.peer.plan_ms,
-            r.ours.plan_ms
+            r.ours.plan_ms,
+            if r.results_pass { "pass" } else { "FAIL" }
         );
     }
     if with_field {
         println!();
         println!(
-            "Potential field, minimum of {repeat} runs (peer: timing_ms.field, numpy on one core; ours: parsed scene to the minima, on one core and as the CLI runs it)"
+            "Potential field (peer: baseline.py field, numpy on one core; ours: actgraph field with RAYON_NUM_THREADS=1 and as the CLI runs by default; both timing_ms.field)"
         );
         println!();
         println!(
-            "| scene | grid | peer field ms | ours 1 core ms | ours: setup / tables / obstacles / potential ms | ratio (1 core) | ours CLI ms | ratio (CLI) | target | result | minima apart (m) | peer / ours minimum value | ours at peer's minimum - ours minimum |"
+            "| scene | grid | peer field ms | ours 1 core ms | ours: obstacles / potential (tables) ms | ratio (1 core) | ours CLI ms | ratio (CLI) | target | result | minima apart (m) | peer / ours minimum value | ours at peer's minimum - ours minimum |"
         );
         println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|");
         for r in rows {
             let Some(f) = &r.field else { continue };
             println!(
-                "| {} | {}x{} | {:.1} | {:.3} | {:.2} / {:.2} / {:.2} / {:.2} | {:.1}x | {:.3} | {:.1}x | >= {FIELD_TARGET_RATIO}x | {} | {} | {} / {:.6} | {} |",
+                "| {} | {}x{} | {:.1} | {:.3} | {:.2} / {:.2} ({:.2}) | {:.1}x | {:.3} | {:.1}x | >= {FIELD_TARGET_RATIO}x | {} | {} | {} / {:.6} | {} |",
                 r.scene,
                 f.cells[0],
                 f.cells[1],
@@ -697,7 +997,6 @@ fn print_tables(rows: &[Row], skipped: &[Skipped], repeat: u32, with_field: bool
                 f.ours_parts_ms[0],
                 f.ours_parts_ms[1],
                 f.ours_parts_ms[2],
-                f.ours_parts_ms[3],
                 f.ratio,
                 f.ours_cli_ms,
                 f.ratio_cli,
@@ -724,14 +1023,94 @@ fn print_tables(rows: &[Row], skipped: &[Skipped], repeat: u32, with_field: bool
     }
     println!();
     for r in rows {
+        for f in &r.failures {
+            println!("FAIL: {}: {f}", r.scene);
+        }
         for n in &r.notes {
             println!("note: {}: {n}", r.scene);
         }
     }
     for s in skipped {
-        println!("skipped: {}: {}", s.scene.display(), s.reason);
+        let tag = if s.fails { "FAIL (skipped)" } else { "skipped" };
+        println!("{tag}: {}: {}", s.scene.display(), s.reason);
     }
     if !with_field {
         println!("field: not compared (--no-field)");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn peer(feasible: bool, cost: f64, smoothed: f64) -> PeerResult {
+        PeerResult {
+            exit: if feasible { 0 } else { 3 },
+            feasible,
+            sites: None,
+            nodes: 10,
+            edges: 20,
+            cost: feasible.then_some(cost),
+            smoothed_cost: feasible.then_some(smoothed),
+            build_ms: 1.0,
+            plan_ms: 1.0,
+        }
+    }
+
+    fn ours(feasible: bool, cost: f64) -> OurResult {
+        OurResult {
+            exit: if feasible { 0 } else { 3 },
+            feasible,
+            sites: None,
+            nodes: 10,
+            edges: 20,
+            cost: feasible.then_some(cost),
+            build_ms: 1.0,
+            plan_ms: 1.0,
+        }
+    }
+
+    fn reference(cost: Option<f64>) -> Reference {
+        Reference { cost, note: None }
+    }
+
+    #[test]
+    fn agreeing_results_pass() {
+        assert!(
+            result_failures(&peer(true, 10.5, 10.0), &ours(true, 10.1), &reference(Some(10.0))).is_empty()
+        );
+        assert!(result_failures(&peer(false, 0.0, 0.0), &ours(false, 0.0), &reference(None)).is_empty());
+        // 10 % above the smoothed path is still allowed
+        assert!(result_failures(&peer(true, 12.0, 10.0), &ours(true, 10.99), &reference(None)).is_empty());
+    }
+
+    #[test]
+    fn feasibility_that_differs_fails() {
+        let f = result_failures(&peer(true, 10.5, 10.0), &ours(false, 0.0), &reference(None));
+        assert!(f.len() == 1 && f[0].contains("feasibility differs"), "{f:?}");
+        let f = result_failures(&peer(false, 0.0, 0.0), &ours(true, 10.0), &reference(None));
+        assert!(f[0].contains("the peer finds none"), "{f:?}");
+    }
+
+    #[test]
+    fn a_cost_too_far_above_the_smoothed_path_or_the_reference_fails() {
+        let f = result_failures(&peer(true, 12.0, 10.0), &ours(true, 11.2), &reference(None));
+        assert!(f.len() == 1 && f[0].contains("the peer's smoothed path 10.000"), "{f:?}");
+        let f = result_failures(&peer(true, 13.0, 12.5), &ours(true, 11.2), &reference(Some(10.0)));
+        assert!(f.len() == 1 && f[0].contains("the exact reference 10.000"), "{f:?}");
+    }
+
+    #[test]
+    fn a_cost_below_the_exact_reference_fails() {
+        let f = result_failures(&peer(true, 10.5, 10.0), &ours(true, 9.8), &reference(Some(10.0)));
+        assert!(f.len() == 1 && f[0].contains("below the exact reference"), "{f:?}");
+    }
+
+    #[test]
+    fn the_best_strategy_s_cost_is_read() {
+        let v =
+            serde_json::json!({"best": 2, "strategies": [{"id": 1, "cost": 5.0}, {"id": 2, "cost": 4.0}]});
+        assert_eq!(best_cost(&v), Some(4.0));
+        assert_eq!(best_cost(&serde_json::json!({"best": null, "strategies": []})), None);
     }
 }
