@@ -10,6 +10,8 @@
 //! * `cargo xtask refine [--filter TEXT]`: the Clarabel action-position
 //!   refinement on the execution positions of the fixtures' best plans.
 
+#[cfg(test)]
+mod fuzz_regressions;
 mod hri_verify;
 mod peer;
 mod refine;

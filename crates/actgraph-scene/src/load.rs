@@ -96,7 +96,60 @@ fn parse_json(text: &str, path: &Path) -> Result<RawScene, SceneError> {
     })
 }
 
+/// The deepest `[`/`{` nesting a YAML file may have. serde refuses more
+/// than 128 levels anyway, but the YAML parser takes time quadratic in the
+/// depth before it gets there (100 000 levels: 44 s), so deeper text is
+/// refused before it is parsed.
+pub const MAX_YAML_NESTING: usize = 128;
+
+/// Refuses YAML text whose flow collections (`[`, `{`) nest deeper than
+/// [`MAX_YAML_NESTING`], naming the line and column where it gets too deep.
+/// Brackets in quoted scalars and comments do not count; the scan is linear.
+pub(crate) fn check_yaml_nesting(text: &str, path: &Path) -> Result<(), SceneError> {
+    let (mut depth, mut line, mut column) = (0usize, 1usize, 0usize);
+    let (mut single, mut double, mut escaped, mut comment) = (false, false, false, false);
+    let mut prev = '\n';
+    for c in text.chars() {
+        column += 1;
+        if c == '\n' {
+            (line, column, comment) = (line + 1, 0, false);
+        } else if comment {
+        } else if double {
+            if escaped {
+                escaped = false;
+            } else if c == '\\' {
+                escaped = true;
+            } else if c == '"' {
+                double = false;
+            }
+        } else if single {
+            single = c != '\'';
+        } else {
+            match c {
+                '#' if prev.is_whitespace() => comment = true,
+                '"' => double = true,
+                '\'' => single = true,
+                '[' | '{' => {
+                    depth += 1;
+                    if depth > MAX_YAML_NESTING {
+                        return Err(SceneError::new(
+                            path,
+                            format!("line {line} column {column}"),
+                            format!("lists and maps nest deeper than {MAX_YAML_NESTING} levels"),
+                        ));
+                    }
+                }
+                ']' | '}' => depth = depth.saturating_sub(1),
+                _ => {}
+            }
+        }
+        prev = c;
+    }
+    Ok(())
+}
+
 fn parse_yaml(text: &str, path: &Path) -> Result<RawScene, SceneError> {
+    check_yaml_nesting(text, path)?;
     // Syntax first (see `parse_json`): `pose: [0, 0, 0` followed by a badly
     // indented line would otherwise read as the string "0 footprint".
     let mut repeated_key = None;

@@ -265,6 +265,7 @@ fn parse_map_yaml(yaml_path: &Path, text: &str) -> Result<MapMeta, SceneError> {
     // Syntax first: serde_yaml_ng reads lazily, so a type error before a
     // syntax error would hide it (`resolution: 0.05` followed by a badly
     // indented line reads as the string "0.05 origin").
+    crate::load::check_yaml_nesting(text, yaml_path)?;
     if let Err(e) = serde_yaml_ng::from_str::<de::IgnoredAny>(text) {
         return Err(located_error(yaml_path, &e));
     }

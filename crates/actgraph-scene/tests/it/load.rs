@@ -510,3 +510,23 @@ fn overrides_win_over_the_scene_s_limits() {
         .unwrap_err();
     assert_eq!(e.field, "objects", "{e}");
 }
+
+#[test]
+fn issue_13_deep_yaml_nesting_is_refused_quickly() {
+    // 100 000 levels took the YAML parser 44 s before serde's recursion limit
+    let robot = "robot: {pose: [0, 0.5, 0], footprint: {circle: 0.2}}\n";
+    let deep = format!("{robot}meta: {}{}\n", "[".repeat(100_000), "]".repeat(100_000));
+    let t0 = std::time::Instant::now();
+    let e = err("d.yaml", &deep, "line 2 column 135");
+    assert!(e.message.contains("nest deeper than 128 levels"), "{e}");
+    assert!(t0.elapsed().as_secs_f64() < 1.0, "took {:?}", t0.elapsed());
+    // brackets in quoted strings and comments do not count; 100 levels are fine
+    let quoted = format!(
+        "{robot}meta: {{a: '{}', b: \"{}\"}} # {}\n",
+        "[".repeat(200),
+        "{".repeat(200),
+        "[".repeat(200)
+    );
+    parse("q.yaml", &quoted).unwrap();
+    parse("n.yaml", &format!("{robot}meta: {}{}\n", "[".repeat(100), "]".repeat(100))).unwrap();
+}
