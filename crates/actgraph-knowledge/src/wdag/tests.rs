@@ -213,6 +213,7 @@ fn scene() -> Scene {
         knowledge: None,
         task: Task::default(),
         hri: None,
+        limits: Default::default(),
     }
 }
 
