@@ -100,7 +100,7 @@ impl Limits {
 pub fn exceeded_message(name: &str, cap: usize, count: usize, what: &str) -> String {
     format!(
         "{count} {what} exceed the limit {name} = {cap}; raise it with \"limits\": {{\"{name}\": N}} \
-         in the scene file"
+         in the scene file, or --limit {name}=N on the command line"
     )
 }
 

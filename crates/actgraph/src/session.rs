@@ -21,9 +21,12 @@ use actgraph_geometry::ObstacleSet;
 use actgraph_hri::{ApproachReport, HriSetup};
 use actgraph_knowledge::{Knowledge, KnowledgeKind, load_knowledge};
 use actgraph_planner::{PlanSettings, Strategy, best_strategy, plan_strategies};
+use actgraph_scene::limits::exceeded_message;
+use actgraph_scene::limits::{DEFAULT_MAX_GRAPH_NODES, DEFAULT_MAX_WORLD_STATES};
 use actgraph_scene::scene_graph::WorldState;
 use actgraph_scene::{
-    LoadOptions, RegistryError, Scene, SceneError, WorldGeometry, WorldGeometrySettings, load_scene,
+    LimitOverrides, LoadOptions, RegistryError, Scene, SceneError, WorldGeometry, WorldGeometrySettings,
+    load_scene_with_limits,
 };
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -79,8 +82,14 @@ impl Planner {
     /// Reads and validates a scene file (start and goal checked for
     /// collisions) and its knowledge.
     pub fn load(&self, path: &Path) -> Result<Session<'_>, Error> {
+        self.load_with_limits(path, &LimitOverrides::default())
+    }
+
+    /// [`Planner::load`] with resource limits raised (or lowered) over the
+    /// scene's own `limits` block (the command line's `--limit`).
+    pub fn load_with_limits(&self, path: &Path, limits: &LimitOverrides) -> Result<Session<'_>, Error> {
         let options = LoadOptions { subsystems: &self.plugins.subsystems, check_positions: true };
-        self.session(load_scene(path, &options)?)
+        self.session(load_scene_with_limits(path, &options, limits)?)
     }
 
     /// A session on an already validated scene: reads its knowledge and
@@ -168,6 +177,21 @@ impl Session<'_> {
         &self.capabilities
     }
 
+    /// The world-state search settings in force: the planner's, with the
+    /// scene's `limits` (`max_world_states`, `max_graph_nodes`) where the
+    /// scene (or `--limit`) sets them to other than their defaults.
+    pub fn states(&self) -> StateSettings {
+        let mut s = self.planner.states.clone();
+        let l = &self.scene.limits;
+        if l.max_world_states != DEFAULT_MAX_WORLD_STATES {
+            s.max_world_states = l.max_world_states;
+        }
+        if l.max_graph_nodes != DEFAULT_MAX_GRAPH_NODES {
+            s.max_graph_nodes = l.max_graph_nodes;
+        }
+        s
+    }
+
     /// Builds the graph of `method`. Without knowledge the robot only
     /// moves, so every method builds the movement graph.
     pub fn build(&self, method: Method) -> Result<Built, Error> {
@@ -177,6 +201,11 @@ impl Session<'_> {
         let knowledge = self.knowledge.as_ref().filter(|_| method != Method::Geometric);
         let Some(knowledge) = knowledge else {
             let graph = build_geometric(scene, &world, &self.planner.movement);
+            let cap = self.states().max_graph_nodes;
+            if graph.nodes.len() > cap {
+                let m = exceeded_message("max_graph_nodes", cap, graph.nodes.len(), "graph nodes");
+                return Err(SceneError::new(&scene.source, "limits.max_graph_nodes", m).into());
+            }
             let obstacles = vec![world.initial().clone()];
             let build_time = t0.elapsed();
             return Ok(Built {
@@ -189,6 +218,7 @@ impl Session<'_> {
                 build_time,
             });
         };
+        let states = self.states();
         let input = BuildInput {
             scene,
             world: &world,
@@ -196,7 +226,7 @@ impl Session<'_> {
             plugins: &self.planner.plugins.actions,
             capabilities: self.capabilities.clone(),
             settings: &self.planner.movement,
-            states: &self.planner.states,
+            states: &states,
         };
         let ActionBuild { graph, obstacles, world_states, info } =
             build_action_graph(&input, method).map_err(|e: BuildError| e.to_scene_error(scene))?;

@@ -107,6 +107,7 @@ pub(crate) fn build(input: &BuildInput<'_>, policy: Policy) -> Result<ActionBuil
         b.configure_level(level_start, &associations);
         for (j, (assoc, discs)) in (level_start..level_end).zip(associations) {
             b.add_layer(j, &w0, &assoc, discs)?;
+            b.check_node_limit()?;
         }
         level_start = level_end;
     }
@@ -383,6 +384,20 @@ impl Build<'_, '_> {
         Ok(Some(i))
     }
 
+    /// An error when the graph has more nodes than the limit allows.
+    fn check_node_limit(&self) -> Result<(), BuildError> {
+        let (n, cap) = (self.g.nodes.len(), self.input.states.max_graph_nodes);
+        if n <= cap {
+            return Ok(());
+        }
+        Err(BuildError::Limit(actgraph_scene::limits::exceeded_message(
+            "max_graph_nodes",
+            cap,
+            n,
+            "graph nodes",
+        )))
+    }
+
     /// The heads of the action edges, the self-loops, the arrivals into
     /// relation-only goals, and the report.
     fn finish(mut self) -> Result<ActionBuild, BuildError> {
@@ -439,6 +454,7 @@ impl Build<'_, '_> {
             }
             self.g.add_action(e.from, head, &e.label, &e.target, e.cost);
         }
+        self.check_node_limit()?;
         for l in std::mem::take(&mut self.loops) {
             self.g.add_action(l.node, l.node, &l.label, &l.target, l.cost);
         }

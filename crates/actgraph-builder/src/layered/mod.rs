@@ -72,6 +72,9 @@ pub struct StateSettings {
     /// Keep-out distance of every prohibition, metres from the protected
     /// object's boundary (None: the knowledge's).
     pub keep_out: Option<f64>,
+    /// At most this many nodes in the whole graph (all layers); more is an
+    /// error ([`BuildError::Limit`]) rather than an out-of-memory abort.
+    pub max_graph_nodes: usize,
     /// How the scene graph of a world state is made (the `around` /
     /// `beside` bands, the pose grid of world-state equality).
     #[serde(skip)]
@@ -84,6 +87,7 @@ impl Default for StateSettings {
             max_world_states: DEFAULT_MAX_WORLD_STATES,
             max_depth: None,
             keep_out: None,
+            max_graph_nodes: actgraph_scene::limits::DEFAULT_MAX_GRAPH_NODES,
             scene_graph: SceneGraphSettings::default(),
         }
     }
@@ -125,6 +129,10 @@ pub enum BuildError {
         .0.name()
     )]
     Method(Method),
+    /// The graph grew past [`StateSettings::max_graph_nodes`] (the message
+    /// says how to raise the limit).
+    #[error("{0}")]
+    Limit(String),
 }
 
 impl BuildError {
@@ -135,6 +143,7 @@ impl BuildError {
             BuildError::Knowledge(e) => e.to_scene_error(),
             BuildError::Scene(e) => e.clone(),
             BuildError::Method(_) => SceneError::new(&scene.source, "knowledge", self.to_string()),
+            BuildError::Limit(m) => SceneError::new(&scene.source, "limits.max_graph_nodes", m.clone()),
         }
     }
 }

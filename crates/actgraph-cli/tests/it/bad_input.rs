@@ -3,7 +3,7 @@
 //! scene files are in `fixtures/bad/` (named after the case) or built in a
 //! temp dir when they need one.
 
-use crate::common::{Run, TempDir, actgraph, root, s};
+use crate::common::{Run, TempDir, actgraph, json_without_timing, root, s, stdout_of};
 use std::path::Path;
 
 /// The names in a folder, sorted.
@@ -527,4 +527,28 @@ fn issue_13_too_many_map_pixels_names_the_limit() {
         "image",
         &["800 pixels (40 x 20) exceed the limit max_map_pixels = 100", r#""limits": {"max_map_pixels": N}"#],
     );
+}
+
+#[test]
+fn limits_on_the_command_line_override_the_scene_and_name_themselves() {
+    // a graph-node cap below what the default scene needs
+    let run = actgraph(["plan", "fixtures/scenes/default.json", "--limit", "max_graph_nodes=10"]);
+    assert_eq!(run.code, Some(2), "{run:#?}");
+    assert!(run.stderr.contains("limits.max_graph_nodes"), "{}", run.stderr);
+    assert!(run.stderr.contains("--limit max_graph_nodes=N"), "{}", run.stderr);
+    // the same through the one builder (Chapter 2 knowledge)
+    let run = actgraph(["graph", "fixtures/scenes/astron-exp3-3.3.json", "--limit", "max_graph_nodes=100"]);
+    assert_eq!(run.code, Some(2), "{run:#?}");
+    assert!(run.stderr.contains("exceed the limit max_graph_nodes = 100"), "{}", run.stderr);
+    // a bad assignment
+    let run = actgraph(["plan", "fixtures/scenes/default.json", "--limit", "max_nodes=10"]);
+    assert_eq!(run.code, Some(2), "{run:#?}");
+    assert!(run.stderr.contains("--limit: unknown limit 'max_nodes'"), "{}", run.stderr);
+    // max_world_states bounds the world-state search
+    let r = json_without_timing(&stdout_of(
+        &["plan", "fixtures/scenes/wdag-c-push-chair.json", "--json", "--limit", "max_world_states=2"],
+        3,
+    ));
+    assert_eq!(r["graph"]["world_states"], 2);
+    assert_eq!(r["graph"]["bound_hit"], true);
 }

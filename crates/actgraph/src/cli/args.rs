@@ -30,6 +30,9 @@ pub(crate) enum Command {
         /// Do not shorten movement runs by line of sight.
         #[arg(long)]
         no_shorten: bool,
+        /// Raise (or lower) a resource limit, NAME=VALUE (repeatable; names: max_grid_cells, max_objects, max_map_pixels, max_world_states, max_graph_nodes).
+        #[arg(long = "limit", value_name = "NAME=VALUE")]
+        limit: Vec<String>,
     },
     /// Build and describe / draw the action graph only.
     Graph {
@@ -44,6 +47,9 @@ pub(crate) enum Command {
         /// Draw the graph (obstacles, objects by label, nodes, edges, path) as SVG.
         #[arg(long, value_name = "FILE")]
         svg: Option<PathBuf>,
+        /// Raise (or lower) a resource limit, NAME=VALUE (repeatable; names: max_grid_cells, max_objects, max_map_pixels, max_world_states, max_graph_nodes).
+        #[arg(long = "limit", value_name = "NAME=VALUE")]
+        limit: Vec<String>,
     },
     /// List the linked plugins.
     Plugins,
@@ -57,6 +63,9 @@ pub(crate) enum Command {
         /// Draw the field as a PNG heat map (obstacles, people, minimum).
         #[arg(long, value_name = "FILE")]
         png: Option<PathBuf>,
+        /// Raise (or lower) a resource limit, NAME=VALUE (repeatable; names: max_grid_cells, max_objects, max_map_pixels, max_world_states, max_graph_nodes).
+        #[arg(long = "limit", value_name = "NAME=VALUE")]
+        limit: Vec<String>,
     },
     /// Run the approaching-people loop in simulation; print the trajectory summary.
     Approach {
@@ -74,6 +83,9 @@ pub(crate) enum Command {
         /// Seed of the simulated perception noise (default: the HRI knowledge's).
         #[arg(long)]
         seed: Option<u64>,
+        /// Raise (or lower) a resource limit, NAME=VALUE (repeatable; names: max_grid_cells, max_objects, max_map_pixels, max_world_states, max_graph_nodes).
+        #[arg(long = "limit", value_name = "NAME=VALUE")]
+        limit: Vec<String>,
     },
     /// Fit a reliability model's constants to measured rows d,phi_deg,reliability.
     FitModel {

@@ -2,19 +2,20 @@
 
 use super::common::write_figure;
 use super::field::setup;
+use crate::cli::context::Input;
 use crate::cli::exit::CliError;
 use actgraph_hri::figure::{approach_png, approach_svg};
 use std::path::Path;
 
 pub(crate) fn run(
     planner: &crate::Planner,
-    path: &Path,
+    input: &Input<'_>,
     json: bool,
     svg: Option<&Path>,
     png: Option<&Path>,
     seed: Option<u64>,
 ) -> Result<i32, CliError> {
-    let (scene, setup) = setup(planner, path)?;
+    let (scene, setup) = setup(planner, input)?;
     let report =
         actgraph_hri::run_approach(&scene.name, &setup, scene.robot.pose, &scene.robot.footprint, seed);
     if svg.is_some() || png.is_some() {

@@ -1,7 +1,7 @@
 //! `actgraph field`: the multimodal potential field (eq. 4.11) of a scene,
 //! its minimum and the people's expected reliabilities there.
 
-use crate::cli::context::load;
+use crate::cli::context::{Input, load};
 use crate::cli::exit::CliError;
 use actgraph_hri::HriSetup;
 use actgraph_hri::field::{distance_and_angle, evaluate_parallel};
@@ -57,15 +57,15 @@ struct FieldReport {
 /// The scene's HRI setup; every problem is bad input naming file and field.
 pub(crate) fn setup(
     planner: &crate::Planner,
-    path: &Path,
+    input: &Input<'_>,
 ) -> Result<(actgraph_scene::Scene, HriSetup), CliError> {
-    let session = load(planner, path)?;
+    let session = load(planner, input)?;
     let setup = session.hri()?;
     let scene = session.scene().clone();
     if setup.people.is_empty() {
         return Err(CliError::BadInput(format!(
             "{}: objects: no object labelled 'person' (the field needs people)",
-            path.display()
+            input.path.display()
         )));
     }
     Ok((scene, setup))
@@ -78,11 +78,11 @@ fn r(v: f64, digits: i32) -> f64 {
 
 pub(crate) fn run(
     planner: &crate::Planner,
-    path: &Path,
+    input: &Input<'_>,
     json: bool,
     png: Option<&Path>,
 ) -> Result<i32, CliError> {
-    let (scene, setup) = setup(planner, path)?;
+    let (scene, setup) = setup(planner, input)?;
     let t0 = Instant::now();
     let kernel = setup.kernel();
     let t1 = Instant::now();

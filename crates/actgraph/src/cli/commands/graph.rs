@@ -1,7 +1,7 @@
 //! `actgraph graph`: builds the graph, describes and/or draws it.
 
 use super::common::write_figure;
-use crate::cli::context::load;
+use crate::cli::context::{Input, load};
 use crate::cli::exit::CliError;
 use crate::cli::report::{GraphReport, Timing, ms};
 use actgraph_builder::Method;
@@ -10,12 +10,12 @@ use std::path::Path;
 
 pub(crate) fn run(
     planner: &crate::Planner,
-    path: &Path,
+    input: &Input<'_>,
     method: Method,
     json: bool,
     svg: Option<&Path>,
 ) -> Result<i32, CliError> {
-    let session = load(planner, path)?;
+    let session = load(planner, input)?;
     let scene = session.scene();
     let built = session.build(method)?;
     if let Some(svg_path) = svg {

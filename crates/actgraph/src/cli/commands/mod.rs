@@ -9,21 +9,30 @@ mod plan;
 mod plugins;
 
 use crate::cli::args::{Cli, Command};
+use crate::cli::context::Input;
 use crate::cli::exit::CliError;
 
 /// Runs the parsed command; returns the exit code on success paths.
 pub(crate) fn run(cli: &Cli, planner: &crate::Planner) -> Result<i32, CliError> {
     match &cli.command {
-        Command::Plan { scene, method, json, svg, no_shorten } => {
-            plan::run(planner, scene, (*method).into(), *json, svg.as_deref(), !*no_shorten)
+        Command::Plan { scene, method, json, svg, no_shorten, limit } => {
+            let scene = Input { path: scene, limits: limit };
+            plan::run(planner, &scene, (*method).into(), *json, svg.as_deref(), !*no_shorten)
         }
-        Command::Graph { scene, method, json, svg } => {
-            graph::run(planner, scene, (*method).into(), *json, svg.as_deref())
-        }
+        Command::Graph { scene, method, json, svg, limit } => graph::run(
+            planner,
+            &Input { path: scene, limits: limit },
+            (*method).into(),
+            *json,
+            svg.as_deref(),
+        ),
         Command::Plugins => plugins::run(planner.plugins()),
-        Command::Field { scene, json, png } => field::run(planner, scene, *json, png.as_deref()),
-        Command::Approach { scene, json, svg, png, seed } => {
-            approach::run(planner, scene, *json, svg.as_deref(), png.as_deref(), *seed)
+        Command::Field { scene, json, png, limit } => {
+            field::run(planner, &Input { path: scene, limits: limit }, *json, png.as_deref())
+        }
+        Command::Approach { scene, json, svg, png, seed, limit } => {
+            let scene = Input { path: scene, limits: limit };
+            approach::run(planner, &scene, *json, svg.as_deref(), png.as_deref(), *seed)
         }
         Command::FitModel { measurements, model, params, json, png } => {
             fit_model::run(planner, measurements, model, params.as_deref(), *json, png.as_deref())

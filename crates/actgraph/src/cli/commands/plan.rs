@@ -1,7 +1,7 @@
 //! `actgraph plan`: builds the graph, plans every strategy, prints them.
 
 use super::common::write_figure;
-use crate::cli::context::load;
+use crate::cli::context::{Input, load};
 use crate::cli::exit::CliError;
 use crate::cli::report::{GraphCounts, PlanReport, Timing, ms};
 use actgraph_builder::Method;
@@ -10,7 +10,7 @@ use std::path::Path;
 
 pub(crate) fn run(
     planner: &crate::Planner,
-    path: &Path,
+    input: &Input<'_>,
     method: Method,
     json: bool,
     svg: Option<&Path>,
@@ -18,12 +18,12 @@ pub(crate) fn run(
 ) -> Result<i32, CliError> {
     let mut planner = planner.clone();
     planner.planning = PlanSettings { shorten, ..planner.planning.clone() };
-    let session = load(&planner, path)?;
+    let session = load(&planner, input)?;
     let scene = session.scene();
     if scene.task.goal.position.is_none() && scene.task.goal.relations.is_empty() {
         return Err(CliError::BadInput(format!(
             "{}: task.goal: plan needs a goal position or goal relations",
-            path.display()
+            input.path.display()
         )));
     }
     let planned = session.plan(method)?;
@@ -68,7 +68,7 @@ pub(crate) fn run(
         ));
     }
     if best.is_none() {
-        eprintln!("actgraph: {}: no path: no strategy reaches the goal", path.display());
+        eprintln!("actgraph: {}: no path: no strategy reaches the goal", input.path.display());
         return Ok(3);
     }
     Ok(0)
