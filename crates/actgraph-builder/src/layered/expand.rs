@@ -4,7 +4,7 @@
 //! end the heads of the action edges, the self-loops and the arrivals.
 
 use super::configuration::{Configuration, Made, Pending, configuration_of, movement_for};
-use super::placement::{Placed, place};
+use super::placement::{Placed, TargetView, neighbours_of, place};
 use super::positions::{Feasibility, links_of};
 use super::{ActionBuild, BuildError, BuildInput, NodeSharing, Policy, StateInfo, StatesInfo, namo};
 use crate::build::link_start_and_goal;
@@ -66,6 +66,7 @@ struct Build<'a, 'i> {
     bases: Vec<NodeId>,
     at_position: BTreeMap<(u32, [u64; 2]), NodeId>,
     placed: BTreeMap<(usize, usize, u32, [u64; 3]), Placed>,
+    neighbours: BTreeMap<(usize, [u64; 2]), Vec<u32>>,
     pending: Vec<PendingEdge>,
     loops: Vec<SelfLoop>,
     info: Vec<StateInfo>,
@@ -91,6 +92,7 @@ pub(crate) fn build(input: &BuildInput<'_>, policy: Policy) -> Result<ActionBuil
         bases: Vec::new(),
         at_position: BTreeMap::new(),
         placed: BTreeMap::new(),
+        neighbours: BTreeMap::new(),
         pending: Vec::new(),
         loops: Vec::new(),
         info: Vec::new(),
@@ -173,10 +175,13 @@ impl Build<'_, '_> {
         }
         let configs = &self.configs;
         let input = self.input;
-        let made: Vec<_> = new
-            .par_iter()
-            .map(|(pending, parent)| movement_for(input, pending, parent.map(|p| &configs[p])))
-            .collect();
+        let make = |(pending, parent): &(Pending, Option<usize>)| {
+            movement_for(input, pending, parent.map(|p| &configs[p]))
+        };
+        // a single configuration (the initial one, a lone successor) is made
+        // on this thread: handing it to the pool would only add the hand-over
+        let made: Vec<_> =
+            if new.len() > 1 { new.par_iter().map(make).collect() } else { new.iter().map(make).collect() };
         let first = self.configs.len();
         for ((pending, _), (movement, how)) in new.into_iter().zip(made) {
             self.config_by_signature.insert(pending.signature.clone(), self.configs.len());
@@ -305,7 +310,17 @@ impl Build<'_, '_> {
         let ci = self.config_of[j];
         let key = (ci, m.action, m.target.0, bits3(&pose));
         if !self.placed.contains_key(&key) {
-            let placed = place(input, &self.configs[ci], plugin, w, m, pose, &shape, self.policy.feasibility);
+            let config = &self.configs[ci];
+            let aims = action.placement == actgraph_knowledge::Placement::TowardReachable;
+            let neighbours: &[u32] = if aims {
+                self.neighbours
+                    .entry((ci, bits2(&pose)))
+                    .or_insert_with(|| neighbours_of(config, &pose.position()))
+            } else {
+                &[]
+            };
+            let view = TargetView { pose, shape: &shape, neighbours };
+            let placed = place(input, config, plugin, w, m, &view, self.policy.feasibility);
             self.placed.insert(key, placed);
         }
         let placed = self.placed[&key].clone();

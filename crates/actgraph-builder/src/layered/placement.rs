@@ -40,6 +40,24 @@ impl Placed {
 /// [`MovementSettings::action_position_spacing`](crate::MovementSettings::action_position_spacing)
 /// to a kept one are skipped; a candidate that the footprint does not fit
 /// (when checked) or from which no movement node is reachable is rejected.
+/// The movement nodes next to a target at `target` in `config`: its
+/// Delaunay neighbours among the nodes (computed once per configuration and
+/// target position, shared by every action on that target).
+pub(crate) fn neighbours_of(config: &Configuration, target: &actgraph_geometry::Point) -> Vec<u32> {
+    delaunay_neighbours(&config.movement.points, &[*target]).swap_remove(0)
+}
+
+/// Where the target is and what it looks like, with its neighbours when
+/// the action aims at reachable nodes.
+pub(crate) struct TargetView<'a> {
+    /// The target's pose.
+    pub(crate) pose: Pose2,
+    /// Its placed shape.
+    pub(crate) shape: &'a PlacedShape,
+    /// Its Delaunay neighbours in the configuration (see [`neighbours_of`]).
+    pub(crate) neighbours: &'a [u32],
+}
+
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn place(
     input: &BuildInput<'_>,
@@ -47,17 +65,17 @@ pub(crate) fn place(
     plugin: &dyn ActionPlugin,
     state: &WorldState,
     m: &Match,
-    pose: Pose2,
-    shape: &PlacedShape,
+    view: &TargetView<'_>,
     feasibility: Feasibility,
 ) -> Placed {
     let action = input.knowledge.action_of(m);
     let (set, mg, settings) = (&config.set, &config.movement, input.settings);
     let footprint = &input.scene.robot.footprint;
+    let (pose, shape) = (view.pose, view.shape);
     let target = pose.position();
-    let neighbours: Vec<u32> = match action.placement {
-        Placement::TowardReachable => delaunay_neighbours(&mg.points, &[target]).swap_remove(0),
-        Placement::Around(_) => Vec::new(),
+    let neighbours: &[u32] = match action.placement {
+        Placement::TowardReachable => view.neighbours,
+        Placement::Around(_) => &[],
     };
     let toward: Vec<_> = neighbours.iter().map(|&r| mg.points[r as usize]).collect();
     let req = PoseRequest { action, state, target: m.target, pose, shape, toward: &toward };
