@@ -15,6 +15,10 @@ pub const DEFAULT_KEEP_OUT: f64 = 1.0;
 /// The number of action positions `N^p` when an action gives none.
 pub const DEFAULT_ACTION_POSITIONS: u32 = 4;
 
+/// The largest number of action positions `N^p` a record may ask for (one
+/// every 5.6 degrees; 10^9 asked a fuzz run for more than 23 GB).
+pub const MAX_ACTION_POSITIONS: u32 = 64;
+
 /// What kind of record an action is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
 #[serde(rename_all = "snake_case")]

@@ -2,7 +2,7 @@
 //! label, precondition and effect relations over role names.
 
 use super::action::{
-    ActionEffect, ActionKind, DEFAULT_ACTION_POSITIONS, Role, SourceFormat, WdagAction,
+    ActionEffect, ActionKind, DEFAULT_ACTION_POSITIONS, MAX_ACTION_POSITIONS, Role, SourceFormat, WdagAction,
     check_effect_locations,
 };
 use actgraph_scene::SceneError;
@@ -262,8 +262,8 @@ pub(crate) fn parse_action(v: &serde_json::Value, ctx: &Ctx) -> Result<WdagActio
         non_negative(ctx, "keep_out", k)?;
     }
     let action_positions = raw.action_positions.unwrap_or(DEFAULT_ACTION_POSITIONS);
-    if action_positions == 0 {
-        return Err(ctx.err("action_positions", "must be at least 1"));
+    if !(1..=MAX_ACTION_POSITIONS).contains(&action_positions) {
+        return Err(ctx.err("action_positions", format!("must be 1 to {MAX_ACTION_POSITIONS}")));
     }
     let specs = roles.iter().map(|r| RoleSpec { label: r.label.clone(), at: r.at }).collect();
     let precondition = Pattern::new(specs, pre).map_err(|e| ctx.err("precondition", e.to_string()))?;

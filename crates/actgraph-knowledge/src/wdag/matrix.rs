@@ -11,7 +11,9 @@
 //! precondition's.
 
 use super::action::check_effect_locations;
-use super::action::{ActionEffect, ActionKind, DEFAULT_ACTION_POSITIONS, Role, SourceFormat, WdagAction};
+use super::action::{
+    ActionEffect, ActionKind, DEFAULT_ACTION_POSITIONS, MAX_ACTION_POSITIONS, Role, SourceFormat, WdagAction,
+};
 use super::format::{Ctx, non_negative};
 use actgraph_scene::SceneError;
 use actgraph_scene::scene_graph::{EffectPattern, Location, Pattern, PatternRelation, Predicate, RoleSpec};
@@ -208,8 +210,8 @@ pub(crate) fn import(v: &Value, ctx: &Ctx) -> Result<WdagAction, SceneError> {
         ));
     }
     let action_positions = r.number_of_action_position.unwrap_or(DEFAULT_ACTION_POSITIONS);
-    if action_positions == 0 {
-        return Err(ctx.err("number_of_action_position", "must be at least 1"));
+    if !(1..=MAX_ACTION_POSITIONS).contains(&action_positions) {
+        return Err(ctx.err("number_of_action_position", format!("must be 1 to {MAX_ACTION_POSITIONS}")));
     }
     let specs = roles.iter().map(|q| RoleSpec { label: q.label.clone(), at: q.at }).collect();
     let precondition = Pattern::new(specs, pre_rel).map_err(|e| ctx.err("precondition", e.to_string()))?;

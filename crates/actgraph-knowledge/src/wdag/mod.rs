@@ -37,8 +37,8 @@ mod matrix;
 mod tests;
 
 pub use action::{
-    ActionEffect, ActionKind, DEFAULT_ACTION_POSITIONS, DEFAULT_KEEP_OUT, Role, SourceFormat, WdagAction,
-    WdagKnowledge,
+    ActionEffect, ActionKind, DEFAULT_ACTION_POSITIONS, DEFAULT_KEEP_OUT, MAX_ACTION_POSITIONS, Role,
+    SourceFormat, WdagAction, WdagKnowledge,
 };
 pub use associate::{ActionMatch, Association, Prohibition, ProhibitionSettings};
 pub use load::{

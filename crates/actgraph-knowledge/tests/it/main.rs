@@ -103,3 +103,19 @@ fn chapter_3_records_may_name_their_plugin_and_an_unlinked_one_is_named_in_the_m
     assert!(e.message.starts_with("unknown action 'pick_up', known: none"), "{}", e.message);
     assert!(e.message.contains("writing-a-plugin"), "{}", e.message);
 }
+
+#[test]
+fn the_number_of_action_positions_is_bounded() {
+    let record = |n: u64| {
+        serde_json::json!({"format": "wdag", "actions": [
+            {"label": "pick_up", "roles": [{"name": "b", "label": "bottle"}], "target": "b",
+             "appropriate_distance": 0.5, "action_positions": n, "cost": 0.3}]})
+    };
+    let load = |n| load_knowledge(&KnowledgeSource::Inline(record(n)), Path::new("scene.json"));
+    assert!(load(64).is_ok());
+    for n in [0, 65, 1_000_000_000] {
+        let e = load(n).unwrap_err();
+        assert_eq!(e.field, "knowledge.actions[0].action_positions", "{n}");
+        assert_eq!(e.message, "must be 1 to 64");
+    }
+}
