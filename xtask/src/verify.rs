@@ -9,7 +9,6 @@
 //! also re-checked for collisions.
 
 use actgraph_builder::Method;
-use actgraph_scene::SubsystemRegistry;
 use anyhow::{Context, bail};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Deserialize;
@@ -105,11 +104,9 @@ fn check_run(
     file: &Path,
     exp: &Expectation,
     run: &Run,
-    registry: &SubsystemRegistry,
+    planner: &actgraph::Planner,
 ) -> anyhow::Result<Vec<Row>> {
     let scene_path = file.parent().expect("expectation in a folder").join(&exp.scene);
-    let _ = registry;
-    let planner = actgraph::Planner::builtin()?;
     let session = planner.load(&scene_path).map_err(|e| anyhow::anyhow!("{e}"))?;
     let scene = session.scene();
     let Some(method) = Method::from_name(&run.method) else {
@@ -292,7 +289,8 @@ fn fmt_cost(c: Option<f64>) -> String {
 
 /// Runs every expectation; Ok(false) when one breaks.
 pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
-    let registry = SubsystemRegistry::from_inventory().map_err(|e| anyhow::anyhow!("{e}"))?;
+    let planner = actgraph::Planner::builtin()?;
+    let registry = &planner.plugins().subsystems;
     let files = expectation_files(root, filter)?;
     if files.is_empty() {
         bail!("no expectation files under fixtures/expect matched");
@@ -329,7 +327,7 @@ pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
                 file.file_stem().unwrap_or_default().to_string_lossy(),
                 run.method
             ));
-            match check_run(file, exp, run, &registry) {
+            match check_run(file, exp, run, &planner) {
                 Ok(r) => rows.extend(r),
                 Err(e) => errors.push(format!("{e:#}")),
             }
@@ -337,7 +335,7 @@ pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
         }
         let _ = &exp.description;
     }
-    let hri_rows = crate::hri_verify::run(&hri_files, &registry, &bar)?;
+    let hri_rows = crate::hri_verify::run(&hri_files, registry, &bar)?;
     bar.finish_and_clear();
 
     println!(

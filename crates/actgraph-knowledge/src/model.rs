@@ -21,9 +21,10 @@ use crate::error::KnowledgeError;
 use crate::load::AffordanceKnowledge;
 use crate::plugin::{ActionRegistry, MatchContext};
 use crate::record::{Effect, TARGET};
+use crate::wdag::associate::{action_matches, binds_protected, protect};
 use crate::wdag::{
-    ActionEffect, ActionKind as WdagKind, Prohibition, ProhibitionSettings, WdagAction, WdagKnowledge,
-    is_wdag_knowledge, parse_wdag_knowledge, read_knowledge_value,
+    ActionEffect, ActionKind as WdagKind, ActionMatch, Prohibition, ProhibitionSettings, WdagAction,
+    WdagKnowledge, is_wdag_knowledge, parse_wdag_knowledge, read_knowledge_value,
 };
 use actgraph_scene::scene_graph::{Binding, ObjectId, StateChange, WorldState};
 use actgraph_scene::{KnowledgeSource, SceneError};
@@ -365,42 +366,23 @@ impl Knowledge {
         let mut prohibitions: Vec<Prohibition> = Vec::new();
         for (i, a) in self.actions.iter().enumerate() {
             let Trigger::Pattern(w) = &a.trigger else { continue };
-            let Some(t) = w.target else { continue };
-            let found = w.matches(state);
             match a.kind {
-                ActionKind::Action => {
-                    for b in found {
-                        matches.push(crate::wdag::ActionMatch { action: i, target: b.get(t), binding: b });
-                    }
-                }
+                ActionKind::Action => matches.extend(action_matches(i, w, state)),
                 ActionKind::Prohibition => {
                     let keep_out = options.keep_out.or(a.keep_out).unwrap_or(self.keep_out);
-                    for b in found {
-                        let object = b.get(t);
-                        let Some(shape) = state.placed_shape(object) else { continue };
-                        match prohibitions.iter_mut().find(|p| p.object == object) {
-                            Some(p) => p.keep_out = p.keep_out.max(keep_out),
-                            None => prohibitions.push(Prohibition {
-                                object,
-                                by: i,
-                                shape: shape.into_owned(),
-                                keep_out,
-                            }),
-                        }
-                    }
+                    protect(&mut prohibitions, i, w, keep_out, state);
                 }
             }
         }
         prohibitions.sort_by_key(|p| p.object);
-        let to_match = |m: crate::wdag::ActionMatch| Match {
+        let to_match = |m: ActionMatch| Match {
             action: m.action,
             target: m.target,
             influenced: None,
             binding: m.binding,
         };
-        let (prohibited, allowed): (Vec<_>, Vec<_>) = matches
-            .into_iter()
-            .partition(|m| m.binding.objects.iter().any(|o| prohibitions.iter().any(|p| p.object == *o)));
+        let (prohibited, allowed): (Vec<_>, Vec<_>) =
+            matches.into_iter().partition(|m| binds_protected(&m.binding, &prohibitions));
         (
             allowed.into_iter().map(to_match).collect(),
             prohibited.into_iter().map(to_match).collect(),

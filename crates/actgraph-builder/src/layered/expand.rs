@@ -369,13 +369,12 @@ impl Build<'_, '_> {
         if change.is_empty() {
             return Ok(Some(j));
         }
-        if let Some(chosen) = &self.namo_choice
-            && change.delete.iter().map(|&d| w.model().name(d)).ne([chosen.as_str()])
-        {
-            return Ok(Some(j));
-        }
-        if self.policy.namo && self.namo_choice.is_none() {
-            return Ok(Some(j));
+        // NAMO expands only the removal of the object it chose (none: nothing)
+        if self.policy.namo {
+            let chosen = self.namo_choice.as_deref();
+            if chosen.is_none_or(|c| change.delete.iter().map(|&d| w.model().name(d)).ne([c])) {
+                return Ok(Some(j));
+            }
         }
         let next = w.apply(&change);
         if next == *w {

@@ -58,7 +58,6 @@ pub(crate) struct TargetView<'a> {
     pub(crate) neighbours: &'a [u32],
 }
 
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn place(
     input: &BuildInput<'_>,
     config: &Configuration,

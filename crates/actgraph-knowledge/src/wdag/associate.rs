@@ -102,15 +102,7 @@ impl WdagKnowledge {
         let mut out: Vec<Prohibition> = Vec::new();
         for (i, a) in self.actions.iter().enumerate().filter(|(_, a)| a.kind == ActionKind::Prohibition) {
             let keep_out = options.keep_out.or(a.keep_out).unwrap_or(self.keep_out);
-            for m in action_matches(i, a, state) {
-                let Some(shape) = state.placed_shape(m.target) else { continue };
-                match out.iter_mut().find(|p| p.object == m.target) {
-                    Some(p) => p.keep_out = p.keep_out.max(keep_out),
-                    None => {
-                        out.push(Prohibition { object: m.target, by: i, shape: shape.into_owned(), keep_out })
-                    }
-                }
-            }
+            protect(&mut out, i, a, keep_out, state);
         }
         out.sort_by_key(|p| p.object);
         out
@@ -121,10 +113,8 @@ impl WdagKnowledge {
     /// prohibition protects, with the prohibitions themselves.
     pub fn associate(&self, state: &WorldState, options: &ProhibitionSettings) -> Association {
         let prohibitions = self.prohibitions(state, options);
-        let (prohibited, allowed) = self
-            .matches(state)
-            .into_iter()
-            .partition(|m| m.binding.objects.iter().any(|o| prohibitions.iter().any(|p| p.object == *o)));
+        let (prohibited, allowed) =
+            self.matches(state).into_iter().partition(|m| binds_protected(&m.binding, &prohibitions));
         Association { allowed, prohibited, prohibitions }
     }
 
@@ -140,7 +130,32 @@ impl WdagKnowledge {
     }
 }
 
-fn action_matches(i: usize, a: &WdagAction, state: &WorldState) -> Vec<ActionMatch> {
+/// Adds the objects the prohibition record `a` (index `by`) protects in
+/// `state` to `out`, with `keep_out`; an object protected twice keeps the
+/// first record and the larger distance. Objects at the robot cannot be
+/// protected.
+pub(crate) fn protect(
+    out: &mut Vec<Prohibition>,
+    by: usize,
+    a: &WdagAction,
+    keep_out: f64,
+    state: &WorldState,
+) {
+    for m in action_matches(by, a, state) {
+        let Some(shape) = state.placed_shape(m.target) else { continue };
+        match out.iter_mut().find(|p| p.object == m.target) {
+            Some(p) => p.keep_out = p.keep_out.max(keep_out),
+            None => out.push(Prohibition { object: m.target, by, shape: shape.into_owned(), keep_out }),
+        }
+    }
+}
+
+/// Whether a binding names an object some prohibition protects.
+pub(crate) fn binds_protected(binding: &Binding, prohibitions: &[Prohibition]) -> bool {
+    binding.objects.iter().any(|o| prohibitions.iter().any(|p| p.object == *o))
+}
+
+pub(crate) fn action_matches(i: usize, a: &WdagAction, state: &WorldState) -> Vec<ActionMatch> {
     let Some(t) = a.target else { return Vec::new() };
     a.matches(state).into_iter().map(|b| ActionMatch { action: i, target: b.get(t), binding: b }).collect()
 }

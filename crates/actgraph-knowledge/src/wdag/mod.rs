@@ -28,7 +28,7 @@
 //! module holds the knowledge, its formats and the prohibitions.
 
 mod action;
-mod associate;
+pub(crate) mod associate;
 mod format;
 mod load;
 mod matrix;
