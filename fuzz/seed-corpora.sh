@@ -5,11 +5,13 @@ set -euo pipefail
 cd "$(dirname "$0")"
 fx=../fixtures
 c=corpus
-mkdir -p $c/scene_json $c/scene_yaml $c/ros_map $c/astron_knowledge $c/wdag_knowledge $c/matrix_record $c/hri_knowledge $c/fit_csv
+mkdir -p $c/scene_json $c/scene_yaml $c/ros_map $c/astron_knowledge $c/wdag_knowledge $c/matrix_record $c/hri_knowledge $c/fit_csv $c/end_to_end
 cp $fx/scenes/*.json $fx/bad/*.json $c/scene_json/
 cp $fx/scenes/*.yaml $fx/bad/*.yaml $c/scene_yaml/
 # JSON is YAML too: the JSON scenes seed the YAML target as well
 cp $fx/scenes/*.json $c/scene_yaml/
+# end to end: the JSON scenes (their files resolve beside fixtures/scenes)
+cp $fx/scenes/*.json $c/end_to_end/
 for y in $fx/bad/maps/ok.yaml $fx/bad/maps/coarse.yaml $fx/maps/*/*.yaml; do
   n=$(echo "${y#../}" | tr '/' '_')
   { cat "$y"; printf '\0\0'; cat $fx/bad/maps/free-40x20.pgm; } > "$c/ros_map/$n"

@@ -84,6 +84,54 @@ pub fn hri_knowledge(data: &[u8]) {
     let _ = actgraph_hri::HriKnowledge::parse(text, Path::new("fuzz/hri.json"));
 }
 
+/// The planner with every built-in plugin, for [`end_to_end`].
+pub fn planner() -> actgraph::Planner {
+    actgraph::Planner::builtin().expect("no duplicate plugins")
+}
+
+/// Scene JSON end to end, as `actgraph plan` and `actgraph field` run it:
+/// parsed and validated under the default limits (its knowledge and map
+/// files resolved beside the fixture scenes, so mutated fixtures still find
+/// them), then the action graph built and planned (`Method::Full`), then,
+/// when the scene has people, the HRI potential field evaluated and its
+/// minimum taken. Bad input is `Err` at any stage; only a panic, an abort or
+/// a run past the time or memory limit is a finding. Returns how far the
+/// input got.
+pub fn end_to_end(data: &[u8], planner: &actgraph::Planner) -> Reached {
+    let Ok(text) = std::str::from_utf8(data) else { return Reached::Nothing };
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/scenes/fuzz-end-to-end.json");
+    let opts =
+        actgraph_scene::LoadOptions { subsystems: &planner.plugins().subsystems, check_positions: true };
+    let Ok(scene) = actgraph_scene::parse_scene_str(text, false, &path, &opts) else {
+        return Reached::Nothing;
+    };
+    let Ok(session) = planner.session(scene) else { return Reached::Nothing };
+    if session.plan(actgraph::Method::Full).is_err() {
+        return Reached::Loaded;
+    }
+    let Ok(setup) = session.hri() else { return Reached::Planned };
+    if setup.people.is_empty() {
+        return Reached::Planned;
+    }
+    let obstacles = setup.obstacle_potential();
+    let field = actgraph_hri::field::evaluate(&obstacles, &setup.kernel(), &setup.people, setup.w_s);
+    let _ = (field.min_position(), field.min_where_clear(&obstacles, setup.footprint_radius));
+    Reached::Field
+}
+
+/// How far [`end_to_end`] took an input.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Reached {
+    /// Refused when parsed or when its knowledge was read.
+    Nothing,
+    /// Loaded; the build or the plan refused it.
+    Loaded,
+    /// Planned (a plan, or a report that there is none); no field.
+    Planned,
+    /// Planned, and its potential field evaluated.
+    Field,
+}
+
 /// fit-model CSV text (`fit::parse_csv`).
 pub fn fit_csv(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(data) else { return };

@@ -87,3 +87,19 @@ fn hri_knowledge_regressions() {
 fn fit_csv_regressions() {
     run_all("fit_csv", &[], harness::fit_csv);
 }
+
+#[test]
+fn end_to_end_regressions() {
+    let planner = harness::planner();
+    let reached = std::cell::RefCell::new(Vec::new());
+    let n = run_all("end_to_end", &["fixtures/scenes", "fixtures/bad"], |d| {
+        reached.borrow_mut().push(harness::end_to_end(d, &planner));
+    });
+    assert!(n > 30, "{n} cases");
+    // the shipped JSON scenes go all the way: a harness that refused
+    // everything (a wrong path for the knowledge files) would test nothing
+    let reached = reached.into_inner();
+    let count = |r: harness::Reached| reached.iter().filter(|&&x| x >= r).count();
+    assert!(count(harness::Reached::Planned) >= 20, "{reached:?}");
+    assert!(count(harness::Reached::Field) >= 8, "{reached:?}");
+}

@@ -16,6 +16,7 @@
 #[cfg(test)]
 mod fuzz_regressions;
 mod hri_verify;
+mod mutate;
 mod peer;
 mod refine;
 mod tidy;
@@ -47,6 +48,8 @@ enum Command {
         #[arg(long)]
         filter: Option<String>,
     },
+    /// Mutation fuzzing of the release binary: mutated fixture scenes through plan, graph, field, approach.
+    Mutate(mutate::MutateArgs),
     /// Check every Cargo.toml's dependencies on our crates against docs/architecture.md's layer rules.
     Tidy,
 }
@@ -68,6 +71,7 @@ fn main() -> std::process::ExitCode {
         Command::Verify { filter } => verify::run(&workspace_root(), filter.as_deref()),
         Command::Peer(args) => peer::run(&workspace_root(), &args),
         Command::Refine { filter } => refine::run(&workspace_root(), filter.as_deref()),
+        Command::Mutate(args) => mutate::run(&workspace_root(), &args),
         Command::Tidy => tidy::run(&workspace_root()),
     };
     match result {

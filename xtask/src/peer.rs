@@ -325,7 +325,7 @@ pub(crate) fn run(root: &Path, args: &PeerArgs) -> anyhow::Result<bool> {
 }
 
 /// Builds our release binary and returns its path.
-fn our_binary(root: &Path) -> anyhow::Result<PathBuf> {
+pub(crate) fn our_binary(root: &Path) -> anyhow::Result<PathBuf> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     println!("ours: cargo build --release -q -p actgraph-cli");
     let status = Command::new(cargo)

@@ -34,6 +34,20 @@ const DISSERTATION_TOLERANCE: f64 = 0.25;
 #[serde(deny_unknown_fields)]
 struct Run {
     method: String,
+    /// WDAG: the world-state search (`goal-directed`, the default, or
+    /// `breadth-first`).
+    #[serde(default)]
+    search: Option<String>,
+    /// WDAG: the goal-directed search's weight (default 1).
+    #[serde(default)]
+    weight: Option<f64>,
+    /// WDAG, goal-directed: at most this many world states' layers built
+    /// (the search is lazy).
+    #[serde(default)]
+    max_states_expanded: Option<usize>,
+    /// The best strategy's number of non-movement steps.
+    #[serde(default)]
+    best_actions: Option<usize>,
     strategies: usize,
     feasible: Vec<bool>,
     best: Option<usize>,
@@ -107,6 +121,13 @@ fn check_run(
     planner: &actgraph::Planner,
 ) -> anyhow::Result<Vec<Row>> {
     let scene_path = file.parent().expect("expectation in a folder").join(&exp.scene);
+    let mut planner = planner.clone();
+    planner.states.search = match run.search.as_deref() {
+        None | Some("goal-directed") => actgraph::builder::StateSearch::GoalDirected,
+        Some("breadth-first") => actgraph::builder::StateSearch::BreadthFirst,
+        Some(other) => bail!("{}: unknown search '{other}'", file.display()),
+    };
+    planner.states.weight = run.weight.unwrap_or(1.0);
     let session = planner.load(&scene_path).map_err(|e| anyhow::anyhow!("{e}"))?;
     let scene = session.scene();
     let Some(method) = Method::from_name(&run.method) else {
@@ -161,6 +182,23 @@ fn check_run(
         }
     }
     let wdag = planned.built.states.as_ref();
+    if let Some(max) = run.max_states_expanded {
+        match wdag.and_then(|w| w.search.as_ref()) {
+            Some(search) if search.states_expanded <= max => {}
+            Some(search) => {
+                general.push(format!("{} states expanded, expected at most {max}", search.states_expanded))
+            }
+            None => general.push("no goal-directed search report".to_string()),
+        }
+    }
+    if let Some(want) = run.best_actions {
+        let got = planned.best.map_or(0, |b| {
+            planned.strategies[b - 1].steps.iter().filter(|st| st.action != "movement").count()
+        });
+        if got != want {
+            general.push(format!("{got} actions in the best strategy, expected {want}"));
+        }
+    }
     if let Some([lo, hi]) = run.world_states {
         let n = wdag.map_or(graph.layers.len(), |w| w.world_states);
         if n < lo || n > hi {
@@ -266,7 +304,11 @@ fn check_run(
         rows.push(Row {
             fixture: fixture.clone(),
             table: exp.table.clone().unwrap_or_default(),
-            method: run.method.clone(),
+            method: match (run.search.as_deref(), run.weight) {
+                (Some("breadth-first"), _) => format!("{} bfs", run.method),
+                (_, Some(w)) if w != 1.0 => format!("{} w={w}", run.method),
+                _ => run.method.clone(),
+            },
             strategy: k + 1,
             feasible,
             cost,

@@ -245,6 +245,23 @@ impl ActionGraph {
         });
     }
 
+    /// Adds a one-way link out of the node `a` an action edge arrives at
+    /// into the movement node `b`: the robot leaves from there, but no
+    /// other path passes through it, so a layer's paths do not depend on
+    /// which other layers lead into it.
+    pub fn add_exit_link(&mut self, a: NodeId, b: NodeId) {
+        let cost = (self.nodes[b as usize].position - self.nodes[a as usize].position).norm();
+        self.edges.push(Edge {
+            from: a,
+            to: b,
+            cost,
+            kind: EdgeKind::Link,
+            action: MOVEMENT.into(),
+            target: None,
+            undirected: false,
+        });
+    }
+
     /// Adds a zero-cost directed arrival edge into a relation-only goal node.
     pub fn add_arrival(&mut self, from: NodeId, goal: NodeId) {
         self.edges.push(Edge {

@@ -21,8 +21,8 @@ pub use graph::{
     ReplacedObject,
 };
 pub use layered::{
-    ActionBuild, BuildError, BuildInput, DEFAULT_MAX_WORLD_STATES, StateInfo, StateSettings, StatesInfo,
-    build_action_graph,
+    ActionBuild, BuildError, BuildInput, DEFAULT_MAX_WORLD_STATES, SearchReport, StateInfo, StateSearch,
+    StateSettings, StatesInfo, StopReason, build_action_graph,
 };
 pub use method::Method;
 pub use movement::{MovementGraph, build_movement_graph};

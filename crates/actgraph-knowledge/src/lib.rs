@@ -22,6 +22,7 @@ pub mod error;
 pub mod load;
 pub mod model;
 pub mod plugin;
+pub mod ranges;
 pub mod record;
 pub mod wdag;
 

@@ -85,12 +85,9 @@ impl AffordanceKnowledge {
             if a.target.trim().is_empty() {
                 return Err(o.error(f("target"), "must not be empty"));
             }
-            if !a.appropriate_distance.is_finite() || a.appropriate_distance < 0.0 {
-                return Err(o.error(f("appropriate_distance"), "must be a finite number >= 0"));
-            }
-            if !a.cost.is_finite() || a.cost < 0.0 {
-                return Err(o.error(f("cost"), "must be a finite number >= 0"));
-            }
+            crate::ranges::distance(a.appropriate_distance)
+                .map_err(|m| o.error(f("appropriate_distance"), m))?;
+            crate::ranges::cost(a.cost).map_err(|m| o.error(f("cost"), m))?;
             if a.influenced.trim().is_empty() {
                 return Err(o.error(f("influenced"), "must be 'target' or an object label"));
             }
@@ -115,10 +112,11 @@ impl AffordanceKnowledge {
             }
             if let Some(near) = &aff.object_set.near {
                 let [lo, hi] = near.range;
-                if !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && lo <= hi) {
+                let max = crate::ranges::MAX_ACTION_DISTANCE;
+                if !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && lo <= hi && hi <= max) {
                     return Err(o.error(
                         f("object_set.near.range"),
-                        "must be [min, max] with 0 <= min <= max, finite",
+                        format!("must be [min, max] with 0 <= min <= max <= {max} m, finite"),
                     ));
                 }
             }

@@ -127,6 +127,18 @@ pub trait ActionPlugin: Send + Sync + fmt::Debug {
         declared
     }
 
+    /// Whether the plugin does what its record says and nothing more: its
+    /// [`ActionPlugin::effect`] returns the declared change unchanged and
+    /// its [`ActionPlugin::execution_poses`] lie within the record's
+    /// `appropriate_distance` of the target's outline. The goal-directed
+    /// world-state search reads its lower bound from the records of the
+    /// plugins that say yes (`docs/wdag.md`, "The lower bound"); a plugin
+    /// that overrides either method with something else must say no, or
+    /// the search may miss the cheapest plan. Default: yes.
+    fn follows_record(&self) -> bool {
+        true
+    }
+
     /// For a prohibition: the discs the robot's footprint must stay out of
     /// around the protected object. Default: one disc covering the
     /// keep-out zone ([`Prohibition::zone_disc`]).

@@ -26,9 +26,10 @@ pub const DEFAULT_MAX_OBJECTS: usize = 1_000;
 /// Default cap on the pixels of a ROS map image: 16 000 000 (4000 x 4000,
 /// 200 m x 200 m at 0.05 m).
 pub const DEFAULT_MAX_MAP_PIXELS: usize = 16_000_000;
-/// Default cap on the world states (layers) the WDAG builder expands
-/// (the builder's own default bound).
-pub const DEFAULT_MAX_WORLD_STATES: usize = 64;
+/// Default cap on the world states whose layer the world-state search
+/// builds (the goal-directed search's budget; the breadth-first search's
+/// bound on layers).
+pub const DEFAULT_MAX_WORLD_STATES: usize = 20_000;
 /// Default cap on the nodes of the action graph, all layers together.
 pub const DEFAULT_MAX_GRAPH_NODES: usize = 1_000_000;
 

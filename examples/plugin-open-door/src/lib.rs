@@ -37,6 +37,11 @@ impl ActionPlugin for OpenDoor {
         ctx.state.object_state(target).is_none() && matches!(ctx.state.shape(target), Some(Shape::Box(_)))
     }
 
+    /// The effect is the plugin's own (a new shape), not the record's.
+    fn follows_record(&self) -> bool {
+        false
+    }
+
     /// The door is `open`, with the open leaf as its shape.
     fn effect(&self, ctx: &MatchContext<'_>, mut declared: StateChange) -> StateChange {
         if let Some(Shape::Box([w, t])) = ctx.state.shape(ctx.target()) {

@@ -73,11 +73,34 @@ struct Build<'a, 'i> {
     bound_hit: bool,
     unexpanded: usize,
     namo_choice: Option<String>,
+    /// The states the graph may hold (None: every state within the bounds).
+    allowed: Option<StateSet>,
 }
 
-/// Builds the graph (see the module documentation of [`super`]).
-pub(crate) fn build(input: &BuildInput<'_>, policy: Policy) -> Result<ActionBuild, BuildError> {
-    let model = WorldModel::from_scene(input.scene, &input.states.scene_graph)?;
+/// What the goal-directed search hands over: the states the graph may
+/// hold (those of the best plan) and the configurations it made, so that
+/// every layer has the movement graph the search measured.
+pub(crate) struct Seed {
+    /// The world states the graph may hold; a match leading elsewhere gets
+    /// no action edge.
+    pub(crate) allowed: StateSet,
+    /// Obstacle configurations already made, with how.
+    pub(crate) configs: Vec<(Configuration, Made)>,
+    /// The world model the allowed states belong to.
+    pub(crate) model: std::sync::Arc<WorldModel>,
+}
+
+/// Builds the graph (see the module documentation of [`super`]); with a
+/// [`Seed`], only the seed's states and with its configurations.
+pub(crate) fn build(
+    input: &BuildInput<'_>,
+    policy: Policy,
+    seed: Option<Seed>,
+) -> Result<ActionBuild, BuildError> {
+    let model = match &seed {
+        Some(s) => s.model.clone(),
+        None => WorldModel::from_scene(input.scene, &input.states.scene_graph)?,
+    };
     let w0 = model.initial_state();
     let mut b = Build {
         input,
@@ -99,7 +122,16 @@ pub(crate) fn build(input: &BuildInput<'_>, policy: Policy) -> Result<ActionBuil
         bound_hit: false,
         unexpanded: 0,
         namo_choice: None,
+        allowed: None,
     };
+    if let Some(seed) = seed {
+        for (config, how) in seed.configs {
+            b.config_by_signature.insert(config.signature.clone(), b.configs.len());
+            b.made.push(how.name());
+            b.configs.push(config);
+        }
+        b.allowed = Some(seed.allowed);
+    }
     b.states.insert(w0.clone());
     b.found.push(Discovered { state: w0.clone(), parent: None, depth: 0 });
     let mut level_start = 0;
@@ -167,7 +199,10 @@ impl Build<'_, '_> {
             } else if let Some(&n) = index_of_new.get(&pending.signature) {
                 chosen.push((true, n));
             } else {
-                let parent = self.found[j].parent.map(|p| self.config_of[p as usize]);
+                // patched from the initial configuration, so that a
+                // configuration's movement graph depends on its obstacles
+                // alone, not on the order the states were found in
+                let parent = (!self.configs.is_empty()).then_some(0);
                 index_of_new.insert(pending.signature.clone(), new.len());
                 chosen.push((true, new.len()));
                 new.push((pending, parent));
@@ -330,8 +365,8 @@ impl Build<'_, '_> {
         if placed.kept.is_empty() {
             return Ok(Some(summary));
         }
-        let Some(to) = self.lead(j, depth, w, m)? else { return Ok(Some(summary)) };
-        summary.leads_to = to as u32;
+        let to = self.lead(j, depth, w, m)?;
+        summary.leads_to = to.unwrap_or(j) as u32;
         let base = self.bases[j];
         for p in &placed.kept {
             let node = match self.policy.nodes {
@@ -349,6 +384,9 @@ impl Build<'_, '_> {
                 }
                 n
             });
+            // the node exists even when the bound keeps its edge out, so
+            // that a layer's nodes do not depend on which states are built
+            let Some(to) = to else { continue };
             let (label, target, cost) = (action.label.clone(), target.clone(), action.cost);
             if to == j {
                 self.loops.push(SelfLoop { node: n, label, target, cost });
@@ -387,6 +425,9 @@ impl Build<'_, '_> {
         }
         if let Some(i) = self.states.find(&next) {
             return Ok(Some(i));
+        }
+        if self.allowed.as_ref().is_some_and(|a| a.find(&next).is_none()) {
+            return Ok(None);
         }
         if self.states.len() >= self.input.states.max_world_states.max(1) {
             self.bound_hit = true;
@@ -455,7 +496,7 @@ impl Build<'_, '_> {
                     let n = self.g.add_node(e.pose.position(), e.to, NodeKind::ActionPosition);
                     self.g.nodes[n as usize].collides = !free;
                     for l in links {
-                        self.g.add_link(n, self.bases[k] + l);
+                        self.g.add_exit_link(n, self.bases[k] + l);
                     }
                     if self.policy.nodes == NodeSharing::ByPosition {
                         self.at_position.insert((e.to, bits2(&e.pose)), n);
@@ -496,6 +537,7 @@ impl Build<'_, '_> {
             movement_graphs: self.made.iter().map(|s| s.to_string()).collect(),
             dropped_arrivals: dropped,
             states: self.info,
+            search: None,
         };
         let world_states = self.found.into_iter().map(|d| d.state).collect();
         Ok(ActionBuild { graph: self.g, obstacles, world_states, info })

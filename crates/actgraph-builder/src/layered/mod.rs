@@ -42,6 +42,7 @@
 
 pub(crate) mod configuration;
 mod expand;
+mod lazy;
 mod namo;
 pub(crate) mod placement;
 pub(crate) mod positions;
@@ -51,12 +52,103 @@ use crate::method::Method;
 use crate::settings::MovementSettings;
 use actgraph_geometry::ObstacleSet;
 use actgraph_knowledge::{ActionRegistry, Knowledge, KnowledgeError, KnowledgeKind};
-use actgraph_scene::scene_graph::{SceneGraphSettings, WorldState};
+use actgraph_scene::scene_graph::{SceneGraphSettings, StateSet, WorldState};
 use actgraph_scene::{Scene, SceneError, WorldGeometry};
 use serde::{Deserialize, Serialize};
 
-/// Default bound on the number of world states (layers).
-pub const DEFAULT_MAX_WORLD_STATES: usize = 64;
+/// Default bound on the number of world states: the layers the
+/// goal-directed search builds, or the layers of the breadth-first search.
+pub const DEFAULT_MAX_WORLD_STATES: usize = actgraph_scene::limits::DEFAULT_MAX_WORLD_STATES;
+
+/// How the world states of Chapter 3 knowledge are searched.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StateSearch {
+    /// A\* over world states and robot positions with an admissible lower
+    /// bound; a state's layer is built when the search reaches it, and the
+    /// graph holds the layers of the best plan's states (issue 15).
+    #[default]
+    GoalDirected,
+    /// Every reachable state, level by level, up to the bound; the graph
+    /// holds them all (the dissertation's Algorithm 4, Figs. 3.8-3.12).
+    BreadthFirst,
+}
+
+impl StateSearch {
+    /// The name used on the command line and in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            StateSearch::GoalDirected => "goal-directed",
+            StateSearch::BreadthFirst => "breadth-first",
+        }
+    }
+}
+
+/// Which budget stopped the goal-directed search.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopReason {
+    /// [`StateSettings::max_world_states`] layers were built.
+    MaxWorldStates,
+    /// [`StateSettings::time_budget_ms`] ran out.
+    TimeBudget,
+}
+
+impl StopReason {
+    /// What stopped the search and how to raise it, for reports.
+    pub fn explain(self, states: &StateSettings) -> String {
+        match self {
+            StopReason::MaxWorldStates => format!(
+                "the search stopped at the budget of {} world states (max_world_states) before it reached the goal; \
+                 raise it with --max-world-states N or the scene's \"limits\": {{\"max_world_states\": N}}, \
+                 or search faster and bounded-suboptimal with --weight 1.5",
+                states.max_world_states
+            ),
+            StopReason::TimeBudget => format!(
+                "the search stopped at the time budget of {} ms (time_budget_ms) before it reached the goal; \
+                 raise it with --time-budget-ms MS, or search faster and bounded-suboptimal with --weight 1.5",
+                states.time_budget_ms.unwrap_or_default()
+            ),
+        }
+    }
+}
+
+/// What the goal-directed search did, for reports.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SearchReport {
+    /// `goal-directed`.
+    pub search: &'static str,
+    /// The weight `w` of the bound (1: optimal; the plan costs at most `w`
+    /// times the optimum).
+    pub weight: f64,
+    /// World states whose layer was built (association, positions).
+    pub states_expanded: usize,
+    /// World states seen (expanded or waiting).
+    pub states_generated: usize,
+    /// (world state, robot position) pairs expanded.
+    pub pairs_expanded: usize,
+    /// Distinct obstacle configurations whose movement graph was made.
+    pub layers_built: usize,
+    /// The plan's cost in the search's metric (movement-graph paths), if a
+    /// plan was returned.
+    pub cost: Option<f64>,
+    /// Other plans within [`StateSettings::alternatives_margin`] of the
+    /// best whose states the graph holds too.
+    pub alternatives: usize,
+    /// A proven lower bound on every plan's cost in the same metric (the
+    /// cost itself when the search finished with weight 1).
+    pub lower_bound: Option<f64>,
+    /// Which budget stopped the search, if one did.
+    pub stopped_by: Option<StopReason>,
+    /// Whether the bound sums the needed actions' costs (else their maximum).
+    pub bound_sums_actions: bool,
+    /// Whether the bound counts actions at all (every plugin follows its record).
+    pub bound_uses_actions: bool,
+    /// Wall time of the search, milliseconds (not in the JSON report, which
+    /// is byte-identical across runs apart from `timing_ms`).
+    #[serde(skip)]
+    pub time_ms: f64,
+}
 
 /// Settings of the search over world states.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -75,6 +167,23 @@ pub struct StateSettings {
     /// At most this many nodes in the whole graph (all layers); more is an
     /// error ([`BuildError::Limit`]) rather than an out-of-memory abort.
     pub max_graph_nodes: usize,
+    /// How the world states are searched (Chapter 3 knowledge, `full`).
+    pub search: StateSearch,
+    /// Weight `w >= 1` of the goal-directed search's bound: 1 is optimal,
+    /// larger is faster and costs at most `w` times the optimum.
+    pub weight: f64,
+    /// Stop the goal-directed search after this many milliseconds (None:
+    /// no time budget).
+    pub time_budget_ms: Option<u64>,
+    /// After the best plan, the goal-directed search (weight 1) goes on to
+    /// the plans whose cost along the graph's edges is within this fraction
+    /// of the best, and the graph holds their states too, so that the
+    /// any-angle search and the shortening pick among them (0: the best
+    /// plan's states only).
+    pub alternatives_margin: f64,
+    /// When a budget stops the goal-directed search, return the best plan
+    /// found so far (with its cost and the proven lower bound) instead of none.
+    pub anytime: bool,
     /// How the scene graph of a world state is made (the `around` /
     /// `beside` bands, the pose grid of world-state equality).
     #[serde(skip)]
@@ -88,6 +197,11 @@ impl Default for StateSettings {
             max_depth: None,
             keep_out: None,
             max_graph_nodes: actgraph_scene::limits::DEFAULT_MAX_GRAPH_NODES,
+            search: StateSearch::GoalDirected,
+            weight: 1.0,
+            time_budget_ms: None,
+            alternatives_margin: 0.1,
+            anytime: false,
             scene_graph: SceneGraphSettings::default(),
         }
     }
@@ -193,6 +307,8 @@ pub struct StatesInfo {
     pub dropped_arrivals: usize,
     /// Per layer.
     pub states: Vec<StateInfo>,
+    /// What the goal-directed search did (None for the breadth-first one).
+    pub search: Option<SearchReport>,
 }
 
 /// A built action graph.
@@ -268,5 +384,20 @@ impl Policy {
 /// comparisons and refused for Chapter 3 knowledge.
 pub fn build_action_graph(input: &BuildInput<'_>, method: Method) -> Result<ActionBuild, BuildError> {
     let policy = Policy::of(input.knowledge.kind, method, input.states)?;
-    expand::build(input, policy)
+    let goal_directed = input.knowledge.kind == KnowledgeKind::Relational
+        && method == Method::Full
+        && input.states.search == StateSearch::GoalDirected;
+    if !goal_directed {
+        return expand::build(input, policy, None);
+    }
+    let found = lazy::search(input, policy)?;
+    let path = found.path.clone().unwrap_or_else(|| vec![found.model.initial_state()]);
+    let mut allowed = StateSet::new();
+    for w in path.into_iter().chain(found.alternatives.iter().flatten().cloned()) {
+        allowed.insert(w);
+    }
+    let seed = expand::Seed { allowed, configs: found.configs, model: found.model };
+    let mut built = expand::build(input, policy, Some(seed))?;
+    built.info.search = Some(found.report);
+    Ok(built)
 }

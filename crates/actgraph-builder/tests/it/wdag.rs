@@ -6,7 +6,8 @@
 
 use crate::common::registry;
 use actgraph_builder::{
-    ActionBuild, BuildInput, EdgeKind, Method, MovementSettings, NodeKind, StateSettings, build_action_graph,
+    ActionBuild, BuildInput, EdgeKind, Method, MovementSettings, NodeKind, StateSearch, StateSettings,
+    build_action_graph,
 };
 use actgraph_knowledge::{ActionRegistry, load_knowledge};
 use actgraph_scene::KnowledgeSource;
@@ -81,7 +82,8 @@ fn build(scene: &Scene, max: usize) -> ActionBuild {
         load_knowledge(&KnowledgeSource::File(knowledge_path()), &scene.source).expect("knowledge loads");
     let plugins = ActionRegistry::from_inventory().expect("plugins");
     let world = WorldGeometry::new(scene, &WorldGeometrySettings::default());
-    let states = StateSettings { max_world_states: max, ..Default::default() };
+    let states =
+        StateSettings { max_world_states: max, search: StateSearch::BreadthFirst, ..Default::default() };
     let settings = MovementSettings::default();
     let input = BuildInput {
         scene,

@@ -333,7 +333,31 @@ fn inline_knowledge_with_a_wrong_value() {
             r#", "knowledge": {"actions": [{"label": "speech1", "target": "person", "appropriate_distance": 0.8, "cost": -1.0}]}"#,
         ),
     );
-    bad(s(&scene), "knowledge.actions[0].cost", &["finite number >= 0"]);
+    bad(s(&scene), "knowledge.actions[0].cost", &["finite number in [0, 1000000]"]);
+}
+
+#[test]
+fn knowledge_distances_and_costs_have_upper_bounds() {
+    let dir = TempDir::new("knowledge-upper-bounds");
+    let cases = [
+        (
+            r#""appropriate_distance": 800.0, "cost": 1.0"#,
+            "knowledge.actions[0].appropriate_distance",
+            "[0, 100] m",
+        ),
+        (r#""appropriate_distance": 0.8, "cost": 1e300"#, "knowledge.actions[0].cost", "[0, 1000000]"),
+    ];
+    for (i, (numbers, field, words)) in cases.into_iter().enumerate() {
+        let knowledge = format!(
+            r#", "knowledge": {{"actions": [{{"label": "speech1", "target": "person", {numbers}}}]}}"#
+        );
+        let scene = dir.write(&format!("upper-{i}.json"), scene_with(&knowledge));
+        bad(s(&scene), field, &[words]);
+    }
+    let near = r#", "knowledge": {"actions": [{"label": "speech1", "target": "person", "appropriate_distance": 0.8, "cost": 1.0}],
+        "affordances": [{"action": "speech1", "requires": ["speech"], "object_set": {"label": "person", "near": {"label": "chair", "range": [0.5, 1000.0]}}}]}"#;
+    let scene = dir.write("upper-near.json", scene_with(near));
+    bad(s(&scene), "knowledge.affordances[0].object_set.near.range", &["<= 100 m"]);
 }
 
 #[test]
@@ -544,11 +568,37 @@ fn limits_on_the_command_line_override_the_scene_and_name_themselves() {
     let run = actgraph(["plan", "fixtures/scenes/default.json", "--limit", "max_nodes=10"]);
     assert_eq!(run.code, Some(2), "{run:#?}");
     assert!(run.stderr.contains("--limit: unknown limit 'max_nodes'"), "{}", run.stderr);
-    // max_world_states bounds the world-state search
+    // max_world_states is the goal-directed search's budget: exit 3, and the reason says so
+    for flags in [["--limit", "max_world_states=2"], ["--max-world-states", "2"]] {
+        let mut args = vec!["plan", "fixtures/scenes/wdag-c-push-chair.json", "--json"];
+        args.extend(flags);
+        let r = json_without_timing(&stdout_of(&args, 3));
+        assert_eq!(r["graph"]["search"]["stopped_by"], "max_world_states");
+        assert_eq!(r["graph"]["search"]["states_expanded"], 2);
+        let reason = r["reason"].as_str().unwrap();
+        assert!(
+            reason.contains("budget of 2 world states") && reason.contains("--max-world-states N"),
+            "{reason}"
+        );
+    }
+    // and the breadth-first search's bound on layers
     let r = json_without_timing(&stdout_of(
-        &["plan", "fixtures/scenes/wdag-c-push-chair.json", "--json", "--limit", "max_world_states=2"],
+        &[
+            "plan",
+            "fixtures/scenes/wdag-c-push-chair.json",
+            "--json",
+            "--search",
+            "breadth-first",
+            "--max-world-states",
+            "2",
+        ],
         3,
     ));
     assert_eq!(r["graph"]["world_states"], 2);
     assert_eq!(r["graph"]["bound_hit"], true);
+    assert!(r["reason"].as_str().unwrap().contains("built breadth-first"), "{}", r["reason"]);
+    // a weight out of range is bad input
+    let run = actgraph(["plan", "fixtures/scenes/wdag-c-push-chair.json", "--weight", "0.5"]);
+    assert_eq!(run.code, Some(2), "{run:#?}");
+    assert!(run.stderr.contains("--weight: must be a number in [1, 100]"), "{}", run.stderr);
 }

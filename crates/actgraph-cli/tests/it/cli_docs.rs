@@ -128,10 +128,25 @@ fn the_contract_s_command_table_matches_the_help() {
 fn the_help_parser_sees_the_flags() {
     // guards the checks above against a parser that finds nothing
     let (plan, values) = command_help("plan");
-    let want: BTreeSet<String> =
-        ["--method", "--json", "--svg", "--no-shorten", "--limit"].map(String::from).into();
+    let want: BTreeSet<String> = [
+        "--method",
+        "--json",
+        "--svg",
+        "--no-shorten",
+        "--limit",
+        "--search",
+        "--max-world-states",
+        "--time-budget-ms",
+        "--anytime",
+        "--weight",
+    ]
+    .map(String::from)
+    .into();
     assert_eq!(plan, Synopsis { flags: want, positionals: 1 });
-    assert_eq!(values, ["full", "geometric", "association", "namo", "prior-only"]);
+    assert_eq!(
+        values,
+        ["full", "geometric", "association", "namo", "prior-only", "goal-directed", "breadth-first"]
+    );
     let (fit, _) = command_help("fit-model");
     assert!(fit.flags.contains("--model") && fit.flags.contains("--params"), "{fit:?}");
     let (plugins, _) = command_help("plugins");

@@ -40,6 +40,9 @@ fn text_report_names_targets_and_changes() {
     assert!(out.contains("push to chair1"), "{out}");
     assert!(out.contains("pick_up to bottle1"), "{out}");
     assert!(out.contains("chair1 removed"), "{out}");
+    assert!(out.contains("best: strategy 2"), "{out}");
+    // breadth first, every state is a layer and a strategy
+    let out = stdout_of(&["plan", "fixtures/scenes/wdag-c-push-chair.json", "--search", "breadth-first"], 0);
     assert!(out.contains("best: strategy 3"), "{out}");
 }
 

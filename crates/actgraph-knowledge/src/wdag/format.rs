@@ -106,9 +106,16 @@ struct RawAction {
     action_model: Option<String>,
 }
 
-/// A finite number ≥ 0, or an error naming the field.
-pub(crate) fn non_negative(ctx: &Ctx, field: &str, v: f64) -> Result<f64, SceneError> {
-    if v.is_finite() && v >= 0.0 { Ok(v) } else { Err(ctx.err(field, "must be a finite number >= 0")) }
+/// A distance in [0, [`crate::ranges::MAX_ACTION_DISTANCE`]] metres, or an
+/// error naming the field.
+pub(crate) fn distance(ctx: &Ctx, field: &str, v: f64) -> Result<f64, SceneError> {
+    crate::ranges::distance(v).map_err(|m| ctx.err(field, m))
+}
+
+/// A cost in [0, [`crate::ranges::MAX_ACTION_COST`]], or an error naming the
+/// field.
+pub(crate) fn cost(ctx: &Ctx, field: &str, v: f64) -> Result<f64, SceneError> {
+    crate::ranges::cost(v).map_err(|m| ctx.err(field, m))
 }
 
 /// Parses one record of the own format.
@@ -236,7 +243,7 @@ pub(crate) fn parse_action(v: &serde_json::Value, ctx: &Ctx) -> Result<WdagActio
                     ctx.err("appropriate_distance", "missing: the distance d^a from the target, metres")
                 );
             };
-            appropriate_distance = Some(non_negative(ctx, "appropriate_distance", d)?);
+            appropriate_distance = Some(distance(ctx, "appropriate_distance", d)?);
         }
         ActionKind::Prohibition => {
             if effect.is_some() {
@@ -257,9 +264,9 @@ pub(crate) fn parse_action(v: &serde_json::Value, ctx: &Ctx) -> Result<WdagActio
     let Some(cost) = cost else {
         return Err(ctx.err("cost", "missing: the cost in metre-equivalents"));
     };
-    let cost = non_negative(ctx, "cost", cost)?;
+    let cost = self::cost(ctx, "cost", cost)?;
     if let Some(k) = raw.keep_out {
-        non_negative(ctx, "keep_out", k)?;
+        distance(ctx, "keep_out", k)?;
     }
     let action_positions = raw.action_positions.unwrap_or(DEFAULT_ACTION_POSITIONS);
     if !(1..=MAX_ACTION_POSITIONS).contains(&action_positions) {

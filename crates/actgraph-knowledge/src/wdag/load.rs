@@ -1,7 +1,7 @@
 //! Loading WDAG knowledge in either format, detected by shape.
 
 use super::action::{ActionKind, DEFAULT_KEEP_OUT, WdagAction, WdagKnowledge};
-use super::format::{Ctx, non_negative, parse_action};
+use super::format::{Ctx, distance, parse_action};
 use super::matrix;
 use actgraph_scene::{KnowledgeSource, SceneError};
 use serde::Deserialize;
@@ -72,7 +72,7 @@ pub fn parse_wdag_knowledge(value: &Value, file: &Path, prefix: &str) -> Result<
         }
     };
     let keep_out = match raw.keep_out {
-        Some(k) => non_negative(&top, "keep_out", k)?,
+        Some(k) => distance(&top, "keep_out", k)?,
         None => DEFAULT_KEEP_OUT,
     };
     let mut actions: Vec<WdagAction> = Vec::with_capacity(raw.actions.len());

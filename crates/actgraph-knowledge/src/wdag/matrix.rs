@@ -14,7 +14,7 @@ use super::action::check_effect_locations;
 use super::action::{
     ActionEffect, ActionKind, DEFAULT_ACTION_POSITIONS, MAX_ACTION_POSITIONS, Role, SourceFormat, WdagAction,
 };
-use super::format::{Ctx, non_negative};
+use super::format::{Ctx, cost, distance};
 use actgraph_scene::SceneError;
 use actgraph_scene::scene_graph::{EffectPattern, Location, Pattern, PatternRelation, Predicate, RoleSpec};
 use serde::Deserialize;
@@ -224,9 +224,9 @@ pub(crate) fn import(v: &Value, ctx: &Ctx) -> Result<WdagAction, SceneError> {
         target: Some(target),
         precondition,
         effect: Some(effect),
-        appropriate_distance: Some(non_negative(ctx, "appropriate_distance", r.appropriate_distance)?),
+        appropriate_distance: Some(distance(ctx, "appropriate_distance", r.appropriate_distance)?),
         action_positions,
-        cost: non_negative(ctx, "cost", r.cost)?,
+        cost: cost(ctx, "cost", r.cost)?,
         keep_out: None,
         action_model: r.action_model,
         format: SourceFormat::Matrix,

@@ -33,6 +33,8 @@ pub(crate) enum Command {
         /// Raise (or lower) a resource limit, NAME=VALUE (repeatable; names: max_grid_cells, max_objects, max_map_pixels, max_world_states, max_graph_nodes).
         #[arg(long = "limit", value_name = "NAME=VALUE")]
         limit: Vec<String>,
+        #[command(flatten)]
+        search: SearchArgs,
     },
     /// Build and describe / draw the action graph only.
     Graph {
@@ -50,6 +52,8 @@ pub(crate) enum Command {
         /// Raise (or lower) a resource limit, NAME=VALUE (repeatable; names: max_grid_cells, max_objects, max_map_pixels, max_world_states, max_graph_nodes).
         #[arg(long = "limit", value_name = "NAME=VALUE")]
         limit: Vec<String>,
+        #[command(flatten)]
+        search: SearchArgs,
     },
     /// List the linked plugins.
     Plugins,
@@ -130,6 +134,44 @@ impl From<MethodArg> for actgraph_builder::Method {
             MethodArg::Association => M::Association,
             MethodArg::Namo => M::Namo,
             MethodArg::PriorOnly => M::PriorOnly,
+        }
+    }
+}
+
+/// How the world states of Chapter 3 knowledge are searched (`plan`, `graph`).
+#[derive(Debug, Clone, clap::Args)]
+pub(crate) struct SearchArgs {
+    /// World-state search: goal-directed (A* with a lower bound, layers built lazily) or breadth-first (every reachable state, the dissertation's Algorithm 4).
+    #[arg(long, value_enum, default_value_t = SearchArg::GoalDirected)]
+    pub(crate) search: SearchArg,
+    /// Build at most N world states' layers (the same as --limit max_world_states=N; default 20000).
+    #[arg(long, value_name = "N")]
+    pub(crate) max_world_states: Option<usize>,
+    /// Stop the goal-directed search after MS milliseconds.
+    #[arg(long, value_name = "MS")]
+    pub(crate) time_budget_ms: Option<u64>,
+    /// When a budget stops the goal-directed search, return the best plan found so far with its proven lower bound.
+    #[arg(long)]
+    pub(crate) anytime: bool,
+    /// Weight W >= 1 of the goal-directed search's bound (weighted A*): the plan costs at most W times the optimum.
+    #[arg(long, value_name = "W", default_value_t = 1.0)]
+    pub(crate) weight: f64,
+}
+
+/// World-state searches (`--search`), mirrored from [`actgraph_builder::StateSearch`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum SearchArg {
+    /// A* over world states and robot positions, lazily (default).
+    GoalDirected,
+    /// Every reachable world state, level by level.
+    BreadthFirst,
+}
+
+impl From<SearchArg> for actgraph_builder::StateSearch {
+    fn from(s: SearchArg) -> Self {
+        match s {
+            SearchArg::GoalDirected => Self::GoalDirected,
+            SearchArg::BreadthFirst => Self::BreadthFirst,
         }
     }
 }

@@ -32,6 +32,10 @@ pub(crate) struct GraphCounts {
     /// WDAG: matches left out by a prohibition, over all layers (`speech person2`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub(crate) prohibited: Option<Vec<String>>,
+    /// WDAG, goal-directed: what the search did (states expanded, layers
+    /// built, the bound, the budget that stopped it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(crate) search: Option<actgraph_builder::SearchReport>,
 }
 
 impl GraphCounts {
@@ -53,6 +57,7 @@ impl GraphCounts {
             bound_hit: None,
             goal_layers: None,
             prohibited: None,
+            search: None,
         }
     }
 
@@ -68,6 +73,7 @@ impl GraphCounts {
             p.sort();
             p.dedup();
             self.prohibited = Some(p);
+            self.search = info.search.clone();
         }
         self
     }

@@ -8,24 +8,28 @@ mod graph;
 mod plan;
 mod plugins;
 
-use crate::cli::args::{Cli, Command};
+use crate::cli::args::{Cli, Command, SearchArgs};
 use crate::cli::context::Input;
 use crate::cli::exit::CliError;
 
 /// Runs the parsed command; returns the exit code on success paths.
 pub(crate) fn run(cli: &Cli, planner: &crate::Planner) -> Result<i32, CliError> {
     match &cli.command {
-        Command::Plan { scene, method, json, svg, no_shorten, limit } => {
-            let scene = Input { path: scene, limits: limit };
-            plan::run(planner, &scene, (*method).into(), *json, svg.as_deref(), !*no_shorten)
+        Command::Plan { scene, method, json, svg, no_shorten, limit, search } => {
+            let (planner, limits) = with_search(planner, limit, search)?;
+            let scene = Input { path: scene, limits: &limits };
+            plan::run(&planner, &scene, (*method).into(), *json, svg.as_deref(), !*no_shorten)
         }
-        Command::Graph { scene, method, json, svg, limit } => graph::run(
-            planner,
-            &Input { path: scene, limits: limit },
-            (*method).into(),
-            *json,
-            svg.as_deref(),
-        ),
+        Command::Graph { scene, method, json, svg, limit, search } => {
+            let (planner, limits) = with_search(planner, limit, search)?;
+            graph::run(
+                &planner,
+                &Input { path: scene, limits: &limits },
+                (*method).into(),
+                *json,
+                svg.as_deref(),
+            )
+        }
         Command::Plugins => plugins::run(planner.plugins()),
         Command::Field { scene, json, png, limit } => {
             field::run(planner, &Input { path: scene, limits: limit }, *json, png.as_deref())
@@ -38,4 +42,29 @@ pub(crate) fn run(cli: &Cli, planner: &crate::Planner) -> Result<i32, CliError> 
             fit_model::run(planner, measurements, model, params.as_deref(), *json, png.as_deref())
         }
     }
+}
+
+/// The planner with the world-state search flags applied, and the
+/// `--limit` assignments with `--max-world-states` added last (it wins).
+fn with_search(
+    planner: &crate::Planner,
+    limits: &[String],
+    args: &SearchArgs,
+) -> Result<(crate::Planner, Vec<String>), CliError> {
+    if !(args.weight.is_finite() && (1.0..=100.0).contains(&args.weight)) {
+        return Err(CliError::BadInput(format!(
+            "--weight: must be a number in [1, 100], got {}",
+            args.weight
+        )));
+    }
+    let mut planner = planner.clone();
+    planner.states.search = args.search.into();
+    planner.states.weight = args.weight;
+    planner.states.time_budget_ms = args.time_budget_ms;
+    planner.states.anytime = args.anytime;
+    let mut limits = limits.to_vec();
+    if let Some(n) = args.max_world_states {
+        limits.push(format!("max_world_states={n}"));
+    }
+    Ok((planner, limits))
 }

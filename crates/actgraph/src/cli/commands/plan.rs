@@ -41,7 +41,7 @@ pub(crate) fn run(
         );
         write_figure(svg_path, fig.as_bytes())?;
     }
-    let reason = best.is_none().then(|| "no strategy reaches the goal".to_string());
+    let reason = best.is_none().then(|| why_no_plan(built.states.as_ref(), &session.states()));
     if json {
         let report = PlanReport {
             scene: &scene.name,
@@ -65,10 +65,11 @@ pub(crate) fn run(
             ms(plan_time),
             scene,
             &planned.warnings,
+            reason.as_deref(),
         ));
     }
-    if best.is_none() {
-        eprintln!("actgraph: {}: no path: no strategy reaches the goal", input.path.display());
+    if let Some(reason) = &reason {
+        eprintln!("actgraph: {}: no path: {reason}", input.path.display());
         return Ok(3);
     }
     Ok(0)
@@ -85,6 +86,7 @@ fn text_report(
     plan_ms: f64,
     scene: &actgraph_scene::Scene,
     warnings: &[String],
+    reason: Option<&str>,
 ) -> String {
     use std::fmt::Write as _;
     let mut o = String::new();
@@ -145,7 +147,7 @@ fn text_report(
             let _ = writeln!(o, "best: strategy {b}");
         }
         None => {
-            let _ = writeln!(o, "best: none (no strategy reaches the goal)");
+            let _ = writeln!(o, "best: none ({})", reason.unwrap_or("no strategy reaches the goal"));
         }
     }
     o
@@ -153,4 +155,29 @@ fn text_report(
 
 fn describe_changes(s: &Strategy) -> String {
     if s.state_changes.is_empty() { String::new() } else { format!(" ({})", s.state_changes.join(", ")) }
+}
+
+/// Why there is no plan: the budget that stopped the search (and how to
+/// raise it), the bound of the breadth-first search, or no way to the goal.
+fn why_no_plan(
+    info: Option<&actgraph_builder::StatesInfo>,
+    states: &actgraph_builder::StateSettings,
+) -> String {
+    match info {
+        Some(i) if i.search.as_ref().is_some_and(|s| s.stopped_by.is_some()) => {
+            let search = i.search.as_ref().expect("checked");
+            let stop = search.stopped_by.expect("checked");
+            let bound = search
+                .lower_bound
+                .map(|b| format!("; every plan costs at least {b:.3} along the graph's edges"))
+                .unwrap_or_default();
+            format!("{}{bound}", stop.explain(states))
+        }
+        Some(i) if i.bound_hit => format!(
+            "no strategy reaches the goal within the {} world states built breadth-first (max_world_states); \
+             raise it with --max-world-states N, or use --search goal-directed",
+            i.max_world_states
+        ),
+        _ => "no strategy reaches the goal".to_string(),
+    }
 }
