@@ -11,7 +11,7 @@
 //!   then `build`, `plan`, `hri` (the potential field's setup) and `approach`;
 //! * re-exports of the types a plugin author or user needs, and the member
 //!   crates under their short names ([`geometry`], [`scene`], [`knowledge`],
-//!   [`builder`], [`planner`](mod@planner), [`hri`], [`render`]);
+//!   [`builder`], [`planner`](mod@planner), [`hri`], [`render`], [`export`]);
 //! * with the default feature `cli`, the `actgraph` command line as a
 //!   library function ([`cli::main_with`]), so a binary that adds its own
 //!   plugin is a few lines:
@@ -40,6 +40,8 @@ pub use session::{Built, Error, Planned, Planner, Session, warnings};
 
 /// The movement graph and the layered action graph.
 pub use actgraph_builder as builder;
+/// Nav2 route graphs, Foxglove MCAP recordings, PDDL.
+pub use actgraph_export as export;
 /// Geometry: points, poses, shapes, footprints, obstacle sets.
 pub use actgraph_geometry as geometry;
 /// Approaching people: reliability models, the potential field, the approach loop.

@@ -10,6 +10,7 @@ mod bad_input;
 mod cli_docs;
 mod common;
 mod determinism;
+mod export;
 mod golden;
 mod outcome;
 mod wdag;

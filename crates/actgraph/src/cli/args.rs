@@ -80,9 +80,32 @@ pub(crate) enum Command {
         /// Draw the trajectory and the reliability over time as PNG.
         #[arg(long, value_name = "FILE")]
         png: Option<PathBuf>,
+        /// Record the run as Foxglove MCAP: robot pose at 10 Hz, people, field and held reliabilities at 5 Hz.
+        #[arg(long, value_name = "FILE")]
+        mcap: Option<PathBuf>,
         /// Seed of the simulated perception noise (default: the HRI knowledge's).
         #[arg(long)]
         seed: Option<u64>,
+        /// Raise (or lower) a resource limit, NAME=VALUE (repeatable; names: max_grid_cells, max_objects, max_map_pixels, max_world_states, max_graph_nodes).
+        #[arg(long = "limit", value_name = "NAME=VALUE")]
+        limit: Vec<String>,
+    },
+    /// Export the graph, the plan or the knowledge for the robot's stack (Nav2 route graph, Foxglove MCAP, PDDL).
+    Export {
+        /// The scene file (JSON or YAML).
+        scene: PathBuf,
+        /// The format: nav2-route (GeoJSON), mcap (Foxglove), pddl (a folder with domain.pddl and problem.pddl).
+        #[arg(long, value_enum)]
+        format: ExportFormat,
+        /// The output file (for pddl: the folder).
+        #[arg(short = 'o', long = "output", value_name = "PATH")]
+        output: PathBuf,
+        /// nav2-route: only the best strategy's route, with its operations.
+        #[arg(long)]
+        plan: bool,
+        /// Which method's graph and plan.
+        #[arg(long, value_enum, default_value_t = MethodArg::Full)]
+        method: MethodArg,
         /// Raise (or lower) a resource limit, NAME=VALUE (repeatable; names: max_grid_cells, max_objects, max_map_pixels, max_world_states, max_graph_nodes).
         #[arg(long = "limit", value_name = "NAME=VALUE")]
         limit: Vec<String>,
@@ -104,6 +127,17 @@ pub(crate) enum Command {
         #[arg(long, value_name = "FILE")]
         png: Option<PathBuf>,
     },
+}
+
+/// Export formats (`export --format`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum ExportFormat {
+    /// A Nav2 Route Server graph (GeoJSON), action edges with operations.
+    Nav2Route,
+    /// A Foxglove MCAP recording (objects per layer, graph, plan, field, frames).
+    Mcap,
+    /// A PDDL domain and problem of Chapter 3 knowledge.
+    Pddl,
 }
 
 /// Planning methods (`--method`), mirrored from [`actgraph_builder::Method`].

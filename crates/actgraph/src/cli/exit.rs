@@ -7,6 +7,8 @@ use std::fmt;
 pub(crate) enum CliError {
     /// Bad input: exit 2.
     BadInput(String),
+    /// Valid input but no strategy reaches the goal: exit 3.
+    NoPlan(String),
     /// Anything else (an output file that cannot be written): exit 1.
     Other(String),
 }
@@ -15,6 +17,7 @@ impl CliError {
     pub(crate) fn code(&self) -> i32 {
         match self {
             CliError::BadInput(_) => 2,
+            CliError::NoPlan(_) => 3,
             CliError::Other(_) => 1,
         }
     }
@@ -23,7 +26,7 @@ impl CliError {
 impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            CliError::BadInput(m) | CliError::Other(m) => write!(f, "{m}"),
+            CliError::BadInput(m) | CliError::NoPlan(m) | CliError::Other(m) => write!(f, "{m}"),
         }
     }
 }

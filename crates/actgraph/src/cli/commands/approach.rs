@@ -7,17 +7,31 @@ use crate::cli::exit::CliError;
 use actgraph_hri::figure::{approach_png, approach_svg};
 use std::path::Path;
 
+/// The files `approach` writes.
+pub(crate) struct Outputs<'a> {
+    pub(crate) svg: Option<&'a Path>,
+    pub(crate) png: Option<&'a Path>,
+    pub(crate) mcap: Option<&'a Path>,
+}
+
 pub(crate) fn run(
     planner: &crate::Planner,
     input: &Input<'_>,
     json: bool,
-    svg: Option<&Path>,
-    png: Option<&Path>,
+    out: &Outputs<'_>,
     seed: Option<u64>,
 ) -> Result<i32, CliError> {
+    let (svg, png) = (out.svg, out.png);
     let (scene, setup) = setup(planner, input)?;
+    let start_ns = super::export::now_ns();
     let report =
         actgraph_hri::run_approach(&scene.name, &setup, scene.robot.pose, &scene.robot.footprint, seed);
+    if let Some(file) = out.mcap {
+        let bytes = actgraph_export::recording::approach_recording(&report, &setup, &Default::default(), start_ns)
+            .and_then(|r| r.finish())
+            .map_err(|e| super::export::export_error(input.path, e))?;
+        super::common::write_file(file, &bytes)?;
+    }
     if svg.is_some() || png.is_some() {
         let po = setup.obstacle_potential();
         if let Some(f) = svg {

@@ -2,6 +2,7 @@
 
 mod approach;
 pub(crate) mod common;
+mod export;
 mod field;
 mod fit_model;
 mod graph;
@@ -30,9 +31,14 @@ pub(crate) fn run(cli: &Cli, planner: &crate::Planner) -> Result<i32, CliError> 
         Command::Field { scene, json, png, limit } => {
             field::run(planner, &Input { path: scene, limits: limit }, *json, png.as_deref())
         }
-        Command::Approach { scene, json, svg, png, seed, limit } => {
+        Command::Approach { scene, json, svg, png, mcap, seed, limit } => {
             let scene = Input { path: scene, limits: limit };
-            approach::run(planner, &scene, *json, svg.as_deref(), png.as_deref(), *seed)
+            let out = approach::Outputs { svg: svg.as_deref(), png: png.as_deref(), mcap: mcap.as_deref() };
+            approach::run(planner, &scene, *json, &out, *seed)
+        }
+        Command::Export { scene, format, output, plan, method, limit } => {
+            let req = export::Request { format: *format, output, plan: *plan, method: (*method).into() };
+            export::run(planner, &Input { path: scene, limits: limit }, &req)
         }
         Command::FitModel { measurements, model, params, json, png } => {
             fit_model::run(planner, measurements, model, params.as_deref(), *json, png.as_deref())
