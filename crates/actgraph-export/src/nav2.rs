@@ -85,7 +85,8 @@ fn edge_feature(e: EdgeOut) -> Value {
         "metadata": e.metadata,
     });
     if let Some((label, metadata)) = e.operation {
-        props["operations"] = json!({label.clone(): {"type": label, "trigger": TRIGGER, "metadata": metadata}});
+        props["operations"] =
+            json!({label.clone(): {"type": label, "trigger": TRIGGER, "metadata": metadata}});
     }
     let (a, b) = (e.from.1, e.to.1);
     json!({
@@ -233,14 +234,16 @@ pub fn route_of_strategy(
         let next_layer = strategy.steps.get(i + 1).map_or(strategy.layer, |n| n.layer);
         let (to, operation, mut m) = match st.kind {
             StepKind::Movement => {
-                let to = st.to.ok_or_else(|| ExportError::NoRoute(format!("step {i}: movement without 'to'")))?;
+                let to =
+                    st.to.ok_or_else(|| ExportError::NoRoute(format!("step {i}: movement without 'to'")))?;
                 let mut m = Map::new();
                 m.insert("kind".into(), json!("movement"));
                 m.insert("layer".into(), json!(st.layer));
                 (node(&mut features, to, st.layer, false), None, m)
             }
             StepKind::Action => {
-                let at = st.at.ok_or_else(|| ExportError::NoRoute(format!("step {i}: action without 'at'")))?;
+                let at =
+                    st.at.ok_or_else(|| ExportError::NoRoute(format!("step {i}: action without 'at'")))?;
                 let target = st.target.as_deref();
                 let influenced = influenced_of(g, st.layer, &st.action, target);
                 let op = operation_metadata(target, influenced, st.layer, next_layer, st.cost);
@@ -336,7 +339,10 @@ mod tests {
         assert_eq!(op["trigger"], "ON_ENTER");
         assert_eq!(op["metadata"]["target"], "chair1");
         assert_eq!(op["metadata"]["influenced"], "chair1");
-        assert_eq!((op["metadata"]["layer_from"].as_u64(), op["metadata"]["layer_to"].as_u64()), (Some(0), Some(1)));
+        assert_eq!(
+            (op["metadata"]["layer_from"].as_u64(), op["metadata"]["layer_to"].as_u64()),
+            (Some(0), Some(1))
+        );
         assert_eq!(action["properties"]["overridable"], false);
         assert_eq!(f[0]["properties"]["metadata"]["start"], true);
         assert_eq!(f[3]["properties"]["metadata"]["goal"], true);

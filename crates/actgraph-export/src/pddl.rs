@@ -150,7 +150,8 @@ impl Regions {
         while ((ext.width() / res).ceil() * (ext.height() / res).ceil()) as usize > s.max_cells {
             res *= 2.0;
         }
-        let (nx, ny) = ((ext.width() / res).ceil().max(1.0) as usize, (ext.height() / res).ceil().max(1.0) as usize);
+        let (nx, ny) =
+            ((ext.width() / res).ceil().max(1.0) as usize, (ext.height() / res).ceil().max(1.0) as usize);
         let min = ext.min;
         let free = free_cells(obstacles, footprint, min, res, nx, ny, None);
         let comp = components(&free, nx, ny);
@@ -158,7 +159,10 @@ impl Regions {
     }
 
     fn center(&self, k: usize) -> Point {
-        Point::new(self.min.x + (k % self.nx) as f64 * self.res + 0.5 * self.res, self.min.y + (k / self.nx) as f64 * self.res + 0.5 * self.res)
+        Point::new(
+            self.min.x + (k % self.nx) as f64 * self.res + 0.5 * self.res,
+            self.min.y + (k / self.nx) as f64 * self.res + 0.5 * self.res,
+        )
     }
 
     fn cell_of(&self, p: &Point) -> Option<usize> {
@@ -306,8 +310,14 @@ fn passages_of(
 fn reached_regions(r: &Regions, shape: &PlacedShape, reach: f64) -> BTreeSet<u32> {
     let bb = shape.aabb().inflated(reach + r.res);
     let mut out = BTreeSet::new();
-    let (x0, x1) = (((bb.min.x - r.min.x) / r.res).floor().max(0.0) as usize, (((bb.max.x - r.min.x) / r.res).ceil().max(0.0) as usize).min(r.nx));
-    let (y0, y1) = (((bb.min.y - r.min.y) / r.res).floor().max(0.0) as usize, (((bb.max.y - r.min.y) / r.res).ceil().max(0.0) as usize).min(r.ny));
+    let (x0, x1) = (
+        ((bb.min.x - r.min.x) / r.res).floor().max(0.0) as usize,
+        (((bb.max.x - r.min.x) / r.res).ceil().max(0.0) as usize).min(r.nx),
+    );
+    let (y0, y1) = (
+        ((bb.min.y - r.min.y) / r.res).floor().max(0.0) as usize,
+        (((bb.max.y - r.min.y) / r.res).ceil().max(0.0) as usize).min(r.ny),
+    );
     for iy in y0..y1 {
         for ix in x0..x1 {
             let k = iy * r.nx + ix;
@@ -330,7 +340,10 @@ pub fn pddl(input: &PddlInput<'_>) -> Result<Pddl, ExportError> {
     }
     let goal = &scene.task.goal;
     if goal.position.is_none() && goal.relations.is_empty() {
-        return Err(ExportError::bad("task.goal", "the PDDL problem needs a goal position or goal relations"));
+        return Err(ExportError::bad(
+            "task.goal",
+            "the PDDL problem needs a goal position or goal relations",
+        ));
     }
     let model = w0.model();
     let records: Vec<(&actgraph_knowledge::Action, &actgraph_knowledge::wdag::WdagAction)> = knowledge
@@ -349,14 +362,16 @@ pub fn pddl(input: &PddlInput<'_>) -> Result<Pddl, ExportError> {
     }
     let labels: Vec<&str> = labels.into_iter().collect();
     let type_names = unique_names(labels.iter().copied(), &["object", "region", "thing"]);
-    let type_of: BTreeMap<&str, &str> = labels.iter().copied().zip(type_names.iter().map(String::as_str)).collect();
+    let type_of: BTreeMap<&str, &str> =
+        labels.iter().copied().zip(type_names.iter().map(String::as_str)).collect();
     let ids: Vec<ObjectId> = model.ids().collect();
     let object_names = unique_names(ids.iter().map(|&id| model.name(id)), &[]);
     let name_of = |id: ObjectId| object_names[ids.iter().position(|&i| i == id).expect("model id")].as_str();
     let action_names = unique_names(records.iter().map(|(a, _)| a.label.as_str()), &[MOVEMENT]);
 
     // predicates: every relation of the knowledge, W_0 and the goal
-    let mut predicates: BTreeSet<String> = w0.relations().iter().map(|t| predicate_name(&t.predicate)).collect();
+    let mut predicates: BTreeSet<String> =
+        w0.relations().iter().map(|t| predicate_name(&t.predicate)).collect();
     for (_, w) in &records {
         predicates.extend(w.precondition.relations().iter().map(|r| predicate_name(&r.predicate)));
         if let Some(e) = &w.effect {
@@ -375,7 +390,10 @@ pub fn pddl(input: &PddlInput<'_>) -> Result<Pddl, ExportError> {
     let goal_region = match goal.position {
         None => None,
         Some(p) => Some(regions.region_of(&p).ok_or_else(|| {
-            ExportError::bad("task.goal.position", "the footprint fits nowhere near the goal on the region grid")
+            ExportError::bad(
+                "task.goal.position",
+                "the footprint fits nowhere near the goal on the region grid",
+            )
         })?),
     };
     let deleted_labels: BTreeSet<&str> = records
@@ -439,8 +457,13 @@ pub fn pddl(input: &PddlInput<'_>) -> Result<Pddl, ExportError> {
 
     // ---- domain
     let mut d = String::new();
-    let _ = writeln!(d, "; actgraph: the symbolic side of {} (Chapter 3 knowledge)", knowledge.file.display());
-    let _ = writeln!(d, "; for the scene {}; regions and reach come from the scene's geometry in W_0", scene.name);
+    let _ =
+        writeln!(d, "; actgraph: the symbolic side of {} (Chapter 3 knowledge)", knowledge.file.display());
+    let _ = writeln!(
+        d,
+        "; for the scene {}; regions and reach come from the scene's geometry in W_0",
+        scene.name
+    );
     let _ = writeln!(d, "(define (domain {})", pddl_name(&format!("actgraph-{}", scene.name)));
     let _ = writeln!(d, "  (:requirements :strips :typing)");
     let _ = writeln!(d, "  (:types region thing - object\n    {} - thing)", type_names.join(" "));
@@ -448,8 +471,10 @@ pub fn pddl(input: &PddlInput<'_>) -> Result<Pddl, ExportError> {
     for p in &predicates {
         let _ = writeln!(d, "    ({p} ?a - thing ?b - thing)");
     }
-    let _ = writeln!(d, "    (present ?x - thing) (gone ?x - thing) (at-robot ?x - thing) (in-env ?x - thing)");
-    let _ = writeln!(d, "    (unprotected ?x - thing) (robot-in ?r - region) (reaches ?x - thing ?r - region)");
+    let _ =
+        writeln!(d, "    (present ?x - thing) (gone ?x - thing) (at-robot ?x - thing) (in-env ?x - thing)");
+    let _ =
+        writeln!(d, "    (unprotected ?x - thing) (robot-in ?r - region) (reaches ?x - thing ?r - region)");
     let _ = writeln!(d, "    (passage ?from - region ?to - region ?via - thing))");
     let _ = writeln!(d, "  (:action {MOVEMENT}");
     let _ = writeln!(d, "    :parameters (?from - region ?to - region ?via - thing)");
@@ -460,7 +485,8 @@ pub fn pddl(input: &PddlInput<'_>) -> Result<Pddl, ExportError> {
             continue;
         }
         let Some(target) = w.target else { continue };
-        let order: Vec<usize> = std::iter::once(target).chain((0..w.roles.len()).filter(|&i| i != target)).collect();
+        let order: Vec<usize> =
+            std::iter::once(target).chain((0..w.roles.len()).filter(|&i| i != target)).collect();
         let var = |i: usize| format!("?{}", pddl_name(&w.roles[i].name));
         let params: Vec<String> =
             order.iter().map(|&i| format!("{} - {}", var(i), type_of[w.roles[i].label.as_str()])).collect();
@@ -484,13 +510,8 @@ pub fn pddl(input: &PddlInput<'_>) -> Result<Pddl, ExportError> {
         let mut eff = Vec::new();
         if let Some(e) = &w.effect {
             let after: Vec<String> = e.pattern.relations.iter().map(rel).collect();
-            let symbolic: Vec<String> = w
-                .precondition
-                .relations()
-                .iter()
-                .filter(|r| !r.predicate.is_geometric())
-                .map(rel)
-                .collect();
+            let symbolic: Vec<String> =
+                w.precondition.relations().iter().filter(|r| !r.predicate.is_geometric()).map(rel).collect();
             eff.extend(after.iter().filter(|t| !symbolic.contains(t)).cloned());
             eff.extend(symbolic.iter().filter(|t| !after.contains(t)).map(|t| format!("(not {t})")));
             for &i in &e.pattern.delete {
@@ -561,7 +582,13 @@ pub fn pddl(input: &PddlInput<'_>) -> Result<Pddl, ExportError> {
         let _ = writeln!(p);
     }
     for t in w0.relations() {
-        let _ = writeln!(p, "    ({} {} {})", predicate_name(&t.predicate), name_of(t.subject), name_of(t.object));
+        let _ = writeln!(
+            p,
+            "    ({} {} {})",
+            predicate_name(&t.predicate),
+            name_of(t.subject),
+            name_of(t.object)
+        );
     }
     for &(id, r) in &reaches {
         let _ = writeln!(p, "    (reaches {} {})", name_of(id), region(r));
@@ -611,7 +638,12 @@ mod tests {
         use actgraph_geometry::{Aabb, Obstacle, ObstacleKind};
         // a 6 x 2.6 room, a wall at x = 2 up to y = 1.9, a disc plugging the gap
         let wall = PlacedShape::Polygon {
-            vertices: vec![Point::new(2.0, 0.0), Point::new(2.1, 0.0), Point::new(2.1, 1.9), Point::new(2.0, 1.9)],
+            vertices: vec![
+                Point::new(2.0, 0.0),
+                Point::new(2.1, 0.0),
+                Point::new(2.1, 1.9),
+                Point::new(2.0, 1.9),
+            ],
         };
         let plug = PlacedShape::Circle { center: Point::new(2.05, 2.25), radius: 0.25 };
         let set = ObstacleSet::new(
@@ -625,7 +657,8 @@ mod tests {
         );
         let fp = Footprint::circle(0.22).expect("a footprint");
         let r = Regions::compute(&set, &fp, &RegionSettings::default());
-        let (left, right) = (r.region_of(&Point::new(0.8, 1.0)).unwrap(), r.region_of(&Point::new(5.0, 1.0)).unwrap());
+        let (left, right) =
+            (r.region_of(&Point::new(0.8, 1.0)).unwrap(), r.region_of(&Point::new(5.0, 1.0)).unwrap());
         assert_ne!(left, right, "the plug closes the gap");
         let p = passages_of(&r, &set, &fp, "chair1", &plug);
         assert!(p.contains(&(left, right)) && p.contains(&(right, left)), "{p:?}");

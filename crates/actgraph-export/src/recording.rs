@@ -21,9 +21,9 @@ use actgraph_hri::{ApproachReport, Field, FieldPerson, HriSetup};
 use actgraph_planner::{StepKind, Strategy};
 use foxglove::Encode;
 use foxglove::messages::{
-    ArrowPrimitive, Color, CubePrimitive, CylinderPrimitive, FrameTransform, Grid, KeyValuePair, LinePrimitive,
-    PackedElementField, Point3, Pose, PoseInFrame, PosesInFrame, Quaternion, SceneEntity, SceneUpdate,
-    SpherePrimitive, TextPrimitive, Timestamp, Vector2, Vector3,
+    ArrowPrimitive, Color, CubePrimitive, CylinderPrimitive, FrameTransform, Grid, KeyValuePair,
+    LinePrimitive, PackedElementField, Point3, Pose, PoseInFrame, PosesInFrame, Quaternion, SceneEntity,
+    SceneUpdate, SpherePrimitive, TextPrimitive, Timestamp, Vector2, Vector3,
 };
 use std::collections::BTreeMap;
 use std::io::Cursor;
@@ -103,12 +103,18 @@ pub fn timestamp(ns: u64) -> Timestamp {
 impl Recording {
     /// An empty recording (profile empty: Foxglove's own schemas).
     pub fn new() -> Result<Self, ExportError> {
-        let opts = mcap::WriteOptions::new().library(format!("actgraph-export {}", env!("CARGO_PKG_VERSION")));
+        let opts =
+            mcap::WriteOptions::new().library(format!("actgraph-export {}", env!("CARGO_PKG_VERSION")));
         let writer = opts.create(Cursor::new(Vec::new())).map_err(mcap_err)?;
         Ok(Self { writer, channels: BTreeMap::new() })
     }
 
-    fn channel(&mut self, topic: &str, schema: (String, String, Vec<u8>), encoding: &str) -> Result<u16, ExportError> {
+    fn channel(
+        &mut self,
+        topic: &str,
+        schema: (String, String, Vec<u8>),
+        encoding: &str,
+    ) -> Result<u16, ExportError> {
         if let Some(&(id, _)) = self.channels.get(topic) {
             return Ok(id);
         }
@@ -136,7 +142,11 @@ impl Recording {
     /// Logs a Foxglove message on `topic` at `ns` (nanoseconds since the epoch).
     pub fn log<T: Encode>(&mut self, topic: &str, ns: u64, message: &T) -> Result<(), ExportError> {
         let schema = T::get_schema().ok_or_else(|| ExportError::Mcap(format!("{topic}: no schema")))?;
-        let id = self.channel(topic, (schema.name, schema.encoding, schema.data.into_owned()), &T::get_message_encoding())?;
+        let id = self.channel(
+            topic,
+            (schema.name, schema.encoding, schema.data.into_owned()),
+            &T::get_message_encoding(),
+        )?;
         let mut buf = Vec::with_capacity(message.encoded_len().unwrap_or(256));
         message.encode(&mut buf).map_err(|e| ExportError::Mcap(format!("{topic}: {e}")))?;
         self.write(id, topic, ns, &buf)
@@ -199,16 +209,15 @@ fn transform(ns: u64, parent: &str, child: &str, x: f64, y: f64, z: f64, yaw: f6
 }
 
 fn entity(ns: u64, frame: &str, id: String, metadata: Vec<KeyValuePair>) -> SceneEntity {
-    SceneEntity {
-        timestamp: Some(timestamp(ns)),
-        frame_id: frame.into(),
-        id,
-        metadata,
-        ..Default::default()
-    }
+    SceneEntity { timestamp: Some(timestamp(ns)), frame_id: frame.into(), id, metadata, ..Default::default() }
 }
 
-fn line(kind: foxglove::messages::line_primitive::Type, points: Vec<Point3>, thickness: f64, color: Color) -> LinePrimitive {
+fn line(
+    kind: foxglove::messages::line_primitive::Type,
+    points: Vec<Point3>,
+    thickness: f64,
+    color: Color,
+) -> LinePrimitive {
     LinePrimitive {
         r#type: kind as i32,
         pose: Some(pose(0.0, 0.0, 0.0, 0.0)),
@@ -280,7 +289,9 @@ fn rectangle(v: &[Point]) -> Option<(Point, f64, f64, f64)> {
         return None;
     }
     let (a, b, d) = (v[1] - v[0], v[2] - v[1], v[3] - v[2]);
-    let right = |u: actgraph_geometry::Vector, w: actgraph_geometry::Vector| u.dot(&w).abs() <= 1e-9 * (u.norm() * w.norm()).max(1e-12);
+    let right = |u: actgraph_geometry::Vector, w: actgraph_geometry::Vector| {
+        u.dot(&w).abs() <= 1e-9 * (u.norm() * w.norm()).max(1e-12)
+    };
     if !right(a, b) || !right(b, d) || (a + d).norm() > 1e-9 {
         return None;
     }
@@ -335,7 +346,11 @@ pub fn field_grid(ns: u64, field: &Field) -> Grid {
 /// Records a planned scene at `ns`: the frames, each layer's objects and
 /// movement graph, the action edges, the best strategy and its path, and
 /// the field when there is one.
-pub fn plan_recording(s: &PlanScene<'_>, settings: &RecordingSettings, ns: u64) -> Result<Recording, ExportError> {
+pub fn plan_recording(
+    s: &PlanScene<'_>,
+    settings: &RecordingSettings,
+    ns: u64,
+) -> Result<Recording, ExportError> {
     use foxglove::messages::line_primitive::Type;
     let mut rec = Recording::new()?;
     let g = s.graph;
@@ -355,12 +370,22 @@ pub fn plan_recording(s: &PlanScene<'_>, settings: &RecordingSettings, ns: u64) 
             if let Some(b) = set.bounds() {
                 let mut e = entity(ns, &frame, format!("layer_{k}/bounds"), vec![kv("layer", k)]);
                 let corners = [b.min, Point::new(b.max.x, b.min.y), b.max, Point::new(b.min.x, b.max.y)];
-                e.lines.push(line(Type::LineLoop, corners.iter().map(|c| p3(c, 0.0)).collect(), 0.03, rgba(0.8, 0.8, 0.8, 1.0)));
+                e.lines.push(line(
+                    Type::LineLoop,
+                    corners.iter().map(|c| p3(c, 0.0)).collect(),
+                    0.03,
+                    rgba(0.8, 0.8, 0.8, 1.0),
+                ));
                 update.entities.push(e);
             }
             for o in set.obstacles() {
                 let label = s.labels.get(&o.name).map_or("obstacle", String::as_str);
-                let mut e = entity(ns, &frame, format!("layer_{k}/{}", o.name), vec![kv("layer", k), kv("label", label), kv("id", &o.name)]);
+                let mut e = entity(
+                    ns,
+                    &frame,
+                    format!("layer_{k}/{}", o.name),
+                    vec![kv("layer", k), kv("label", label), kv("id", &o.name)],
+                );
                 shape_entity(&mut e, &o.shape, settings.object_height, object_color(label));
                 update.entities.push(e);
             }
@@ -411,9 +436,19 @@ pub fn plan_recording(s: &PlanScene<'_>, settings: &RecordingSettings, ns: u64) 
                 pose: Some(Pose {
                     position: Some(v3(a.position.x, a.position.y, za)),
                     orientation: Some(if up {
-                        Quaternion { x: 0.0, y: -std::f64::consts::FRAC_1_SQRT_2, z: 0.0, w: std::f64::consts::FRAC_1_SQRT_2 }
+                        Quaternion {
+                            x: 0.0,
+                            y: -std::f64::consts::FRAC_1_SQRT_2,
+                            z: 0.0,
+                            w: std::f64::consts::FRAC_1_SQRT_2,
+                        }
                     } else {
-                        Quaternion { x: 0.0, y: std::f64::consts::FRAC_1_SQRT_2, z: 0.0, w: std::f64::consts::FRAC_1_SQRT_2 }
+                        Quaternion {
+                            x: 0.0,
+                            y: std::f64::consts::FRAC_1_SQRT_2,
+                            z: 0.0,
+                            w: std::f64::consts::FRAC_1_SQRT_2,
+                        }
                     }),
                 }),
                 shaft_length: (zb - za).abs() * 0.85,
@@ -423,13 +458,19 @@ pub fn plan_recording(s: &PlanScene<'_>, settings: &RecordingSettings, ns: u64) 
                 color: Some(rgba(1.0, 0.3, 0.3, 0.9)),
             });
         }
-        e.texts.push(text(pose(a.position.x, a.position.y, za + 0.1, 0.0), format!("{} {target}", edge.action)));
+        e.texts
+            .push(text(pose(a.position.x, a.position.y, za + 0.1, 0.0), format!("{} {target}", edge.action)));
         update.entities.push(e);
     }
     rec.log(topics::GRAPH, ns, &update)?;
     // the plan
     if let Some(best) = s.best {
-        let mut e = entity(ns, MAP, "plan".into(), vec![kv("strategy", best.id), kv("cost", best.cost.unwrap_or(f64::NAN))]);
+        let mut e = entity(
+            ns,
+            MAP,
+            "plan".into(),
+            vec![kv("strategy", best.id), kv("cost", best.cost.unwrap_or(f64::NAN))],
+        );
         let mut pts = vec![Point3 { x, y, z: 0.0 }];
         let mut poses = Vec::new();
         let mut last = Point::new(x, y);
@@ -473,8 +514,10 @@ pub fn plan_recording(s: &PlanScene<'_>, settings: &RecordingSettings, ns: u64) 
 
 /// The JSON Schema of the held-reliability messages.
 fn held_schema(ids: &[String]) -> serde_json::Value {
-    let props: serde_json::Map<String, serde_json::Value> =
-        ids.iter().map(|id| (id.clone(), serde_json::json!({"type": "number", "minimum": 0, "maximum": 1}))).collect();
+    let props: serde_json::Map<String, serde_json::Value> = ids
+        .iter()
+        .map(|id| (id.clone(), serde_json::json!({"type": "number", "minimum": 0, "maximum": 1})))
+        .collect();
     serde_json::json!({
         "title": "actgraph.HeldReliability",
         "description": "The held reliability of each person (eq. 4.2), 0..1",
@@ -506,9 +549,17 @@ pub fn approach_recording(
         let tn = at(t);
         rec.log(topics::TF, tn, &transform(tn, ODOM, BASE_LINK, x, y, 0.0, yaw))?;
         let p = pose(x, y, 0.0, yaw);
-        rec.log(topics::ROBOT_POSE, tn, &PoseInFrame { timestamp: Some(timestamp(tn)), frame_id: MAP.into(), pose: Some(p) })?;
+        rec.log(
+            topics::ROBOT_POSE,
+            tn,
+            &PoseInFrame { timestamp: Some(timestamp(tn)), frame_id: MAP.into(), pose: Some(p) },
+        )?;
         so_far.push(p);
-        rec.log(topics::TRAJECTORY, tn, &PosesInFrame { timestamp: Some(timestamp(tn)), frame_id: MAP.into(), poses: so_far.clone() })?;
+        rec.log(
+            topics::TRAJECTORY,
+            tn,
+            &PosesInFrame { timestamp: Some(timestamp(tn)), frame_id: MAP.into(), poses: so_far.clone() },
+        )?;
     }
     let po = setup.obstacle_potential();
     let kernel = setup.kernel();
@@ -517,10 +568,14 @@ pub fn approach_recording(
     let mut buf = Vec::new();
     for (j, &t) in report.reliability.t.iter().enumerate() {
         let tn = at(t);
-        let held: Vec<f64> = ids.iter().map(|id| report.reliability.held.get(id).and_then(|v| v.get(j)).copied().unwrap_or(0.0)).collect();
+        let held: Vec<f64> = ids
+            .iter()
+            .map(|id| report.reliability.held.get(id).and_then(|v| v.get(j)).copied().unwrap_or(0.0))
+            .collect();
         let mut update = SceneUpdate::default();
         for (p, h) in setup.people.iter().zip(&held) {
-            let mut e = entity(tn, MAP, format!("person/{}", p.id), vec![kv("id", &p.id), kv("held_reliability", h)]);
+            let mut e =
+                entity(tn, MAP, format!("person/{}", p.id), vec![kv("id", &p.id), kv("held_reliability", h)]);
             e.cylinders.push(CylinderPrimitive {
                 pose: Some(pose(p.position.x, p.position.y, 0.5 * settings.object_height, p.facing)),
                 size: Some(v3(0.5, 0.5, settings.object_height)),
@@ -536,7 +591,10 @@ pub fn approach_recording(
                 head_diameter: 0.1,
                 color: Some(rgba(1.0, 1.0, 1.0, 0.9)),
             });
-            e.texts.push(text(pose(p.position.x, p.position.y, settings.object_height + 0.3, 0.0), format!("{} {h:.2}", p.id)));
+            e.texts.push(text(
+                pose(p.position.x, p.position.y, settings.object_height + 0.3, 0.0),
+                format!("{} {h:.2}", p.id),
+            ));
             update.entities.push(e);
         }
         rec.log(topics::PEOPLE, tn, &update)?;

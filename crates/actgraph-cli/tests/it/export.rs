@@ -37,7 +37,11 @@ fn tool(what: &str, found: Option<PathBuf>, how: &str) -> Option<PathBuf> {
 fn nav2_checker() -> Option<PathBuf> {
     let p = root().join("../shared/tools/nav2_route_check.py");
     let python = Command::new("python3").arg("--version").output().is_ok_and(|o| o.status.success());
-    tool("the Nav2 route checker", (p.is_file() && python).then_some(p), "needs python3 and ../shared/tools/nav2_route_check.py beside the clone")
+    tool(
+        "the Nav2 route checker",
+        (p.is_file() && python).then_some(p),
+        "needs python3 and ../shared/tools/nav2_route_check.py beside the clone",
+    )
 }
 
 fn pyperplan() -> Option<PathBuf> {
@@ -166,7 +170,9 @@ fn nav2_route_graphs_load_and_agree_with_plan() {
             .unwrap()
             .iter()
             .filter(|st| st["action"] != "movement")
-            .map(|st| (st["action"].as_str().unwrap().to_string(), st["target"].as_str().unwrap().to_string()))
+            .map(|st| {
+                (st["action"].as_str().unwrap().to_string(), st["target"].as_str().unwrap().to_string())
+            })
             .collect();
         let ops: Vec<(String, String)> = r
             .edges
@@ -175,7 +181,10 @@ fn nav2_route_graphs_load_and_agree_with_plan() {
             .flat_map(|o| o.values())
             .map(|op| {
                 assert_eq!(op["trigger"], "ON_ENTER");
-                (op["type"].as_str().unwrap().to_string(), op["metadata"]["target"].as_str().unwrap().to_string())
+                (
+                    op["type"].as_str().unwrap().to_string(),
+                    op["metadata"]["target"].as_str().unwrap().to_string(),
+                )
             })
             .collect();
         assert_eq!(ops, actions, "{scene}: the route's operations are the best strategy's actions");
@@ -201,7 +210,8 @@ fn nav2_route_ids_are_stable_across_runs() {
 fn export_errors_leave_no_file() {
     let tmp = TempDir::new("export-bad");
     let out = tmp.join("out.geojson");
-    let run = actgraph(["export", "fixtures/bad/unknown-shape.json", "--format", "nav2-route", "-o", s(&out)]);
+    let run =
+        actgraph(["export", "fixtures/bad/unknown-shape.json", "--format", "nav2-route", "-o", s(&out)]);
     assert_eq!(run.code, Some(2), "{run:#?}");
     assert!(run.stderr.contains("fixtures/bad/unknown-shape.json"), "{run:#?}");
     assert!(!out.exists());
@@ -213,7 +223,12 @@ fn export_errors_leave_no_file() {
     assert!(!dir.join("domain.pddl").exists());
 }
 
-fn read_mcap(file: &Path) -> (BTreeMap<String, (String, usize)>, Vec<(String, Vec<u8>, u64)>) {
+/// Per topic: its schema name and message count.
+type Channels = BTreeMap<String, (String, usize)>;
+/// Each message: topic, data, log time.
+type Messages = Vec<(String, Vec<u8>, u64)>;
+
+fn read_mcap(file: &Path) -> (Channels, Messages) {
     let bytes = std::fs::read(file).expect("the recording is there");
     let mut channels: BTreeMap<String, (String, usize)> = BTreeMap::new();
     let mut messages = Vec::new();
@@ -252,7 +267,11 @@ fn mcap_of_a_planned_scene_reads_back() {
     let plan = foxglove::messages::SceneUpdate::decode(&data[..]).expect("a SceneUpdate");
     assert_eq!(prost::Message::encode_to_vec(&plan), *data, "re-encoding gives the same bytes");
     let texts: Vec<&str> = plan.entities[0].texts.iter().map(|t| t.text.as_str()).collect();
-    assert!(texts.iter().any(|t| t.ends_with("push chair1")) && texts.iter().any(|t| t.ends_with("pick_up bottle1")), "{texts:?}");
+    assert!(
+        texts.iter().any(|t| t.ends_with("push chair1"))
+            && texts.iter().any(|t| t.ends_with("pick_up bottle1")),
+        "{texts:?}"
+    );
     let now = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap().as_nanos() as u64;
     assert!(*t <= now && now - *t < 600_000_000_000, "log time {t} is a real time of this run");
     let (_, data, _) = messages.iter().find(|(topic, _, _)| topic == "/tf").unwrap();
@@ -289,7 +308,9 @@ fn mcap_of_an_approach_run_has_its_rates() {
     let p = foxglove::messages::PoseInFrame::decode(&data[..]).expect("a PoseInFrame");
     let xy = p.pose.unwrap().position.unwrap();
     let last = report["trajectory"].as_array().unwrap().last().unwrap();
-    assert!((xy.x - last[1].as_f64().unwrap()).abs() < 1e-9 && (xy.y - last[2].as_f64().unwrap()).abs() < 1e-9);
+    assert!(
+        (xy.x - last[1].as_f64().unwrap()).abs() < 1e-9 && (xy.y - last[2].as_f64().unwrap()).abs() < 1e-9
+    );
     let (_, data, _) = messages.iter().rev().find(|m| m.0 == "/actgraph/held_reliability").unwrap();
     let h: Value = serde_json::from_slice(data).expect("JSON");
     for (id, v) in report["final"]["held_reliability"].as_object().unwrap() {
@@ -310,7 +331,12 @@ fn plan_actions(soln: &str, names: &BTreeMap<String, String>) -> Vec<(String, St
     soln.lines()
         .map(str::trim)
         .filter(|l| l.starts_with('('))
-        .map(|l| l.trim_matches(|c| c == '(' || c == ')').split_whitespace().map(str::to_string).collect::<Vec<_>>())
+        .map(|l| {
+            l.trim_matches(|c| c == '(' || c == ')')
+                .split_whitespace()
+                .map(str::to_string)
+                .collect::<Vec<_>>()
+        })
         .filter(|w| w[0] != "movement")
         .map(|w| (w[0].clone(), names.get(&w[1]).cloned().unwrap_or_else(|| w[1].clone())))
         .collect()
@@ -352,7 +378,9 @@ fn pddl_is_solved_by_a_classical_planner_like_the_wdag() {
         let problem_text = std::fs::read_to_string(&problem).unwrap();
         if scene.contains("dont-disturb") {
             // the busy person is protected: no action may bind them
-            assert!(problem_text.contains("(present person2)") && !problem_text.contains("(unprotected person2)"));
+            assert!(
+                problem_text.contains("(present person2)") && !problem_text.contains("(unprotected person2)")
+            );
         }
         let names = pddl_names(&problem_text);
         let symbolic = plan_actions(&std::fs::read_to_string(&soln).unwrap(), &names);
@@ -363,13 +391,18 @@ fn pddl_is_solved_by_a_classical_planner_like_the_wdag() {
             .unwrap()
             .iter()
             .filter(|st| st["action"] != "movement")
-            .map(|st| (st["action"].as_str().unwrap().to_string(), st["target"].as_str().unwrap().to_string()))
+            .map(|st| {
+                (st["action"].as_str().unwrap().to_string(), st["target"].as_str().unwrap().to_string())
+            })
             .collect();
         // pyperplan's breadth-first search gives a shortest symbolic plan:
         // a shorter one than actgraph's would be a WDAG bug (a state the
         // WDAG does not reach); on these fixtures no two plans tie, so the
         // sequences must be equal.
-        assert!(symbolic.len() >= ours.len(), "{scene}: the classical planner found a shorter plan {symbolic:?} than actgraph's {ours:?}: a WDAG bug");
+        assert!(
+            symbolic.len() >= ours.len(),
+            "{scene}: the classical planner found a shorter plan {symbolic:?} than actgraph's {ours:?}: a WDAG bug"
+        );
         assert_eq!(symbolic, ours, "{scene}: pyperplan vs actgraph");
     }
 }

@@ -27,9 +27,10 @@ pub(crate) fn run(
     let report =
         actgraph_hri::run_approach(&scene.name, &setup, scene.robot.pose, &scene.robot.footprint, seed);
     if let Some(file) = out.mcap {
-        let bytes = actgraph_export::recording::approach_recording(&report, &setup, &Default::default(), start_ns)
-            .and_then(|r| r.finish())
-            .map_err(|e| super::export::export_error(input.path, e))?;
+        let bytes =
+            actgraph_export::recording::approach_recording(&report, &setup, &Default::default(), start_ns)
+                .and_then(|r| r.finish())
+                .map_err(|e| super::export::export_error(input.path, e))?;
         super::common::write_file(file, &bytes)?;
     }
     if svg.is_some() || png.is_some() {

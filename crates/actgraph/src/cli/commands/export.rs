@@ -26,7 +26,9 @@ pub(crate) struct Request<'a> {
 /// scene file and the field (exit 2), no route is exit 3.
 pub(crate) fn export_error(scene: &Path, e: ExportError) -> CliError {
     match e {
-        ExportError::BadInput { field, message } => CliError::BadInput(format!("{}: {field}: {message}", scene.display())),
+        ExportError::BadInput { field, message } => {
+            CliError::BadInput(format!("{}: {field}: {message}", scene.display()))
+        }
         ExportError::NoRoute(m) => CliError::NoPlan(format!("{}: no path: {m}", scene.display())),
         ExportError::Mcap(m) => CliError::Other(format!("{}: mcap: {m}", scene.display())),
     }
@@ -62,8 +64,9 @@ pub(crate) fn run(planner: &crate::Planner, input: &Input<'_>, req: &Request<'_>
                     )));
                 }
                 let planned = session.plan(req.method)?;
-                let best = best_of(&planned)
-                    .ok_or_else(|| CliError::NoPlan(format!("{}: no path: no strategy reaches the goal", path.display())))?;
+                let best = best_of(&planned).ok_or_else(|| {
+                    CliError::NoPlan(format!("{}: no path: no strategy reaches the goal", path.display()))
+                })?;
                 let start = scene.robot.pose.position();
                 nav2::route_of_strategy(&planned.built.graph, best, [start.x, start.y], &scene.name)
                     .map_err(|e| export_error(path, e))?
@@ -77,7 +80,13 @@ pub(crate) fn run(planner: &crate::Planner, input: &Input<'_>, req: &Request<'_>
                 session.plan(req.method)?
             } else {
                 let built = session.build(req.method)?;
-                Planned { built, strategies: vec![], best: None, warnings: vec![], plan_time: Default::default() }
+                Planned {
+                    built,
+                    strategies: vec![],
+                    best: None,
+                    warnings: vec![],
+                    plan_time: Default::default(),
+                }
             };
             let field = match &scene.hri {
                 None => None,
