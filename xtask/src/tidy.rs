@@ -985,7 +985,8 @@ serde = "1"
         LayerRules::parse(&doc).unwrap_or_else(|problems| panic!("{problems:#?}"))
     }
 
-    const LIBS: [&str; 7] = ["geometry", "scene", "knowledge", "builder", "planner", "hri", "render"];
+    const LIBS: [&str; 8] =
+        ["geometry", "scene", "knowledge", "builder", "planner", "hri", "render", "export"];
     const SUBSYSTEMS: [&str; 3] = ["mobile-base", "speaker", "manipulator"];
     const ACTIONS: [&str; 3] = ["speech-actions", "manipulation-actions", "wdag-actions"];
     const RELIABILITY: [&str; 3] = ["image-reliability", "voice-reliability", "expression-reliability"];
@@ -1041,6 +1042,7 @@ serde = "1"
                 &["geometry", "scene", "knowledge", "builder", "planner", "hri"],
                 [plugins(&SUBSYSTEMS), plugins(&ACTIONS), plugins(&RELIABILITY)].concat(),
             ),
+            lib("export", &["geometry", "scene", "knowledge", "builder", "planner", "hri"], vec![]),
             target_manifest(
                 "crates/actgraph",
                 "actgraph",
@@ -1076,7 +1078,7 @@ serde = "1"
     fn the_real_table_allows_the_target_graph() {
         let outcome = check(&real_rules(), &empty_root(), &target_tree());
         assert_eq!(outcome.problems, Vec::<String>::new());
-        assert_eq!(outcome.crates, 20);
+        assert_eq!(outcome.crates, 21);
     }
 
     #[test]

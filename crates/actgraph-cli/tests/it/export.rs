@@ -69,12 +69,6 @@ fn export(scene: &str, format: &str, out: &Path, extra: &[&str]) {
     stdout_of(&args, 0);
 }
 
-fn best_cost(scene: &str) -> f64 {
-    let plan = json(&stdout_of(&["plan", scene, "--json"], 0));
-    let best = plan["best"].as_u64().expect("a best strategy");
-    plan["strategies"][best as usize - 1]["cost"].as_f64().expect("a cost")
-}
-
 /// A reader of route graphs that knows only the GeoJSON.
 struct Route {
     nodes: BTreeMap<u64, Value>,
@@ -137,34 +131,58 @@ impl Route {
     }
 }
 
-const ROUTE_SCENES: &[&str] = &[
-    "fixtures/scenes/astron-exp3-3.3.json",
-    "fixtures/scenes/wdag-a-bottle-to-table.json",
-    "fixtures/scenes/wdag-c-push-chair.json",
-    "fixtures/scenes/wdag-d-speech.json",
-    "fixtures/scenes/wdag-e-dont-disturb.json",
-    "fixtures/scenes/small-house.json",
-];
+/// Every scene fixture (JSON and YAML), sorted.
+fn scene_fixtures() -> Vec<String> {
+    let mut out: Vec<String> = std::fs::read_dir(root().join("fixtures/scenes"))
+        .expect("fixtures/scenes")
+        .map(|e| e.expect("an entry").file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".json") || n.ends_with(".yaml"))
+        .map(|n| format!("fixtures/scenes/{n}"))
+        .collect();
+    out.sort();
+    out
+}
 
 #[test]
 fn nav2_route_graphs_load_and_agree_with_plan() {
     let tmp = TempDir::new("nav2");
     let checker = nav2_checker();
-    for scene in ROUTE_SCENES {
+    let scenes = scene_fixtures();
+    assert!(scenes.len() >= 20 && scenes.iter().any(|s| s.contains("small-house")), "{scenes:?}");
+    let mut planned = 0;
+    for scene in &scenes {
+        let scene = scene.as_str();
         let (full, route) = (tmp.join("full.geojson"), tmp.join("plan.geojson"));
         export(scene, "nav2-route", &full, &[]);
-        export(scene, "nav2-route", &route, &["--plan"]);
         if let Some(c) = &checker {
             check_route(c, &full);
+        }
+        let g = Route::read(&full);
+        assert!(g.nodes.values().all(|n| n["frame"] == "map" && n["metadata"]["layer"].is_u64()), "{scene}");
+        let run = actgraph(["plan", scene, "--json"]);
+        let _ = std::fs::remove_file(&route);
+        let code = actgraph(["export", scene, "--format", "nav2-route", "--plan", "-o", s(&route)]).code;
+        match run.code {
+            Some(0) => assert_eq!(code, Some(0), "{scene}: export --plan"),
+            // no goal (HRI scenes): bad input; no feasible strategy: exit 3; no file either way
+            Some(c) => {
+                assert_eq!(code, Some(c), "{scene}: export --plan exits like plan");
+                assert!(!route.exists(), "{scene}: no route file without a plan");
+                continue;
+            }
+            None => panic!("{scene}: plan was killed"),
+        }
+        planned += 1;
+        if let Some(c) = &checker {
             check_route(c, &route);
         }
-        let best = best_cost(scene);
+        let plan = json(&run.stdout);
+        let b = plan["best"].as_u64().expect("a best strategy") as usize - 1;
+        let best = plan["strategies"][b]["cost"].as_f64().expect("a cost");
         // the plan's route: edge costs sum to the best cost, operations are its actions in order
         let r = Route::read(&route);
         let sum: f64 = r.edges.iter().map(|e| e["cost"].as_f64().unwrap()).sum();
         assert!((sum - best).abs() < 1e-4, "{scene}: route costs {sum} vs best {best}");
-        let plan = json(&stdout_of(&["plan", scene, "--json"], 0));
-        let b = plan["best"].as_u64().unwrap() as usize - 1;
         let actions: Vec<(String, String)> = plan["strategies"][b]["steps"]
             .as_array()
             .unwrap()
@@ -189,11 +207,10 @@ fn nav2_route_graphs_load_and_agree_with_plan() {
             .collect();
         assert_eq!(ops, actions, "{scene}: the route's operations are the best strategy's actions");
         // the whole graph: the cheapest route is no cheaper than plan's best and at most 10 % dearer
-        let g = Route::read(&full);
         let d = g.cheapest().unwrap_or_else(|| panic!("{scene}: no route from the start to a goal node"));
         assert!(d >= best - 1e-4 && d <= 1.10 * best, "{scene}: Dijkstra {d:.4} vs plan's best {best:.4}");
-        assert!(g.nodes.values().all(|n| n["frame"] == "map" && n["metadata"]["layer"].is_u64()));
     }
+    assert!(planned >= 10, "only {planned} scenes were planned");
 }
 
 #[test]
