@@ -63,11 +63,20 @@ fn every_chapter_3_fixture_gets_the_breadth_first_optimum() {
             continue;
         }
         let scene = load(&p, &path);
-        let (bfs, lazy, report) = both(&scene, 1.0, false);
-        let search = report.built.states.as_ref().and_then(|s| s.search.clone()).expect("a search report");
-        if search.stopped_by.is_some() {
+        // where the breadth-first search does not finish (ten items: 255 879
+        // states), there is nothing to compare with
+        let mut bounded = planner(StateSearch::BreadthFirst, 1.0);
+        bounded.states.max_world_states = 2_000;
+        let finished = bounded
+            .session(scene.clone())
+            .and_then(|s| s.plan(Method::Full))
+            .is_ok_and(|p| p.built.states.as_ref().is_some_and(|s| !s.bound_hit));
+        if !finished {
             continue;
         }
+        let (bfs, lazy, report) = both(&scene, 1.0, false);
+        let search = report.built.states.as_ref().and_then(|s| s.search.clone()).expect("a search report");
+        assert!(search.stopped_by.is_none(), "{name}: {search:?}");
         match (bfs, lazy) {
             (Some(a), Some(b)) => {
                 assert!((a - b).abs() <= 1e-6, "{name}: breadth-first {a}, goal-directed {b}")
@@ -78,7 +87,7 @@ fn every_chapter_3_fixture_gets_the_breadth_first_optimum() {
         }
         n += 1;
     }
-    assert!(n >= 5, "{n} Chapter 3 fixtures");
+    assert!(n >= 8, "{n} Chapter 3 and household fixtures compared");
 }
 
 /// A 9 x 6 m room with three tables, up to three bottles on them, a chair

@@ -423,3 +423,38 @@ fn pddl_is_solved_by_a_classical_planner_like_the_wdag() {
         assert_eq!(symbolic, ours, "{scene}: pyperplan vs actgraph");
     }
 }
+
+#[test]
+fn household_fixtures_take_as_many_actions_as_a_classical_planner_needs() {
+    // issue 15: the symbolic action count of each household plan is the
+    // classical planner's optimum (pyperplan's breadth-first search: the
+    // fewest actions; movement between regions left out of the count)
+    let Some(planner) = pyperplan() else { return };
+    let tmp = TempDir::new("pddl-household");
+    for (scene, flags) in [
+        ("fixtures/scenes/household-set-table.json", &[][..]),
+        ("fixtures/scenes/household-clear-table.json", &["--weight", "1.5"][..]),
+        ("fixtures/scenes/household-blocked-door.json", &[][..]),
+        ("fixtures/scenes/household-hands-full.json", &[][..]),
+    ] {
+        let dir = tmp.join(Path::new(scene).file_stem().unwrap().to_str().unwrap());
+        export(scene, "pddl", &dir, &[]);
+        let (domain, problem) = (dir.join("domain.pddl"), dir.join("problem.pddl"));
+        let out = Command::new(&planner).arg(&domain).arg(&problem).output().expect("pyperplan runs");
+        let soln = dir.join("problem.pddl.soln");
+        assert!(out.status.success() && soln.is_file(), "{scene}: pyperplan found no plan");
+        let names = pddl_names(&std::fs::read_to_string(&problem).unwrap());
+        let symbolic = plan_actions(&std::fs::read_to_string(&soln).unwrap(), &names);
+        let mut args = vec!["plan", scene, "--json"];
+        args.extend(flags);
+        let plan = json(&stdout_of(&args, 0));
+        let b = plan["best"].as_u64().unwrap() as usize - 1;
+        let ours = plan["strategies"][b]["steps"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|st| st["action"] != "movement")
+            .count();
+        assert_eq!(symbolic.len(), ours, "{scene}: pyperplan {symbolic:?}, actgraph {ours} actions");
+    }
+}

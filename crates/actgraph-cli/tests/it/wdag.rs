@@ -98,3 +98,21 @@ fn wdag_reports_are_deterministic() {
         json_without_timing(&stdout_of(&["graph", "fixtures/scenes/wdag-c-push-chair.json", "--json"], 0));
     assert_eq!(a, b);
 }
+
+#[test]
+fn a_time_budget_stops_the_search_and_says_so() {
+    // ten items at weight 1 take far longer than 1 ms
+    let scene = "fixtures/scenes/household-clear-table.json";
+    let r = json_without_timing(&stdout_of(&["plan", scene, "--json", "--time-budget-ms", "1"], 3));
+    assert_eq!(r["graph"]["search"]["stopped_by"], "time_budget");
+    let reason = r["reason"].as_str().unwrap();
+    assert!(reason.contains("time budget of 1 ms") && reason.contains("--time-budget-ms MS"), "{reason}");
+    assert!(r["graph"]["search"]["lower_bound"].as_f64().unwrap() > 0.0);
+    // weighted, the same task is planned: 2n actions
+    let r = json_without_timing(&stdout_of(&["plan", scene, "--json", "--weight", "1.5"], 0));
+    let b = r["best"].as_u64().unwrap() as usize - 1;
+    let actions =
+        r["strategies"][b]["steps"].as_array().unwrap().iter().filter(|s| s["action"] != "movement").count();
+    assert_eq!(actions, 20);
+    assert_eq!(r["graph"]["search"]["weight"], 1.5);
+}

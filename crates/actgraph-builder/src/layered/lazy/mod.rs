@@ -70,12 +70,15 @@ struct Expanded {
     /// execution nodes (the first match to place a position there makes the
     /// node, as in the action graph), the start (in `W_0`), the goal.
     node_at: HashMap<[u64; 2], u32>,
+    /// The index of the first of the layer's own nodes (after the movement graph's).
+    first_own: u32,
     /// The start node (`W_0` only) and the goal-position node.
     start: Option<u32>,
     goal_node: Option<u32>,
-    /// The layer's graph: movement nodes, then its own nodes, as linked in
-    /// the action graph (what a path inside the layer may pass through).
-    graph: Adjacency,
+    /// The layer's own nodes' edges, as linked in the action graph (with
+    /// the configuration's movement graph: what a path inside the layer
+    /// may pass through).
+    graph: OwnEdges,
     goal: bool,
 }
 
@@ -169,6 +172,55 @@ impl Adjacency {
     }
 }
 
+/// An edge to a node with its length.
+type Arc64 = (u32, f64);
+
+/// A layer's own nodes (execution nodes, start, goal) and their links:
+/// node `first + i` is own node `i`; movement nodes come before.
+struct OwnEdges {
+    first: u32,
+    /// Per own node: its neighbours (movement or own nodes) and lengths.
+    own: Vec<Vec<(u32, f64)>>,
+    /// Per movement node with links to own nodes: those, with lengths.
+    into: HashMap<u32, Vec<(u32, f64)>>,
+}
+
+impl OwnEdges {
+    /// Distances from the seeds over the movement graph `base` and these edges.
+    fn dijkstra(&self, base: &Adjacency, seeds: impl IntoIterator<Item = (u32, f64)>) -> Vec<f64> {
+        let n = self.first as usize + self.own.len();
+        let mut dist = vec![f64::INFINITY; n];
+        let mut heap = BinaryHeap::new();
+        for (v, c) in seeds {
+            if c < dist[v as usize] {
+                dist[v as usize] = c;
+                heap.push(Reverse((c.to_bits(), v)));
+            }
+        }
+        let empty: Vec<(u32, f64)> = Vec::new();
+        while let Some(Reverse((bits, v))) = heap.pop() {
+            let d = f64::from_bits(bits);
+            if d > dist[v as usize] {
+                continue;
+            }
+            let (a, b): (&[Arc64], &[Arc64]) = if v < self.first {
+                let range = base.start[v as usize] as usize..base.start[v as usize + 1] as usize;
+                (&base.to[range], self.into.get(&v).unwrap_or(&empty))
+            } else {
+                (&self.own[(v - self.first) as usize], &[])
+            };
+            for &(u, len) in a.iter().chain(b) {
+                let nd = d + len;
+                if nd < dist[u as usize] {
+                    dist[u as usize] = nd;
+                    heap.push(Reverse((nd.to_bits(), u)));
+                }
+            }
+        }
+        dist
+    }
+}
+
 /// The state of one search.
 struct Search<'a, 'i> {
     input: &'a BuildInput<'i>,
@@ -179,6 +231,8 @@ struct Search<'a, 'i> {
     expanded: Vec<Option<Expanded>>,
     configs: Vec<(Configuration, Made)>,
     config_by_signature: BTreeMap<super::configuration::Signature, usize>,
+    /// The movement graph of each configuration as adjacency lists.
+    adjacency: Vec<Adjacency>,
     placed: BTreeMap<(usize, usize, u32, [u64; 3]), Placed>,
     neighbours: BTreeMap<(usize, [u64; 2]), Vec<u32>>,
     distances: HashMap<(u32, [u64; 2], bool), Arc<Vec<f64>>>,
@@ -206,6 +260,7 @@ pub(crate) fn search(input: &BuildInput<'_>, policy: Policy) -> Result<Found, Bu
         expanded: Vec::new(),
         configs: Vec::new(),
         config_by_signature: BTreeMap::new(),
+        adjacency: Vec::new(),
         placed: BTreeMap::new(),
         neighbours: BTreeMap::new(),
         distances: HashMap::new(),
@@ -377,6 +432,7 @@ impl Search<'_, '_> {
         let (movement, how) = movement_for(self.input, &pending, self.configs.first().map(|c| &c.0));
         let c = self.configs.len();
         self.config_by_signature.insert(pending.signature.clone(), c);
+        self.adjacency.push(Adjacency::new(&movement.points, &movement.edges));
         self.configs.push((Configuration { signature: pending.signature, set: pending.set, movement }, how));
         c
     }
@@ -475,16 +531,27 @@ impl Search<'_, '_> {
             }
             g
         });
-        let mut points = mg.points.clone();
-        points.extend(own.iter().map(|(p, _)| *p));
         for (i, (_, links)) in own.iter().enumerate() {
             extra_edges.extend(links.iter().map(|&l| (n_movement + i as u32, l)));
         }
-        let edges = mg.edges.iter().map(|&(a, b, _)| (a, b)).chain(extra_edges.iter().copied());
-        let graph = Adjacency::undirected(&points, edges);
+        let position =
+            |v: u32| if v < n_movement { mg.points[v as usize] } else { own[(v - n_movement) as usize].0 };
+        let mut graph =
+            OwnEdges { first: n_movement, own: vec![Vec::new(); own.len()], into: HashMap::new() };
+        for &(a, b) in &extra_edges {
+            let len = (position(a) - position(b)).norm();
+            for (x, y) in [(a, b), (b, a)] {
+                if x >= n_movement {
+                    graph.own[(x - n_movement) as usize].push((y, len));
+                } else {
+                    graph.into.entry(x).or_default().push((y, len));
+                }
+            }
+        }
         Ok(Expanded {
             config: ci,
             successors,
+            first_own: n_movement,
             node_at,
             start,
             goal_node,
@@ -493,7 +560,8 @@ impl Search<'_, '_> {
         })
     }
 
-    /// The distances from pair `id`'s position to every node of its
+    /// The distances from pair `id`'s position to the layer's own nodes
+    /// (execution nodes, start, goal; index minus `first_own`) over its
     /// state's layer graph (None: the robot cannot be there).
     fn distances_of(&mut self, id: u32) -> Option<Arc<Vec<f64>>> {
         let p = &self.pairs[id as usize];
@@ -520,7 +588,9 @@ impl Search<'_, '_> {
                 .map(|l| (l, (mg.points[l as usize] - pos).norm()))
                 .collect()
         };
-        let d = Arc::new(e.graph.dijkstra(seeds));
+        // only the distances to the layer's own nodes are ever read: keep those
+        let mut all = e.graph.dijkstra(&self.adjacency[e.config], seeds);
+        let d = Arc::new(all.split_off(e.first_own as usize));
         self.distances.insert(cache_key, d.clone());
         Some(d)
     }
@@ -532,7 +602,10 @@ impl Search<'_, '_> {
         let e = self.expanded[p.state as usize].as_ref().expect("an expanded state");
         match e.goal_node {
             None => Some(0.0),
-            Some(g) => dist[g as usize].is_finite().then(|| dist[g as usize]),
+            Some(g) => {
+                let d = dist[(g - e.first_own) as usize];
+                d.is_finite().then_some(d)
+            }
         }
     }
 
@@ -569,7 +642,7 @@ impl Search<'_, '_> {
         for succ in &e.successors {
             for pose in &succ.positions {
                 let node = e.node_at[&bits2(&pose.position())];
-                let d = dist[node as usize];
+                let d = dist[(node - e.first_own) as usize];
                 if d.is_finite() {
                     relax.push((succ.to, *pose, g + d + succ.cost));
                 }
