@@ -1,10 +1,13 @@
 //! Build time of the world-state-dependent action graph (Algorithm 4):
 //! a room of 10 x 8 m with three tables, three bottles on them, a chair
 //! and a person (448 reachable world states), built with bounds of
-//! 1 .. 448 world states, and the 64-state build the default bound gives.
+//! 1 .. 448 world states, breadth first (`StateSearch::BreadthFirst`; the
+//! goal-directed search has its own bench, `crates/actgraph/benches/world_states.rs`).
 //! Tables in `docs/wdag.md`.
 
-use actgraph_builder::{BuildInput, Method, MovementSettings, StateSettings, build_action_graph};
+use actgraph_builder::{
+    BuildInput, Method, MovementSettings, StateSearch, StateSettings, build_action_graph,
+};
 use actgraph_knowledge::{ActionRegistry, load_knowledge};
 use actgraph_scene::{
     KnowledgeSource, LoadOptions, Scene, SubsystemRegistry, WorldGeometry, WorldGeometrySettings,
@@ -67,7 +70,8 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("wdag_build");
     group.sample_size(20);
     for max in [1usize, 8, 16, 32, 64, 128, 256, 448] {
-        let states = StateSettings { max_world_states: max, ..Default::default() };
+        let states =
+            StateSettings { max_world_states: max, search: StateSearch::BreadthFirst, ..Default::default() };
         group.bench_with_input(BenchmarkId::new("world_states", max), &states, |b, states| {
             b.iter(|| {
                 // the geometry is part of the build, as in the pipeline

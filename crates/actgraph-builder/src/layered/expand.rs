@@ -137,6 +137,7 @@ pub(crate) fn build(
     let mut level_start = 0;
     while level_start < b.found.len() {
         let level_end = b.found.len();
+        b.check_level_size(level_end - level_start)?;
         let associations = b.associate_level(level_start, level_end)?;
         b.configure_level(level_start, &associations);
         for (j, (assoc, discs)) in (level_start..level_end).zip(associations) {
@@ -437,6 +438,25 @@ impl Build<'_, '_> {
         let (i, _) = self.states.insert(next.clone());
         self.found.push(Discovered { state: next, parent: Some(j as u32), depth: depth + 1 });
         Ok(Some(i))
+    }
+
+    /// An error before a level's movement graphs are made when its layers,
+    /// each about as large as the initial one, would take the graph past
+    /// the node limit (so a scene far too large fails fast, without first
+    /// making hundreds of movement graphs).
+    fn check_level_size(&self, layers: usize) -> Result<(), BuildError> {
+        let Some(first) = self.configs.first() else { return Ok(()) };
+        let (cap, per_layer) = (self.input.states.max_graph_nodes, first.movement.points.len());
+        let predicted = self.g.nodes.len().saturating_add(layers.saturating_mul(per_layer));
+        if predicted <= cap {
+            return Ok(());
+        }
+        Err(BuildError::Limit(actgraph_scene::limits::exceeded_message(
+            "max_graph_nodes",
+            cap,
+            predicted,
+            "graph nodes (predicted from the first layer's size)",
+        )))
     }
 
     /// An error when the graph has more nodes than the limit allows.

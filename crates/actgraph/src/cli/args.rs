@@ -113,6 +113,8 @@ pub(crate) enum Command {
         /// Raise (or lower) a resource limit, NAME=VALUE (repeatable; names: max_grid_cells, max_objects, max_map_pixels, max_world_states, max_graph_nodes).
         #[arg(long = "limit", value_name = "NAME=VALUE")]
         limit: Vec<String>,
+        #[command(flatten)]
+        search: SearchArgs,
     },
     /// Fit a reliability model's constants to measured rows d,phi_deg,reliability.
     FitModel {

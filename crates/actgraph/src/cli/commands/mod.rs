@@ -40,9 +40,10 @@ pub(crate) fn run(cli: &Cli, planner: &crate::Planner) -> Result<i32, CliError> 
             let out = approach::Outputs { svg: svg.as_deref(), png: png.as_deref(), mcap: mcap.as_deref() };
             approach::run(planner, &scene, *json, &out, *seed)
         }
-        Command::Export { scene, format, output, plan, method, limit } => {
+        Command::Export { scene, format, output, plan, method, limit, search } => {
+            let (planner, limits) = with_search(planner, limit, search)?;
             let req = export::Request { format: *format, output, plan: *plan, method: (*method).into() };
-            export::run(planner, &Input { path: scene, limits: limit }, &req)
+            export::run(&planner, &Input { path: scene, limits: &limits }, &req)
         }
         Command::FitModel { measurements, model, params, json, png } => {
             fit_model::run(planner, measurements, model, params.as_deref(), *json, png.as_deref())
