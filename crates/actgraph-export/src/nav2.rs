@@ -144,6 +144,42 @@ fn collection(name: &str, features: &[Value]) -> String {
 /// graph, the action edges with their operations, the arrival edges into
 /// relation-only goals. `name` is the collection's name (the scene's).
 pub fn route_graph(g: &ActionGraph, name: &str) -> String {
+    route_graph_with(g, name, None)
+}
+
+/// The node of `layer` at `at` (a plan's rounded position), if any.
+fn node_at(g: &ActionGraph, layer: u32, at: [f64; 2]) -> Option<u32> {
+    g.nodes
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| {
+            n.layer == layer && (n.position.x - at[0]).abs() < 1e-5 && (n.position.y - at[1]).abs() < 1e-5
+        })
+        .map(|(i, _)| i as u32)
+        .next()
+}
+
+/// The straight movement steps of `strategy` as pairs of graph nodes:
+/// after the any-angle search and the shortening they join nodes that the
+/// graph's edges do not (each swept collision-free by the planner).
+fn sight_lines(g: &ActionGraph, strategy: &Strategy) -> Vec<(u32, u32, f64, u32)> {
+    strategy
+        .steps
+        .iter()
+        .filter(|st| st.kind == StepKind::Movement)
+        .filter_map(|st| {
+            let (a, b) = (node_at(g, st.layer, st.from?)?, node_at(g, st.layer, st.to?)?);
+            let length = (g.nodes[b as usize].position - g.nodes[a as usize].position).norm();
+            (a != b).then_some((a, b, length, st.layer))
+        })
+        .collect()
+}
+
+/// [`route_graph`] with the best strategy's straight movement steps added
+/// as edges of kind `sight_line` (ids after the graph's, both directions):
+/// a route planner on the export then finds routes as short as `plan`'s,
+/// where the graph's own edges detour (open rooms, `docs/ecosystem.md`).
+pub fn route_graph_with(g: &ActionGraph, name: &str, best: Option<&Strategy>) -> String {
     let goals: Vec<u32> = g.layers.iter().filter_map(|l| l.goal).collect();
     let mut features = Vec::with_capacity(g.nodes.len() + 2 * g.edges.len());
     for (i, n) in g.nodes.iter().enumerate() {
@@ -197,6 +233,23 @@ pub fn route_graph(g: &ActionGraph, name: &str) -> String {
             metadata: m,
             operation,
         }));
+    }
+    let lines = best.map(|s| sight_lines(g, s)).unwrap_or_default();
+    for (k, (a, b, length, layer)) in lines.into_iter().enumerate() {
+        let mut m = Map::new();
+        m.insert("kind".into(), json!("sight_line"));
+        m.insert("layer".into(), json!(layer));
+        for (d, (x, y)) in [(a, b), (b, a)].into_iter().enumerate() {
+            features.push(edge_feature(EdgeOut {
+                id: 2 * g.edges.len() + 2 * k + d,
+                from: at(x),
+                to: at(y),
+                cost: length,
+                overridable: true,
+                metadata: m.clone(),
+                operation: None,
+            }));
+        }
     }
     collection(name, &features)
 }

@@ -76,14 +76,6 @@ fn search_flags(scene: &str) -> &'static [&'static str] {
     if scene.contains("household-clear-table") { &["--weight", "1.5"] } else { &[] }
 }
 
-/// Scenes whose movement graph is known to be more than 10 % longer than
-/// the any-angle, shortened plan, with the ratio it must stay below: in an
-/// open room with little furniture the generalized Voronoi diagram runs
-/// along the medial axis, and the shortcuts do not straighten all of it
-/// (`docs/ecosystem.md`, "Known limits").
-const OPEN_ROOM_DETOURS: [(&str, f64); 3] =
-    [("household-hands-full", 1.25), ("household-clear-table", 1.20), ("household-set-table", 1.45)];
-
 /// A reader of route graphs that knows only the GeoJSON.
 struct Route {
     nodes: BTreeMap<u64, Value>,
@@ -227,8 +219,7 @@ fn nav2_route_graphs_load_and_agree_with_plan() {
         assert_eq!(ops, actions, "{scene}: the route's operations are the best strategy's actions");
         // the whole graph: the cheapest route is no cheaper than plan's best and at most 10 % dearer
         let d = g.cheapest().unwrap_or_else(|| panic!("{scene}: no route from the start to a goal node"));
-        let band = OPEN_ROOM_DETOURS.iter().find(|(n, _)| scene.contains(n)).map_or(1.10, |&(_, r)| r);
-        assert!(d >= best - 1e-4 && d <= band * best, "{scene}: Dijkstra {d:.4} vs plan's best {best:.4}");
+        assert!(d >= best - 1e-4 && d <= 1.10 * best, "{scene}: Dijkstra {d:.4} vs plan's best {best:.4}");
     }
     assert!(planned >= 10, "only {planned} scenes were planned");
 }

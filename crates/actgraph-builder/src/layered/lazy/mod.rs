@@ -97,6 +97,11 @@ struct Pair {
 
 const NONE: u32 = u32::MAX;
 
+/// At most this many of the states expanded within the margin go into the
+/// graph beside the plans' own states (each is a layer the planner
+/// searches; tasks with many interchangeable items have hundreds).
+const MAX_MARGIN_STATES: usize = 64;
+
 /// The exact bits of a position.
 fn bits2(p: &Point) -> [u64; 2] {
     [p.x.to_bits(), p.y.to_bits()]
@@ -362,7 +367,24 @@ pub(crate) fn search(input: &BuildInput<'_>, policy: Policy) -> Result<Found, Bu
         _ => None,
     };
     let path = chosen.map(|id| s.states_of(id));
-    let alternatives: Vec<Vec<WorldState>> = alternatives.iter().map(|&id| s.states_of(id)).collect();
+    let mut alternatives: Vec<Vec<WorldState>> = alternatives.iter().map(|&id| s.states_of(id)).collect();
+    // and every state the search expanded within the margin: a plan that
+    // reaches one of their pairs by a dearer way is not kept as a chain,
+    // but its states are in the graph, for the shortening to choose from
+    if let Some(l) = limit {
+        let mut within: Vec<u32> = s
+            .pairs
+            .iter()
+            .filter(|p| p.expanded_at.is_finite() && p.expanded_at + p.h <= l)
+            .map(|p| p.state)
+            .collect();
+        within.sort_unstable();
+        within.dedup();
+        within.truncate(MAX_MARGIN_STATES);
+        alternatives.push(
+            within.iter().map(|&j| s.states.get(j as usize).expect("a generated state").clone()).collect(),
+        );
+    }
     let report = SearchReport {
         search: "goal-directed",
         weight,

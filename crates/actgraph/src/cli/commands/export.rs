@@ -70,6 +70,10 @@ pub(crate) fn run(planner: &crate::Planner, input: &Input<'_>, req: &Request<'_>
                 let start = scene.robot.pose.position();
                 nav2::route_of_strategy(&planned.built.graph, best, [start.x, start.y], &scene.name)
                     .map_err(|e| export_error(path, e))?
+            } else if has_goal(&session) {
+                // the graph plan searched, with the best plan's sight lines
+                let planned = session.plan(req.method)?;
+                nav2::route_graph_with(&planned.built.graph, &scene.name, best_of(&planned))
             } else {
                 nav2::route_graph(&session.build(req.method)?.graph, &scene.name)
             };
