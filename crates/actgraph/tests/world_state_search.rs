@@ -3,9 +3,9 @@
 //! fixture and on random tasks of at most three objects, the best plan
 //! costs the same (within 1e-6) in the action graph's own metric (paths
 //! along its edges), or at most `weight` times as much with a weight; after
-//! any-angle search and shortening, which are applied to the chosen states'
-//! graph, within 5 % (`docs/wdag.md`, "Same answers"); and a budget that
-//! stops it says which.
+//! the any-angle search and shortening, which run on the chosen states'
+//! graph, the same in nearly every task and never more than 5 % dearer
+//! (`docs/wdag.md`, "Same answers"); and a budget that stops it says which.
 
 use actgraph::builder::{StateSearch, StopReason};
 use actgraph::{Method, Planned, Planner, Scene};
