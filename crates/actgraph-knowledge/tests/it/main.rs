@@ -7,7 +7,9 @@ use actgraph_scene::KnowledgeSource;
 use std::path::{Path, PathBuf};
 
 fn temp_file(name: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("actgraph-knowledge-it-{}", std::process::id()));
+    // inside target/ (cargo's scratch folder for integration tests), not /tmp
+    let dir =
+        Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("actgraph-knowledge-it-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();

@@ -294,7 +294,8 @@ fn the_fig_4_12_record_imports_and_means_what_the_text_says() {
 
 #[test]
 fn file_errors_name_the_file_and_field() {
-    let dir = std::env::temp_dir().join(format!("actgraph-knowledge-wdag-it-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("actgraph-knowledge-wdag-it-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let p = dir.join("bad.json");
     std::fs::write(&p, r#"{"actions": [{"label": "x", "roles": [{"name": "p", "label": "person"}], "target": "q", "appropriate_distance": 1, "cost": 1}]}"#).unwrap();
