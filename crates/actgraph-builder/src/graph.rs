@@ -220,16 +220,7 @@ impl ActionGraph {
 
     /// Adds an undirected movement link between two nodes.
     pub fn add_link(&mut self, a: NodeId, b: NodeId) {
-        let cost = (self.nodes[b as usize].position - self.nodes[a as usize].position).norm();
-        self.edges.push(Edge {
-            from: a,
-            to: b,
-            cost,
-            kind: EdgeKind::Link,
-            action: MOVEMENT.into(),
-            target: None,
-            undirected: true,
-        });
+        self.push_link(a, b, true);
     }
 
     /// Adds a directed action edge (a self-loop when `from == to`).
@@ -250,6 +241,11 @@ impl ActionGraph {
     /// other path passes through it, so a layer's paths do not depend on
     /// which other layers lead into it.
     pub fn add_exit_link(&mut self, a: NodeId, b: NodeId) {
+        self.push_link(a, b, false);
+    }
+
+    /// A movement link of the nodes' distance, both ways or from `a` only.
+    fn push_link(&mut self, a: NodeId, b: NodeId, undirected: bool) {
         let cost = (self.nodes[b as usize].position - self.nodes[a as usize].position).norm();
         self.edges.push(Edge {
             from: a,
@@ -258,7 +254,7 @@ impl ActionGraph {
             kind: EdgeKind::Link,
             action: MOVEMENT.into(),
             target: None,
-            undirected: false,
+            undirected,
         });
     }
 

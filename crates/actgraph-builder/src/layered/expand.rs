@@ -4,7 +4,7 @@
 //! end the heads of the action edges, the self-loops and the arrivals.
 
 use super::configuration::{Configuration, Made, Pending, configuration_of, movement_for};
-use super::placement::{Placed, TargetView, neighbours_of, place};
+use super::placement::PlacementCache;
 use super::positions::{Feasibility, links_of};
 use super::{ActionBuild, BuildError, BuildInput, NodeSharing, Policy, StateInfo, StatesInfo, namo};
 use crate::build::link_start_and_goal;
@@ -65,8 +65,7 @@ struct Build<'a, 'i> {
     config_of: Vec<usize>,
     bases: Vec<NodeId>,
     at_position: BTreeMap<(u32, [u64; 2]), NodeId>,
-    placed: BTreeMap<(usize, usize, u32, [u64; 3]), Placed>,
-    neighbours: BTreeMap<(usize, [u64; 2]), Vec<u32>>,
+    placements: PlacementCache,
     pending: Vec<PendingEdge>,
     loops: Vec<SelfLoop>,
     info: Vec<StateInfo>,
@@ -114,8 +113,7 @@ pub(crate) fn build(
         config_of: Vec::new(),
         bases: Vec::new(),
         at_position: BTreeMap::new(),
-        placed: BTreeMap::new(),
-        neighbours: BTreeMap::new(),
+        placements: PlacementCache::default(),
         pending: Vec::new(),
         loops: Vec::new(),
         info: Vec::new(),
@@ -344,22 +342,10 @@ impl Build<'_, '_> {
         };
         let (Some(pose), Some(shape)) = (w.pose(m.target), w.placed_shape(m.target)) else { return Ok(None) };
         let ci = self.config_of[j];
-        let key = (ci, m.action, m.target.0, bits3(&pose));
-        if !self.placed.contains_key(&key) {
-            let config = &self.configs[ci];
-            let aims = action.placement == actgraph_knowledge::Placement::TowardReachable;
-            let neighbours: &[u32] = if aims {
-                self.neighbours
-                    .entry((ci, bits2(&pose)))
-                    .or_insert_with(|| neighbours_of(config, &pose.position()))
-            } else {
-                &[]
-            };
-            let view = TargetView { pose, shape: &shape, neighbours };
-            let placed = place(input, config, plugin, w, m, &view, self.policy.feasibility);
-            self.placed.insert(key, placed);
-        }
-        let placed = self.placed[&key].clone();
+        let placed = self
+            .placements
+            .get(input, (ci, &self.configs[ci]), plugin, w, m, (pose, &shape), self.policy.feasibility)
+            .clone();
         summary.positions = placed.kept.len();
         summary.rejected = placed.rejected;
         summary.colliding = placed.colliding();

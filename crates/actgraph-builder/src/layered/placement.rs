@@ -115,3 +115,44 @@ pub(crate) fn place(
     }
     out
 }
+
+/// The execution positions of every match placed so far, by obstacle
+/// configuration, action, target and the target's exact pose, with the
+/// targets' Delaunay neighbours per configuration: both searches over
+/// world states place a match once per configuration.
+#[derive(Debug, Default)]
+pub(crate) struct PlacementCache {
+    placed: std::collections::BTreeMap<(usize, usize, u32, [u64; 3]), Placed>,
+    neighbours: std::collections::BTreeMap<(usize, [u64; 2]), Vec<u32>>,
+}
+
+impl PlacementCache {
+    /// The placement of `m` (target at `pose` with `shape`) in
+    /// configuration `ci`, made on first use.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn get(
+        &mut self,
+        input: &BuildInput<'_>,
+        (ci, config): (usize, &Configuration),
+        plugin: &dyn ActionPlugin,
+        state: &WorldState,
+        m: &Match,
+        (pose, shape): (Pose2, &PlacedShape),
+        feasibility: Feasibility,
+    ) -> &Placed {
+        let key = (ci, m.action, m.target.0, [pose.x.to_bits(), pose.y.to_bits(), pose.yaw.to_bits()]);
+        let neighbours = &mut self.neighbours;
+        self.placed.entry(key).or_insert_with(|| {
+            let aims = input.knowledge.action_of(m).placement == Placement::TowardReachable;
+            let neighbours: &[u32] = if aims {
+                let p = pose.position();
+                neighbours
+                    .entry((ci, [p.x.to_bits(), p.y.to_bits()]))
+                    .or_insert_with(|| neighbours_of(config, &p))
+            } else {
+                &[]
+            };
+            place(input, config, plugin, state, m, &TargetView { pose, shape, neighbours }, feasibility)
+        })
+    }
+}

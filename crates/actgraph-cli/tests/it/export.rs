@@ -380,6 +380,27 @@ fn pddl_names(problem: &str) -> BTreeMap<String, String> {
         .collect()
 }
 
+/// Exports `scene` as PDDL into a folder of `tmp` and solves it with
+/// pyperplan: the problem's text and the plan's actions (movement left
+/// out, objects by scene id).
+fn solve_pddl(planner: &Path, tmp: &TempDir, scene: &str) -> (String, Vec<(String, String)>) {
+    let dir = tmp.join(Path::new(scene).file_stem().unwrap().to_str().unwrap());
+    export(scene, "pddl", &dir, &[]);
+    let (domain, problem) = (dir.join("domain.pddl"), dir.join("problem.pddl"));
+    let out = Command::new(planner).arg(&domain).arg(&problem).output().expect("pyperplan runs");
+    let soln = dir.join("problem.pddl.soln");
+    assert!(
+        out.status.success() && soln.is_file(),
+        "{scene}: pyperplan found no plan:\n{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let problem_text = std::fs::read_to_string(&problem).unwrap();
+    let names = pddl_names(&problem_text);
+    let symbolic = plan_actions(&std::fs::read_to_string(&soln).unwrap(), &names);
+    (problem_text, symbolic)
+}
+
 #[test]
 fn pddl_is_solved_by_a_classical_planner_like_the_wdag() {
     let Some(planner) = pyperplan() else { return };
@@ -392,26 +413,13 @@ fn pddl_is_solved_by_a_classical_planner_like_the_wdag() {
         "fixtures/scenes/wdag-e-dont-disturb.json",
     ];
     for scene in scenes {
-        let dir = tmp.join(Path::new(scene).file_stem().unwrap().to_str().unwrap());
-        export(scene, "pddl", &dir, &[]);
-        let (domain, problem) = (dir.join("domain.pddl"), dir.join("problem.pddl"));
-        let out = Command::new(&planner).arg(&domain).arg(&problem).output().expect("pyperplan runs");
-        let soln = dir.join("problem.pddl.soln");
-        assert!(
-            out.status.success() && soln.is_file(),
-            "{scene}: pyperplan found no plan:\n{}{}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let problem_text = std::fs::read_to_string(&problem).unwrap();
+        let (problem_text, symbolic) = solve_pddl(&planner, &tmp, scene);
         if scene.contains("dont-disturb") {
             // the busy person is protected: no action may bind them
             assert!(
                 problem_text.contains("(present person2)") && !problem_text.contains("(unprotected person2)")
             );
         }
-        let names = pddl_names(&problem_text);
-        let symbolic = plan_actions(&std::fs::read_to_string(&soln).unwrap(), &names);
         let plan = json(&stdout_of(&["plan", scene, "--json"], 0));
         let b = plan["best"].as_u64().unwrap() as usize - 1;
         let ours: Vec<(String, String)> = plan["strategies"][b]["steps"]
@@ -442,22 +450,15 @@ fn household_fixtures_take_as_many_actions_as_a_classical_planner_needs() {
     // fewest actions; movement between regions left out of the count)
     let Some(planner) = pyperplan() else { return };
     let tmp = TempDir::new("pddl-household");
-    for (scene, flags) in [
-        ("fixtures/scenes/household-set-table.json", &[][..]),
-        ("fixtures/scenes/household-clear-table.json", &["--weight", "1.5"][..]),
-        ("fixtures/scenes/household-blocked-door.json", &[][..]),
-        ("fixtures/scenes/household-hands-full.json", &[][..]),
+    for scene in [
+        "fixtures/scenes/household-set-table.json",
+        "fixtures/scenes/household-clear-table.json",
+        "fixtures/scenes/household-blocked-door.json",
+        "fixtures/scenes/household-hands-full.json",
     ] {
-        let dir = tmp.join(Path::new(scene).file_stem().unwrap().to_str().unwrap());
-        export(scene, "pddl", &dir, &[]);
-        let (domain, problem) = (dir.join("domain.pddl"), dir.join("problem.pddl"));
-        let out = Command::new(&planner).arg(&domain).arg(&problem).output().expect("pyperplan runs");
-        let soln = dir.join("problem.pddl.soln");
-        assert!(out.status.success() && soln.is_file(), "{scene}: pyperplan found no plan");
-        let names = pddl_names(&std::fs::read_to_string(&problem).unwrap());
-        let symbolic = plan_actions(&std::fs::read_to_string(&soln).unwrap(), &names);
+        let (_, symbolic) = solve_pddl(&planner, &tmp, scene);
         let mut args = vec!["plan", scene, "--json"];
-        args.extend(flags);
+        args.extend_from_slice(search_flags(scene));
         let plan = json(&stdout_of(&args, 0));
         let b = plan["best"].as_u64().unwrap() as usize - 1;
         let ours = plan["strategies"][b]["steps"]

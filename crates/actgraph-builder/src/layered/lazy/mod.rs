@@ -27,12 +27,12 @@
 pub(crate) mod bound;
 
 use super::configuration::{Configuration, Made, configuration_of, movement_for};
-use super::placement::{Placed, TargetView, neighbours_of, place};
+use super::placement::PlacementCache;
 use super::positions::links_of;
 use super::{BuildError, BuildInput, Policy, SearchReport, StopReason};
 use crate::movement::link_candidates;
 use actgraph_geometry::{Disc, Point, Pose2};
-use actgraph_knowledge::{Placement, ProhibitionSettings};
+use actgraph_knowledge::ProhibitionSettings;
 use actgraph_scene::scene_graph::{StateSet, WorldModel, WorldState};
 use bound::{LowerBound, StateBound};
 use std::cmp::Reverse;
@@ -149,36 +149,50 @@ impl Adjacency {
         Self { start, to }
     }
 
+    /// Its arcs out of node `v`.
+    fn out(&self, v: u32) -> &[Arc64] {
+        &self.to[self.start[v as usize] as usize..self.start[v as usize + 1] as usize]
+    }
+
     /// Distances from the seeds `(node, cost)` to every node.
     fn dijkstra(&self, seeds: impl IntoIterator<Item = (u32, f64)>) -> Vec<f64> {
-        let n = self.start.len() - 1;
-        let mut dist = vec![f64::INFINITY; n];
-        let mut heap = BinaryHeap::new();
-        for (v, c) in seeds {
-            if c < dist[v as usize] {
-                dist[v as usize] = c;
-                heap.push(Reverse((c.to_bits(), v)));
-            }
-        }
-        while let Some(Reverse((bits, v))) = heap.pop() {
-            let d = f64::from_bits(bits);
-            if d > dist[v as usize] {
-                continue;
-            }
-            for &(u, len) in &self.to[self.start[v as usize] as usize..self.start[v as usize + 1] as usize] {
-                let nd = d + len;
-                if nd < dist[u as usize] {
-                    dist[u as usize] = nd;
-                    heap.push(Reverse((nd.to_bits(), u)));
-                }
-            }
-        }
-        dist
+        dijkstra(self.start.len() - 1, seeds, |v, visit| self.out(v).iter().for_each(|&(u, l)| visit(u, l)))
     }
 }
 
 /// An edge to a node with its length.
 type Arc64 = (u32, f64);
+
+/// Distances from the seeds `(node, cost)` to each of `n` nodes; `arcs(v,
+/// visit)` calls `visit(u, length)` for every arc out of `v`.
+fn dijkstra(
+    n: usize,
+    seeds: impl IntoIterator<Item = (u32, f64)>,
+    arcs: impl Fn(u32, &mut dyn FnMut(u32, f64)),
+) -> Vec<f64> {
+    let mut dist = vec![f64::INFINITY; n];
+    let mut heap = BinaryHeap::new();
+    for (v, c) in seeds {
+        if c < dist[v as usize] {
+            dist[v as usize] = c;
+            heap.push(Reverse((c.to_bits(), v)));
+        }
+    }
+    while let Some(Reverse((bits, v))) = heap.pop() {
+        let d = f64::from_bits(bits);
+        if d > dist[v as usize] {
+            continue;
+        }
+        arcs(v, &mut |u, len| {
+            let nd = d + len;
+            if nd < dist[u as usize] {
+                dist[u as usize] = nd;
+                heap.push(Reverse((nd.to_bits(), u)));
+            }
+        });
+    }
+    dist
+}
 
 /// A layer's own nodes (execution nodes, start, goal) and their links:
 /// node `first + i` is own node `i`; movement nodes come before.
@@ -194,35 +208,14 @@ impl OwnEdges {
     /// Distances from the seeds over the movement graph `base` and these edges.
     fn dijkstra(&self, base: &Adjacency, seeds: impl IntoIterator<Item = (u32, f64)>) -> Vec<f64> {
         let n = self.first as usize + self.own.len();
-        let mut dist = vec![f64::INFINITY; n];
-        let mut heap = BinaryHeap::new();
-        for (v, c) in seeds {
-            if c < dist[v as usize] {
-                dist[v as usize] = c;
-                heap.push(Reverse((c.to_bits(), v)));
-            }
-        }
-        let empty: Vec<(u32, f64)> = Vec::new();
-        while let Some(Reverse((bits, v))) = heap.pop() {
-            let d = f64::from_bits(bits);
-            if d > dist[v as usize] {
-                continue;
-            }
-            let (a, b): (&[Arc64], &[Arc64]) = if v < self.first {
-                let range = base.start[v as usize] as usize..base.start[v as usize + 1] as usize;
-                (&base.to[range], self.into.get(&v).unwrap_or(&empty))
+        dijkstra(n, seeds, |v, visit| {
+            let arcs: (&[Arc64], &[Arc64]) = if v < self.first {
+                (base.out(v), self.into.get(&v).map_or(&[][..], Vec::as_slice))
             } else {
                 (&self.own[(v - self.first) as usize], &[])
             };
-            for &(u, len) in a.iter().chain(b) {
-                let nd = d + len;
-                if nd < dist[u as usize] {
-                    dist[u as usize] = nd;
-                    heap.push(Reverse((nd.to_bits(), u)));
-                }
-            }
-        }
-        dist
+            arcs.0.iter().chain(arcs.1).for_each(|&(u, l)| visit(u, l));
+        })
     }
 }
 
@@ -238,8 +231,7 @@ struct Search<'a, 'i> {
     config_by_signature: BTreeMap<super::configuration::Signature, usize>,
     /// The movement graph of each configuration as adjacency lists.
     adjacency: Vec<Adjacency>,
-    placed: BTreeMap<(usize, usize, u32, [u64; 3]), Placed>,
-    neighbours: BTreeMap<(usize, [u64; 2]), Vec<u32>>,
+    placements: PlacementCache,
     distances: HashMap<(u32, [u64; 2], bool), Arc<Vec<f64>>>,
     pairs: Vec<Pair>,
     pair_of: HashMap<(u32, [u64; 2]), u32>,
@@ -266,8 +258,7 @@ pub(crate) fn search(input: &BuildInput<'_>, policy: Policy) -> Result<Found, Bu
         configs: Vec::new(),
         config_by_signature: BTreeMap::new(),
         adjacency: Vec::new(),
-        placed: BTreeMap::new(),
-        neighbours: BTreeMap::new(),
+        placements: PlacementCache::default(),
         distances: HashMap::new(),
         pairs: Vec::new(),
         pair_of: HashMap::new(),
@@ -479,21 +470,9 @@ impl Search<'_, '_> {
             let action = k.action_of(m);
             let plugin = k.plugin_of(action, input.plugins)?;
             let (Some(pose), Some(shape)) = (w.pose(m.target), w.placed_shape(m.target)) else { continue };
-            let key = (ci, m.action, m.target.0, [pose.x.to_bits(), pose.y.to_bits(), pose.yaw.to_bits()]);
-            if !self.placed.contains_key(&key) {
-                let config = &self.configs[ci].0;
-                let neighbours: &[u32] = if action.placement == Placement::TowardReachable {
-                    self.neighbours
-                        .entry((ci, bits2(&pose.position())))
-                        .or_insert_with(|| neighbours_of(config, &pose.position()))
-                } else {
-                    &[]
-                };
-                let view = TargetView { pose, shape: &shape, neighbours };
-                let placed = place(input, config, plugin, &w, m, &view, self.policy.feasibility);
-                self.placed.insert(key, placed);
-            }
-            let placed = &self.placed[&key];
+            let config = (ci, &self.configs[ci].0);
+            let placed =
+                self.placements.get(input, config, plugin, &w, m, (pose, &shape), self.policy.feasibility);
             let n_movement = self.configs[ci].0.movement.points.len() as u32;
             for p in &placed.kept {
                 let at = bits2(&p.pose.position());
