@@ -1,10 +1,17 @@
 //! Assembling the movement-only action graph of a scene, and linking the
 //! start and goal into a layer (shared with the action layers).
+//!
+//! The movement-only graph is made in two steps so that a map can be
+//! prepared once and queried many times (the facade's `PreparedMap`):
+//! [`geometric_base`] is the query-independent part (the movement graph as
+//! layer 0), [`link_geometric`] adds one query's start and goal. A fresh
+//! [`build_geometric`] is exactly these two steps, so a prepared map's
+//! answer to the scene's own start and goal is the fresh one by construction.
 
 use crate::graph::{ActionGraph, Layer, NodeId, NodeKind};
 use crate::movement::{MovementGraph, build_movement_graph, link_candidates};
 use crate::settings::MovementSettings;
-use actgraph_geometry::ObstacleSet;
+use actgraph_geometry::{Footprint, ObstacleSet, Point};
 use actgraph_scene::{Scene, WorldGeometry};
 
 /// The movement-only action graph (Com. 1.1, `--method geometric`): one
@@ -12,9 +19,35 @@ use actgraph_scene::{Scene, WorldGeometry};
 pub fn build_geometric(scene: &Scene, world: &WorldGeometry, settings: &MovementSettings) -> ActionGraph {
     let set: &ObstacleSet = world.initial();
     let mg = build_movement_graph(set, &scene.robot.footprint, settings);
+    let mut g = geometric_base(&mg);
+    let start = scene.robot.pose.position();
+    link_geometric(&mut g, &mg, set, &scene.robot.footprint, start, scene.task.goal.position, settings);
+    g
+}
+
+/// The query-independent part of the movement-only action graph: the
+/// movement graph `mg` as the nodes and edges of layer 0, without a start,
+/// a goal or the layer record (see [`link_geometric`]).
+pub fn geometric_base(mg: &MovementGraph) -> ActionGraph {
     let mut g = ActionGraph::default();
-    let base = g.add_movement_layer(0, &mg);
-    let goal = link_start_and_goal(&mut g, 0, base, &mg, set, scene, settings);
+    g.add_movement_layer(0, mg);
+    g
+}
+
+/// Completes a [`geometric_base`] of `mg` for one query: appends the start
+/// node (linked to the visible nodes among the nearest), the goal node (if
+/// any, linked the same way, and directly to the start when that sweep is
+/// free) and the layer record. `set` is the obstacle set `mg` was built for.
+pub fn link_geometric(
+    g: &mut ActionGraph,
+    mg: &MovementGraph,
+    set: &ObstacleSet,
+    footprint: &Footprint,
+    start: Point,
+    goal: Option<Point>,
+    settings: &MovementSettings,
+) {
+    let goal = link_ends(g, 0, 0, mg, set, footprint, start, goal, settings);
     g.layers.push(Layer {
         index: 0,
         removed: Vec::new(),
@@ -23,7 +56,6 @@ pub fn build_geometric(scene: &Scene, world: &WorldGeometry, settings: &Movement
         actions: Vec::new(),
         replaced: Vec::new(),
     });
-    g
 }
 
 /// Adds the goal node of `layer` (linked to the visible nodes among the
@@ -39,8 +71,24 @@ pub(crate) fn link_start_and_goal(
     scene: &Scene,
     settings: &MovementSettings,
 ) -> Option<NodeId> {
+    let start = scene.robot.pose.position();
     let footprint = &scene.robot.footprint;
-    let start_pos = scene.robot.pose.position();
+    link_ends(g, layer, base, mg, set, footprint, start, scene.task.goal.position, settings)
+}
+
+/// [`link_start_and_goal`] for a given start and goal.
+#[allow(clippy::too_many_arguments)]
+fn link_ends(
+    g: &mut ActionGraph,
+    layer: u32,
+    base: NodeId,
+    mg: &MovementGraph,
+    set: &ObstacleSet,
+    footprint: &Footprint,
+    start_pos: Point,
+    goal: Option<Point>,
+    settings: &MovementSettings,
+) -> Option<NodeId> {
     let start = (layer == 0).then(|| {
         let s = g.add_node(start_pos, 0, NodeKind::Start);
         g.start = s;
@@ -49,7 +97,7 @@ pub(crate) fn link_start_and_goal(
         }
         s
     });
-    let goal = scene.task.goal.position?;
+    let goal = goal?;
     let gn = g.add_node(goal, layer, NodeKind::Goal);
     for (i, _) in link_candidates(set, footprint, &mg.points, &goal, settings.link_k) {
         g.add_link(gn, base + i);

@@ -15,7 +15,7 @@ pub mod movement;
 pub mod refine;
 pub mod settings;
 
-pub use build::build_geometric;
+pub use build::{build_geometric, geometric_base, link_geometric};
 pub use graph::{
     ARRIVAL, ActionGraph, Edge, EdgeKind, Layer, LayerAction, MOVEMENT, Node, NodeId, NodeKind,
     ReplacedObject,

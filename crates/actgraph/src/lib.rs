@@ -9,6 +9,8 @@
 //!   built once (`Plugins::builtin()`, plus `.with_action(...)` for one's own);
 //! * [`Planner`] and [`Session`]: a scene and its knowledge loaded **once**,
 //!   then `build`, `plan`, `hri` (the potential field's setup) and `approach`;
+//! * [`PreparedMap`] (`Planner::prepare(&scene)`): a map's movement graph
+//!   built once, then `.plan(start, goal, &changes)` per query;
 //! * re-exports of the types a plugin author or user needs, and the member
 //!   crates under their short names ([`geometry`], [`scene`], [`knowledge`],
 //!   [`builder`], [`planner`](mod@planner), [`hri`], [`render`], [`export`]);
@@ -33,9 +35,13 @@
 #[cfg(feature = "cli")]
 pub mod cli;
 mod plugins;
+mod prepared;
+mod saved;
 mod session;
 
 pub use plugins::Plugins;
+pub use prepared::{Change, PreparedMap};
+pub use saved::{SAVED_FORMAT, SAVED_VERSION, SavedGraph, map_hash};
 pub use session::{Built, Error, Planned, Planner, Session, warnings};
 
 /// The movement graph and the layered action graph.

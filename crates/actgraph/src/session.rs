@@ -13,15 +13,15 @@
 //! | Chapter 3 (WDAG) | world states up to the bound | the initial state | movement | refused (bad input) |
 
 use crate::plugins::Plugins;
+use crate::prepared::PreparedMap;
 use actgraph_builder::{
     ActionBuild, ActionGraph, BuildError, BuildInput, Method, MovementSettings, StateSettings, StatesInfo,
-    build_action_graph, build_geometric,
+    build_action_graph,
 };
 use actgraph_geometry::ObstacleSet;
 use actgraph_hri::{ApproachReport, HriSetup};
 use actgraph_knowledge::{Knowledge, KnowledgeKind, load_knowledge};
 use actgraph_planner::{PlanSettings, Strategy, best_strategy, plan_strategies};
-use actgraph_scene::limits::exceeded_message;
 use actgraph_scene::limits::{DEFAULT_MAX_GRAPH_NODES, DEFAULT_MAX_WORLD_STATES};
 use actgraph_scene::scene_graph::WorldState;
 use actgraph_scene::{
@@ -90,6 +90,22 @@ impl Planner {
     pub fn load_with_limits(&self, path: &Path, limits: &LimitOverrides) -> Result<Session<'_>, Error> {
         let options = LoadOptions { subsystems: &self.plugins.subsystems, check_positions: true };
         self.session(load_scene_with_limits(path, &options, limits)?)
+    }
+
+    /// Prepares `scene`'s map for many queries: builds its movement graph
+    /// once ([`PreparedMap::plan`] then answers each query). Only
+    /// movement-only scenes (without knowledge) can be prepared; a scene
+    /// with knowledge is bad input saying so (see [`Session::prepare`] for
+    /// `--method geometric`).
+    pub fn prepare(&self, scene: &Scene) -> Result<PreparedMap, Error> {
+        if scene.knowledge.is_some() {
+            return Err(not_preparable(scene, Method::Full).into());
+        }
+        let mut cap = self.states.max_graph_nodes;
+        if scene.limits.max_graph_nodes != DEFAULT_MAX_GRAPH_NODES {
+            cap = scene.limits.max_graph_nodes;
+        }
+        Ok(PreparedMap::build(scene.clone(), &self.movement, &self.planning, &self.geometry, cap))
     }
 
     /// A session on an already validated scene: reads its knowledge and
@@ -193,31 +209,23 @@ impl Session<'_> {
     }
 
     /// Builds the graph of `method`. Without knowledge the robot only
-    /// moves, so every method builds the movement graph.
+    /// moves, so every method builds the movement graph (a prepared map
+    /// with the scene's own start and goal linked, see [`PreparedMap`]).
     pub fn build(&self, method: Method) -> Result<Built, Error> {
         let scene = &self.scene;
         let t0 = Instant::now();
-        let world = WorldGeometry::new(scene, &self.planner.geometry);
         let knowledge = self.knowledge.as_ref().filter(|_| method != Method::Geometric);
         let Some(knowledge) = knowledge else {
-            let graph = build_geometric(scene, &world, &self.planner.movement);
-            let cap = self.states().max_graph_nodes;
-            if graph.nodes.len() > cap {
-                let m = exceeded_message("max_graph_nodes", cap, graph.nodes.len(), "graph nodes");
-                return Err(SceneError::new(&scene.source, "limits.max_graph_nodes", m).into());
-            }
-            let obstacles = vec![world.initial().clone()];
-            let build_time = t0.elapsed();
-            return Ok(Built {
-                world,
-                graph,
-                obstacles,
-                world_states: Vec::new(),
-                states: None,
-                kind: None,
-                build_time,
-            });
+            let mut built = self.prepare_movement().graph(
+                scene.robot.pose,
+                scene.task.goal.position,
+                &[],
+                false,
+            )?;
+            built.build_time = t0.elapsed();
+            return Ok(built);
         };
+        let world = WorldGeometry::new(scene, &self.planner.geometry);
         let states = self.states();
         let input = BuildInput {
             scene,
@@ -235,29 +243,33 @@ impl Session<'_> {
         Ok(Built { world, graph, obstacles, world_states, states, kind: Some(knowledge.kind), build_time })
     }
 
+    /// The scene's map prepared for many queries ([`PreparedMap`]) under
+    /// `method`: only movement-only graphs can be prepared (a scene without
+    /// knowledge, or any scene under [`Method::Geometric`]); otherwise bad
+    /// input saying so.
+    pub fn prepare(&self, method: Method) -> Result<PreparedMap, Error> {
+        if self.knowledge.is_some() && method != Method::Geometric {
+            return Err(not_preparable(&self.scene, method).into());
+        }
+        Ok(self.prepare_movement())
+    }
+
+    /// [`Session::prepare`] for a movement-only graph, without the check.
+    fn prepare_movement(&self) -> PreparedMap {
+        let p = self.planner;
+        let cap = self.states().max_graph_nodes;
+        PreparedMap::build(self.scene.clone(), &p.movement, &p.planning, &p.geometry, cap)
+    }
+
     /// Builds and plans: strategy 1 is the initial layer (feasible only
     /// when `W_0` satisfies the goal), then one per other goal-satisfying
     /// world state, each the cheapest way into that state (and to the goal
     /// position, when there is one); `state_changes` are the state's
-    /// differences from `W_0`.
+    /// differences from `W_0`. A movement-only plan is a [`PreparedMap`]
+    /// queried once with the scene's start and goal.
     pub fn plan(&self, method: Method) -> Result<Planned, Error> {
         let built = self.build(method)?;
-        let t0 = Instant::now();
-        let sets: Vec<&ObstacleSet> = built.obstacles.iter().collect();
-        let mut strategies =
-            plan_strategies(&built.graph, &sets, &self.scene.robot.footprint, &self.planner.planning);
-        if let Some(w0) = built.world_states.first() {
-            let goal = &self.scene.task.goal.relations;
-            strategies.retain(|s| s.layer == 0 || built.world_states[s.layer as usize].satisfies(goal));
-            for (i, s) in strategies.iter_mut().enumerate() {
-                s.id = i + 1;
-                s.state_changes = built.world_states[s.layer as usize].changes_from(w0);
-            }
-        }
-        let best = best_strategy(&strategies);
-        let plan_time = t0.elapsed();
-        let warnings = warnings(&built.graph);
-        Ok(Planned { built, strategies, best, warnings, plan_time })
+        Ok(plan_built(built, &self.scene, &self.planner.planning))
     }
 
     /// The HRI setup of the scene (people, reliability models, grid).
@@ -272,6 +284,40 @@ impl Session<'_> {
         let s = &self.scene;
         actgraph_hri::run_approach(&s.name, setup, s.robot.pose, &s.robot.footprint, seed)
     }
+}
+
+/// Plans every strategy of a built graph (the search and shortening);
+/// shared by [`Session::plan`] and [`PreparedMap::plan`], so both answer
+/// the same graph the same way.
+pub(crate) fn plan_built(built: Built, scene: &Scene, planning: &PlanSettings) -> Planned {
+    let t0 = Instant::now();
+    let sets: Vec<&ObstacleSet> = built.obstacles.iter().collect();
+    let mut strategies = plan_strategies(&built.graph, &sets, &scene.robot.footprint, planning);
+    if let Some(w0) = built.world_states.first() {
+        let goal = &scene.task.goal.relations;
+        strategies.retain(|s| s.layer == 0 || built.world_states[s.layer as usize].satisfies(goal));
+        for (i, s) in strategies.iter_mut().enumerate() {
+            s.id = i + 1;
+            s.state_changes = built.world_states[s.layer as usize].changes_from(w0);
+        }
+    }
+    let best = best_strategy(&strategies);
+    let plan_time = t0.elapsed();
+    let warnings = warnings(&built.graph);
+    Planned { built, strategies, best, warnings, plan_time }
+}
+
+/// Why a scene's map cannot be prepared under `method`.
+fn not_preparable(scene: &Scene, method: Method) -> SceneError {
+    SceneError::new(
+        &scene.source,
+        "knowledge",
+        format!(
+            "a prepared map (--queries, --graph, --save) answers movement-only graphs, and this scene has \
+             knowledge whose {} layers depend on the start; use --method geometric, or plan it without preparing",
+            method.name()
+        ),
+    )
 }
 
 /// One line per associated action of the graph that has no execution

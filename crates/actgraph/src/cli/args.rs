@@ -30,6 +30,12 @@ pub(crate) enum Command {
         /// Do not shorten movement runs by line of sight.
         #[arg(long)]
         no_shorten: bool,
+        /// Plan many queries on the map prepared once: a JSON Lines file, one {"start", "goal", "changes"} a line; prints one JSON report a line.
+        #[arg(long, value_name = "FILE.jsonl")]
+        queries: Option<PathBuf>,
+        /// Reuse the movement graph saved by `graph --save` instead of building it (checked against the scene).
+        #[arg(long, value_name = "FILE")]
+        graph: Option<PathBuf>,
         /// Raise (or lower) a resource limit, NAME=VALUE (repeatable; names: max_grid_cells, max_objects, max_map_pixels, max_world_states, max_graph_nodes).
         #[arg(long = "limit", value_name = "NAME=VALUE")]
         limit: Vec<String>,
@@ -49,6 +55,9 @@ pub(crate) enum Command {
         /// Draw the graph (obstacles, objects by label, nodes, edges, path) as SVG.
         #[arg(long, value_name = "FILE")]
         svg: Option<PathBuf>,
+        /// Save the movement graph (versioned, with the map's hash) for `plan --graph`.
+        #[arg(long, value_name = "FILE")]
+        save: Option<PathBuf>,
         /// Raise (or lower) a resource limit, NAME=VALUE (repeatable; names: max_grid_cells, max_objects, max_map_pixels, max_world_states, max_graph_nodes).
         #[arg(long = "limit", value_name = "NAME=VALUE")]
         limit: Vec<String>,

@@ -14,10 +14,14 @@ pub(crate) fn run(
     method: Method,
     json: bool,
     svg: Option<&Path>,
+    save: Option<&Path>,
 ) -> Result<i32, CliError> {
     let session = load(planner, input)?;
     let scene = session.scene();
-    let built = session.build(method)?;
+    let built = match save {
+        Some(file) => super::prepared::save(&session, method, file)?,
+        None => session.build(method)?,
+    };
     if let Some(svg_path) = svg {
         let sets = [built.world.initial()];
         let strategies =

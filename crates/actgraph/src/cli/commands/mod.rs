@@ -8,6 +8,7 @@ mod fit_model;
 mod graph;
 mod plan;
 mod plugins;
+mod prepared;
 
 use crate::cli::args::{Cli, Command, SearchArgs};
 use crate::cli::context::Input;
@@ -16,12 +17,13 @@ use crate::cli::exit::CliError;
 /// Runs the parsed command; returns the exit code on success paths.
 pub(crate) fn run(cli: &Cli, planner: &crate::Planner) -> Result<i32, CliError> {
     match &cli.command {
-        Command::Plan { scene, method, json, svg, no_shorten, limit, search } => {
+        Command::Plan { scene, method, json, svg, no_shorten, queries, graph, limit, search } => {
             let (planner, limits) = with_search(planner, limit, search)?;
             let scene = Input { path: scene, limits: &limits };
-            plan::run(&planner, &scene, (*method).into(), *json, svg.as_deref(), !*no_shorten)
+            let prepared = plan::Prepared { queries: queries.as_deref(), graph: graph.as_deref() };
+            plan::run(&planner, &scene, (*method).into(), *json, svg.as_deref(), !*no_shorten, &prepared)
         }
-        Command::Graph { scene, method, json, svg, limit, search } => {
+        Command::Graph { scene, method, json, svg, save, limit, search } => {
             let (planner, limits) = with_search(planner, limit, search)?;
             graph::run(
                 &planner,
@@ -29,6 +31,7 @@ pub(crate) fn run(cli: &Cli, planner: &crate::Planner) -> Result<i32, CliError> 
                 (*method).into(),
                 *json,
                 svg.as_deref(),
+                save.as_deref(),
             )
         }
         Command::Plugins => plugins::run(planner.plugins()),

@@ -8,6 +8,14 @@ use actgraph_builder::Method;
 use actgraph_planner::{PlanSettings, Strategy};
 use std::path::Path;
 
+/// The prepared-map flags of `plan`.
+pub(crate) struct Prepared<'a> {
+    /// `--queries FILE.jsonl`.
+    pub(crate) queries: Option<&'a Path>,
+    /// `--graph FILE`.
+    pub(crate) graph: Option<&'a Path>,
+}
+
 pub(crate) fn run(
     planner: &crate::Planner,
     input: &Input<'_>,
@@ -15,6 +23,7 @@ pub(crate) fn run(
     json: bool,
     svg: Option<&Path>,
     shorten: bool,
+    prepared: &Prepared<'_>,
 ) -> Result<i32, CliError> {
     let mut planner = planner.clone();
     planner.planning = PlanSettings { shorten, ..planner.planning.clone() };
@@ -26,7 +35,16 @@ pub(crate) fn run(
             input.path.display()
         )));
     }
-    let planned = session.plan(method)?;
+    if let Some(queries) = prepared.queries {
+        if svg.is_some() {
+            return Err(CliError::BadInput("--svg: not with --queries (one figure per query is not drawn)".into()));
+        }
+        return super::prepared::batch(&session, method, queries, prepared.graph);
+    }
+    let planned = match prepared.graph {
+        Some(file) => super::prepared::plan_scene(&super::prepared::prepare(&session, method, Some(file))?)?,
+        None => session.plan(method)?,
+    };
     let (built, strategies, best, plan_time) =
         (&planned.built, &planned.strategies, planned.best, planned.plan_time);
 

@@ -1,0 +1,332 @@
+//! Prepared maps: the movement graph of a map built **once**, then each
+//! query links its own start and goal, applies its object changes as local
+//! patches of the graph, and searches (issue 14, item 1).
+//!
+//! A fresh movement-only `plan` is a prepared map plus one query of the
+//! scene's own start and goal ([`crate::Session::plan`] goes through here),
+//! so a query without changes gives exactly the fresh plan of the same
+//! scene with that start and goal: the same nodes in the same order, the
+//! same edges, the same search.
+//!
+//! What is supported, and what is refused (never answered differently):
+//!
+//! * scenes without knowledge, and any scene under `--method geometric`
+//!   (the graph is the movement graph alone); knowledge scenes under the
+//!   other methods are refused, because their layers depend on the start;
+//! * scenes with bounds or a map; a scene with neither has virtual bounds
+//!   around its obstacles, start and goal, so a query whose start, goal or
+//!   changes would move those bounds is refused;
+//! * changes: objects added, removed or moved. Their graph is the prepared
+//!   one patched locally (`patch_movement_graph_change`, as for posterior
+//!   layers), or built anew when the change covers more than
+//!   `patch_max_fraction` of the map. Such a plan is valid (every edge
+//!   swept free) but its graph is not the fresh build's of the changed
+//!   scene, so its cost may differ a little (`docs/performance.md`).
+
+use crate::session::{Built, Error, Planned, plan_built};
+use actgraph_builder::movement::patch_movement_graph_change;
+use actgraph_builder::{
+    ActionGraph, MovementGraph, MovementSettings, build_movement_graph, geometric_base, link_geometric,
+};
+use actgraph_geometry::{Aabb, Footprint, Obstacle, ObstacleKind, ObstacleSet, Point, Pose2, Shape};
+use actgraph_planner::PlanSettings;
+use actgraph_scene::limits::exceeded_message;
+use actgraph_scene::{Scene, SceneError, WorldGeometry, WorldGeometrySettings};
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+/// One change of the world for one query, relative to the prepared scene.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Change {
+    /// An object appears (a person steps into a corridor, a chair is put
+    /// down): an obstacle for the base. Its id must be new.
+    Add {
+        /// A new object id.
+        id: String,
+        /// Free text (`person`, `chair`); not used by the movement graph.
+        label: String,
+        /// Where it stands.
+        pose: Pose2,
+        /// Its shape in its own frame.
+        shape: Shape,
+    },
+    /// A scene object is gone.
+    Remove {
+        /// The id of a scene object.
+        id: String,
+    },
+    /// A scene object stands somewhere else (same shape).
+    Move {
+        /// The id of a scene object.
+        id: String,
+        /// Its new pose.
+        pose: Pose2,
+    },
+}
+
+impl Change {
+    /// The object the change is about.
+    pub fn id(&self) -> &str {
+        match self {
+            Change::Add { id, .. } | Change::Remove { id } | Change::Move { id, .. } => id,
+        }
+    }
+}
+
+/// A map prepared for many queries: the query-independent movement graph
+/// of a scene, built once ([`crate::Planner::prepare`]).
+#[derive(Debug, Clone)]
+pub struct PreparedMap {
+    pub(crate) scene: Scene,
+    pub(crate) world: WorldGeometry,
+    pub(crate) movement: MovementGraph,
+    base: ActionGraph,
+    pub(crate) settings: MovementSettings,
+    planning: PlanSettings,
+    pub(crate) geometry: WorldGeometrySettings,
+    max_graph_nodes: usize,
+    prepare_time: Duration,
+}
+
+impl PreparedMap {
+    /// Builds the movement graph of `scene`'s initial world (the caller
+    /// has checked that the scene is movement-only).
+    pub(crate) fn build(
+        scene: Scene,
+        movement: &MovementSettings,
+        planning: &PlanSettings,
+        geometry: &WorldGeometrySettings,
+        max_graph_nodes: usize,
+    ) -> Self {
+        let t0 = Instant::now();
+        let world = WorldGeometry::new(&scene, geometry);
+        let mg = build_movement_graph(world.initial(), &scene.robot.footprint, movement);
+        let base = geometric_base(&mg);
+        Self {
+            scene,
+            world,
+            movement: mg,
+            base,
+            settings: movement.clone(),
+            planning: planning.clone(),
+            geometry: *geometry,
+            max_graph_nodes,
+            prepare_time: t0.elapsed(),
+        }
+    }
+
+    /// The same map with another movement graph of `world.initial()` (a
+    /// loaded one); the preparation time becomes the time of this swap.
+    pub(crate) fn with_movement(self, movement: MovementGraph) -> Self {
+        let t0 = Instant::now();
+        let base = geometric_base(&movement);
+        Self { movement, base, prepare_time: t0.elapsed(), ..self }
+    }
+
+    /// The scene it was prepared from (its own start and goal are one query).
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The query-independent movement graph.
+    pub fn movement_graph(&self) -> &MovementGraph {
+        &self.movement
+    }
+
+    /// How long preparing took (building or loading the movement graph).
+    pub fn prepare_time(&self) -> Duration {
+        self.prepare_time
+    }
+
+    /// Plans one query: the robot at `start`, to `goal`, in the prepared
+    /// world with `changes` applied. Bad queries (a start or goal that is
+    /// not free, an unknown object, a change the prepared map cannot answer
+    /// as a fresh plan would) are [`Error::BadInput`] naming the field
+    /// (`query.start`, `query.changes[1].id`, ...). `Planned::built.build_time`
+    /// is this query's linking and patching time, not the preparation's.
+    pub fn plan(&self, start: Pose2, goal: Point, changes: &[Change]) -> Result<Planned, Error> {
+        self.plan_query(start, Some(goal), changes)
+    }
+
+    /// [`PreparedMap::plan`] with an optional goal position.
+    pub(crate) fn plan_query(
+        &self,
+        start: Pose2,
+        goal: Option<Point>,
+        changes: &[Change],
+    ) -> Result<Planned, Error> {
+        let built = self.graph(start, goal, changes, true)?;
+        Ok(plan_built(built, &self.scene, &self.planning))
+    }
+
+    /// The linked (and patched) graph of one query, unplanned. `check`:
+    /// check the start and goal as a scene load does (a session's scene
+    /// was checked when it was loaded).
+    pub(crate) fn graph(
+        &self,
+        start: Pose2,
+        goal: Option<Point>,
+        changes: &[Change],
+        check: bool,
+    ) -> Result<Built, Error> {
+        let t0 = Instant::now();
+        let fp = &self.scene.robot.footprint;
+        let changed = if changes.is_empty() { None } else { Some(self.apply(changes)?) };
+        let set = changed.as_ref().map_or(self.world.initial(), |c| &c.0);
+        if check {
+            self.check_query(set, &start, goal, changes)?;
+        }
+        let patched;
+        let (mg, mut graph) = match &changed {
+            None => (&self.movement, self.base.clone()),
+            Some((set, freed, occupied)) => {
+                patched =
+                    patch_movement_graph_change(&self.movement, set, freed, occupied, fp, &self.settings)
+                        .unwrap_or_else(|| build_movement_graph(set, fp, &self.settings));
+                (&patched, geometric_base(&patched))
+            }
+        };
+        link_geometric(&mut graph, mg, set, fp, start.position(), goal, &self.settings);
+        let cap = self.max_graph_nodes;
+        if graph.nodes.len() > cap {
+            let m = exceeded_message("max_graph_nodes", cap, graph.nodes.len(), "graph nodes");
+            return Err(SceneError::new(&self.scene.source, "limits.max_graph_nodes", m).into());
+        }
+        let obstacles = vec![changed.map_or_else(|| self.world.initial().clone(), |c| c.0)];
+        Ok(Built {
+            world: self.world.clone(),
+            graph,
+            obstacles,
+            world_states: Vec::new(),
+            states: None,
+            kind: None,
+            build_time: t0.elapsed(),
+        })
+    }
+
+    /// The obstacle set with `changes` applied, the boxes they freed and
+    /// the boxes they occupy.
+    fn apply(&self, changes: &[Change]) -> Result<(ObstacleSet, Vec<Aabb>, Vec<Aabb>), Error> {
+        let file = &self.scene.source;
+        let bad = |i: usize, field: &str, m: String| -> Error {
+            SceneError::new(file, format!("query.changes[{i}].{field}"), m).into()
+        };
+        let base = self.world.initial();
+        let mut removed: Vec<&str> = Vec::new();
+        let (mut freed, mut occupied, mut extra) = (Vec::new(), Vec::new(), Vec::new());
+        for (i, c) in changes.iter().enumerate() {
+            let id = c.id();
+            if changes[..i].iter().any(|p| p.id() == id) {
+                return Err(bad(i, "id", format!("object '{id}' is changed twice in one query")));
+            }
+            let object = self.scene.objects.iter().find(|o| o.id == id);
+            let obstacle = base.obstacles().find(|o| o.kind == ObstacleKind::Object && o.name == id);
+            match c {
+                Change::Add { pose, shape, .. } => {
+                    if object.is_some() {
+                        return Err(bad(i, "id", format!("object '{id}' is already in the scene (use move)")));
+                    }
+                    check_pose(pose).map_err(|m| bad(i, "pose", m))?;
+                    shape.validate().map_err(|e| bad(i, "shape", e.to_string()))?;
+                    let o = Obstacle::new(id, ObstacleKind::Object, shape.placed(pose));
+                    occupied.push(o.aabb);
+                    extra.push(o);
+                }
+                Change::Remove { .. } | Change::Move { .. } => {
+                    let Some(object) = object else {
+                        return Err(bad(i, "id", format!("no object '{id}' in the scene")));
+                    };
+                    if let Change::Move { pose, .. } = c {
+                        check_pose(pose).map_err(|m| bad(i, "pose", m))?;
+                    }
+                    // carried or supported objects are no obstacles, before and after
+                    let Some(obstacle) = obstacle else { continue };
+                    removed.push(id);
+                    freed.push(obstacle.aabb);
+                    if let Change::Move { pose, .. } = c {
+                        let o = Obstacle::new(id, ObstacleKind::Object, object.shape.placed(pose));
+                        occupied.push(o.aabb);
+                        extra.push(o);
+                    }
+                }
+            }
+        }
+        let set = if removed.is_empty() { base.clone() } else { base.without(&removed) };
+        Ok((set.with_extra(extra), freed, occupied))
+    }
+
+    /// The checks a fresh load makes of the start and goal (inside the
+    /// bounds and the map, free for the footprint), in the changed world,
+    /// and, with virtual bounds, that the query leaves them where they are.
+    fn check_query(&self, set: &ObstacleSet, start: &Pose2, goal: Option<Point>, changes: &[Change]) -> Result<(), Error> {
+        let file = &self.scene.source;
+        check_pose(start).map_err(|m| SceneError::new(file, "query.start", m))?;
+        if let Some(g) = goal
+            && !(g.x.is_finite() && g.y.is_finite())
+        {
+            return Err(SceneError::new(file, "query.goal", "must be finite numbers").into());
+        }
+        if self.world.has_virtual_bounds() {
+            let r = self.scene.robot.footprint.radius();
+            let margin = self.geometry.min_margin.max(self.geometry.footprint_factor * r);
+            let mut b = set
+                .obstacles()
+                .map(|o| o.aabb)
+                .reduce(|a, b| a.union(&b))
+                .unwrap_or_else(|| Aabb::new(start.position(), start.position()));
+            b.include(&start.position());
+            if let Some(g) = goal {
+                b.include(&g);
+            }
+            if Some(b.inflated(margin)) != set.bounds() {
+                let field = if changes.is_empty() { "query" } else { "query.changes" };
+                return Err(SceneError::new(
+                    file,
+                    field,
+                    "the scene has neither bounds nor a map, and its virtual bounds (around the obstacles, \
+                     start and goal) would be different for this query, so a prepared map cannot answer \
+                     it as a fresh plan would; give the scene `bounds`",
+                )
+                .into());
+            }
+        }
+        let fp = &self.scene.robot.footprint;
+        check_free(&self.scene, set, fp, "query.start", "start", start.position())?;
+        if let Some(g) = goal {
+            check_free(&self.scene, set, fp, "query.goal", "goal", g)?;
+        }
+        Ok(())
+    }
+}
+
+fn check_pose(p: &Pose2) -> Result<(), String> {
+    if p.x.is_finite() && p.y.is_finite() && p.yaw.is_finite() {
+        Ok(())
+    } else {
+        Err(format!("must be finite numbers, got [{}, {}, {}]", p.x, p.y, p.yaw))
+    }
+}
+
+/// The scene loader's position check (`check_positions`), for a query.
+fn check_free(scene: &Scene, set: &ObstacleSet, fp: &Footprint, field: &str, what: &str, p: Point) -> Result<(), Error> {
+    let file: &PathBuf = &scene.source;
+    let at = format!("the {what} ({:.3}, {:.3})", p.x, p.y);
+    let area = |b: &Aabb| format!("x {:.3} to {:.3}, y {:.3} to {:.3}", b.min.x, b.max.x, b.min.y, b.max.y);
+    if let Some(b) = &scene.bounds
+        && !b.contains(&p)
+    {
+        return Err(SceneError::new(file, field, format!("{at} is outside the bounds ({})", area(b))).into());
+    }
+    if let Some((_, grid)) = &scene.occupancy
+        && !grid.extent().contains(&p)
+    {
+        let e = grid.extent();
+        return Err(SceneError::new(file, field, format!("{at} is outside the map ({})", area(&e))).into());
+    }
+    if let Some(c) = set.footprint_collision(&p, fp) {
+        return Err(
+            SceneError::new(file, field, format!("{at} is not free for the footprint: it touches {c}")).into()
+        );
+    }
+    Ok(())
+}
