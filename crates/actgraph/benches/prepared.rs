@@ -48,7 +48,8 @@ fn prepare(planner: &Planner, yaml: &Path) -> PreparedMap {
         yaml.display().to_string()
     );
     let options = LoadOptions { subsystems: &planner.plugins().subsystems, check_positions: false };
-    let scene = parse_scene_str(&text, false, &data_dir().join("scene.json"), &options).expect("the map loads");
+    let scene =
+        parse_scene_str(&text, false, &data_dir().join("scene.json"), &options).expect("the map loads");
     planner.prepare(&scene).expect("prepares")
 }
 
@@ -102,8 +103,12 @@ fn benches(c: &mut Criterion) {
                 .expect("a movement step");
             let (a, b) = (step.from.expect("from"), step.to.expect("to"));
             let mid = Pose2::new(0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.0);
-            let person =
-                [Change::Add { id: "visitor".into(), label: "person".into(), pose: mid, shape: Shape::Circle(0.25) }];
+            let person = [Change::Add {
+                id: "visitor".into(),
+                label: "person".into(),
+                pose: mid,
+                shape: Shape::Circle(0.25),
+            }];
             g.bench_function(format!("{name}/person_in_corridor"), |b| {
                 b.iter(|| black_box(prepared.plan(s, t, &person).expect("plans")))
             });

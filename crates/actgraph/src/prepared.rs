@@ -224,7 +224,11 @@ impl PreparedMap {
             match c {
                 Change::Add { pose, shape, .. } => {
                     if object.is_some() {
-                        return Err(bad(i, "id", format!("object '{id}' is already in the scene (use move)")));
+                        return Err(bad(
+                            i,
+                            "id",
+                            format!("object '{id}' is already in the scene (use move)"),
+                        ));
                     }
                     check_pose(pose).map_err(|m| bad(i, "pose", m))?;
                     shape.validate().map_err(|e| bad(i, "shape", e.to_string()))?;
@@ -258,7 +262,13 @@ impl PreparedMap {
     /// The checks a fresh load makes of the start and goal (inside the
     /// bounds and the map, free for the footprint), in the changed world,
     /// and, with virtual bounds, that the query leaves them where they are.
-    fn check_query(&self, set: &ObstacleSet, start: &Pose2, goal: Option<Point>, changes: &[Change]) -> Result<(), Error> {
+    fn check_query(
+        &self,
+        set: &ObstacleSet,
+        start: &Pose2,
+        goal: Option<Point>,
+        changes: &[Change],
+    ) -> Result<(), Error> {
         let file = &self.scene.source;
         check_pose(start).map_err(|m| SceneError::new(file, "query.start", m))?;
         if let Some(g) = goal
@@ -308,7 +318,14 @@ fn check_pose(p: &Pose2) -> Result<(), String> {
 }
 
 /// The scene loader's position check (`check_positions`), for a query.
-fn check_free(scene: &Scene, set: &ObstacleSet, fp: &Footprint, field: &str, what: &str, p: Point) -> Result<(), Error> {
+fn check_free(
+    scene: &Scene,
+    set: &ObstacleSet,
+    fp: &Footprint,
+    field: &str,
+    what: &str,
+    p: Point,
+) -> Result<(), Error> {
     let file: &PathBuf = &scene.source;
     let at = format!("the {what} ({:.3}, {:.3})", p.x, p.y);
     let area = |b: &Aabb| format!("x {:.3} to {:.3}, y {:.3} to {:.3}", b.min.x, b.max.x, b.min.y, b.max.y);
@@ -324,9 +341,12 @@ fn check_free(scene: &Scene, set: &ObstacleSet, fp: &Footprint, field: &str, wha
         return Err(SceneError::new(file, field, format!("{at} is outside the map ({})", area(&e))).into());
     }
     if let Some(c) = set.footprint_collision(&p, fp) {
-        return Err(
-            SceneError::new(file, field, format!("{at} is not free for the footprint: it touches {c}")).into()
-        );
+        return Err(SceneError::new(
+            file,
+            field,
+            format!("{at} is not free for the footprint: it touches {c}"),
+        )
+        .into());
     }
     Ok(())
 }

@@ -149,7 +149,11 @@ impl PreparedMap {
             points: g.points.iter().map(|p| [p.x, p.y]).collect(),
             clearance: g.clearance.clone(),
             kinds: g.kinds.iter().map(|k| matches!(k, MoveNodeKind::Corner) as u8).collect(),
-            edges: g.edges.iter().map(|&(a, b, k)| [a, b, matches!(k, MoveEdgeKind::Shortcut) as u32]).collect(),
+            edges: g
+                .edges
+                .iter()
+                .map(|&(a, b, k)| [a, b, matches!(k, MoveEdgeKind::Shortcut) as u32])
+                .collect(),
             stats: [
                 s.gvd.sites,
                 s.gvd.voronoi_vertices,
@@ -179,7 +183,9 @@ impl PreparedMap {
         let foreign = || {
             bad(
                 "",
-                format!("not a saved actgraph graph (expected CBOR with format \"{SAVED_FORMAT}\", written by `actgraph graph --save`)"),
+                format!(
+                    "not a saved actgraph graph (expected CBOR with format \"{SAVED_FORMAT}\", written by `actgraph graph --save`)"
+                ),
             )
         };
         let value: ciborium::Value = ciborium::from_reader(bytes).map_err(|_| foreign())?;
@@ -193,7 +199,9 @@ impl PreparedMap {
             let v = version.map_or("none".to_string(), |v| v.to_string());
             return Err(bad(
                 "version",
-                format!("saved-graph version {v}, this actgraph reads version {SAVED_VERSION}: save it again"),
+                format!(
+                    "saved-graph version {v}, this actgraph reads version {SAVED_VERSION}: save it again"
+                ),
             ));
         }
         let saved: SavedGraph =
@@ -218,11 +226,7 @@ impl PreparedMap {
 fn graph_of(s: &SavedGraph) -> Result<MovementGraph, String> {
     let n = s.points.len();
     if s.clearance.len() != n || s.kinds.len() != n {
-        return Err(format!(
-            "{n} points but {} clearances and {} kinds",
-            s.clearance.len(),
-            s.kinds.len()
-        ));
+        return Err(format!("{n} points but {} clearances and {} kinds", s.clearance.len(), s.kinds.len()));
     }
     if s.points.iter().flatten().chain(&s.clearance).any(|v| !v.is_finite()) {
         return Err("a point or clearance is not a finite number".into());

@@ -33,7 +33,10 @@ fn same(a: &[Strategy], b: &[Strategy], what: &str) {
             for (p, q) in [(s.from, t.from), (s.to, t.to), (s.at, t.at)] {
                 match (p, q) {
                     (Some(p), Some(q)) => {
-                        assert!((p[0] - q[0]).abs() <= 1e-9 && (p[1] - q[1]).abs() <= 1e-9, "{what}: {p:?} {q:?}")
+                        assert!(
+                            (p[0] - q[0]).abs() <= 1e-9 && (p[1] - q[1]).abs() <= 1e-9,
+                            "{what}: {p:?} {q:?}"
+                        )
                     }
                     (p, q) => assert_eq!(p, q, "{what}"),
                 }
@@ -71,12 +74,16 @@ fn a_query_of_the_scene_s_own_start_and_goal_is_the_fresh_plan_on_every_fixture(
             let e = planner().prepare(&scene).expect_err("knowledge scenes do not prepare");
             assert!(e.to_string().contains("movement-only"), "{what}: {e}");
             assert!(session.prepare(Method::Full).is_err());
-            (session.plan(Method::Geometric).expect("plans"), session.prepare(Method::Geometric).expect("prepares"))
+            (
+                session.plan(Method::Geometric).expect("plans"),
+                session.prepare(Method::Geometric).expect("prepares"),
+            )
         };
         let planned = prepared.plan(scene.robot.pose, goal, &[]).expect("the scene's own query");
         identical(&fresh, &planned, &what);
         // the saved graph gives the same again
-        let loaded = prepared.clone().with_saved(&prepared.to_saved_bytes(), Path::new("g.bin")).expect("loads");
+        let loaded =
+            prepared.clone().with_saved(&prepared.to_saved_bytes(), Path::new("g.bin")).expect("loads");
         identical(&fresh, &loaded.plan(scene.robot.pose, goal, &[]).expect("plans"), &what);
         checked += 1;
     }
@@ -127,7 +134,8 @@ fn swept_free(planned: &Planned, set: &ObstacleSet, scene: &Scene) {
             if let (Some(a), Some(b)) = (st.from, st.to) {
                 let (a, b) = (Point::new(a[0], a[1]), Point::new(b[0], b[1]));
                 // the report rounds to micrometres: check with the footprint 1e-6 smaller
-                let fp = actgraph::geometry::Footprint::circle(scene.robot.footprint.radius() - 2e-6).unwrap();
+                let fp =
+                    actgraph::geometry::Footprint::circle(scene.robot.footprint.radius() - 2e-6).unwrap();
                 assert!(set.sweep_free(&a, &b, &fp), "step {a:?} -> {b:?} collides");
             }
         }
@@ -202,8 +210,9 @@ fn a_person_in_the_small_house_corridor_is_avoided_and_removing_it_gives_the_pla
         .expect("a movement step");
     let (a, b) = (step.from.unwrap(), step.to.unwrap());
     let mid = Pose2::new(0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.0);
-    let person = Change::Add { id: "visitor".into(), label: "person".into(), pose: mid, shape: Shape::Circle(0.25) };
-    let after = m.prepared.plan(scene.robot.pose, goal, &[person.clone()]).expect("plans");
+    let person =
+        Change::Add { id: "visitor".into(), label: "person".into(), pose: mid, shape: Shape::Circle(0.25) };
+    let after = m.prepared.plan(scene.robot.pose, goal, std::slice::from_ref(&person)).expect("plans");
     let changed = after.built.obstacles[0].clone();
     swept_free(&after, &changed, scene);
     // the fresh build of the changed scene: the patched plan is as good within 5 %
@@ -215,7 +224,8 @@ fn a_person_in_the_small_house_corridor_is_avoided_and_removing_it_gives_the_pla
         shape: Shape::Circle(0.25),
     });
     let fresh = planner().session(s).expect("session").plan(Method::Geometric).expect("plans");
-    let (c_patch, c_fresh) = (after.strategies[0].cost.expect("feasible"), fresh.strategies[0].cost.expect("feasible"));
+    let (c_patch, c_fresh) =
+        (after.strategies[0].cost.expect("feasible"), fresh.strategies[0].cost.expect("feasible"));
     assert!(c_patch >= cost - 1e-9, "a person in the way cannot shorten the path");
     assert!(c_patch <= c_fresh * 1.05, "patched {c_patch} vs fresh {c_fresh}");
 }

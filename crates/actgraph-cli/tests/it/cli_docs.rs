@@ -133,6 +133,8 @@ fn the_help_parser_sees_the_flags() {
         "--json",
         "--svg",
         "--no-shorten",
+        "--queries",
+        "--graph",
         "--limit",
         "--search",
         "--max-world-states",

@@ -69,7 +69,8 @@ fn a_saved_graph_gives_the_fresh_plan_and_a_stale_or_foreign_one_is_refused() {
     // other settings (another footprint) are stale too
     let mut v = json(&std::fs::read_to_string(root().join(HOUSE)).expect("fixture"));
     v["occupancy"] = Value::String(
-        s(&std::fs::canonicalize(root().join("fixtures/maps/aws_small_house/map.yaml")).expect("map")).to_string(),
+        s(&std::fs::canonicalize(root().join("fixtures/maps/aws_small_house/map.yaml")).expect("map"))
+            .to_string(),
     );
     v["robot"]["footprint"] = serde_json::json!({"circle": 0.2});
     let thin = dir.write("thin.json", v.to_string());
@@ -80,7 +81,11 @@ fn a_saved_graph_gives_the_fresh_plan_and_a_stale_or_foreign_one_is_refused() {
     let foreign = dir.write("foreign.graph", "{\"format\": \"something else\"}");
     let run = actgraph(["plan", HOUSE, "--graph", s(&foreign)]);
     assert_eq!(run.code, Some(2), "{run:#?}");
-    assert!(run.stderr.contains(s(&foreign)) && run.stderr.contains("not a saved actgraph graph"), "{}", run.stderr);
+    assert!(
+        run.stderr.contains(s(&foreign)) && run.stderr.contains("not a saved actgraph graph"),
+        "{}",
+        run.stderr
+    );
     // missing
     let run = actgraph(["plan", HOUSE, "--graph", s(&dir.join("none.graph"))]);
     assert_eq!(run.code, Some(2), "{run:#?}");
@@ -100,10 +105,19 @@ fn a_person_change_is_planned_around_and_bad_query_lines_exit_2_naming_the_line(
         ("{\"start\": [0, \"a\"], \"goal\": [6.0, 2.5]}", "start"),
         ("{\"start\": [0, 0], \"goal\": [6.0, 2.5], \"speed\": 1}", "speed"),
         ("{\"start\": [0, 0]}", "goal"),
-        ("{\"start\": [0, 0], \"goal\": [6.0, 2.5], \"changes\": [{\"remove\": \"nobody\"}]}", "changes[0].id"),
+        (
+            "{\"start\": [0, 0], \"goal\": [6.0, 2.5], \"changes\": [{\"remove\": \"nobody\"}]}",
+            "changes[0].id",
+        ),
         ("{\"start\": [0, 0], \"goal\": [6.0, 2.5], \"changes\": [{\"teleport\": {}}]}", "teleport"),
-        ("{\"start\": [0, 0], \"goal\": [6.0, 2.5], \"changes\": [{\"add\": {\"id\": \"p\", \"pose\": [6.0, 2.5], \"shape\": {\"circle\": 0.3}}}]}", "goal"),
-        ("{\"start\": [0, 0], \"goal\": [6.0, 2.5], \"changes\": [{\"add\": {\"id\": \"p\", \"pose\": [1, 1], \"shape\": {\"circle\": -1}}}]}", "changes[0].add.shape"),
+        (
+            "{\"start\": [0, 0], \"goal\": [6.0, 2.5], \"changes\": [{\"add\": {\"id\": \"p\", \"pose\": [6.0, 2.5], \"shape\": {\"circle\": 0.3}}}]}",
+            "goal",
+        ),
+        (
+            "{\"start\": [0, 0], \"goal\": [6.0, 2.5], \"changes\": [{\"add\": {\"id\": \"p\", \"pose\": [1, 1], \"shape\": {\"circle\": -1}}}]}",
+            "changes[0].add.shape",
+        ),
         ("{\"start\": [-100, 0], \"goal\": [6.0, 2.5]}", "start"),
         ("not json", "line 2"),
     ] {

@@ -37,7 +37,9 @@ pub(crate) fn run(
     }
     if let Some(queries) = prepared.queries {
         if svg.is_some() {
-            return Err(CliError::BadInput("--svg: not with --queries (one figure per query is not drawn)".into()));
+            return Err(CliError::BadInput(
+                "--svg: not with --queries (one figure per query is not drawn)".into(),
+            ));
         }
         return super::prepared::batch(&session, method, queries, prepared.graph);
     }

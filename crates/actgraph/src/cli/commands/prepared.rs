@@ -13,7 +13,11 @@ use std::path::Path;
 
 /// The session's map prepared under `method`, from the saved graph `graph`
 /// when given (checked: version and hash), else built.
-pub(crate) fn prepare(session: &Session<'_>, method: Method, graph: Option<&Path>) -> Result<PreparedMap, CliError> {
+pub(crate) fn prepare(
+    session: &Session<'_>,
+    method: Method,
+    graph: Option<&Path>,
+) -> Result<PreparedMap, CliError> {
     let p = session.prepare(method)?;
     let Some(file) = graph else { return Ok(p) };
     let bytes = std::fs::read(file)
@@ -66,7 +70,8 @@ pub(crate) fn batch(
     let mut out = String::new();
     let mut no_path = Vec::new();
     for q in &list {
-        let planned = prepared.plan(q.start, q.goal, &q.changes).map_err(|e| query_error(e, queries, q.line))?;
+        let planned =
+            prepared.plan(q.start, q.goal, &q.changes).map_err(|e| query_error(e, queries, q.line))?;
         let reason = planned.best.is_none().then(|| "no strategy reaches the goal".to_string());
         if reason.is_some() {
             no_path.push(q.line.to_string());
@@ -172,7 +177,9 @@ fn numbers(v: &Value, min: usize, max: usize) -> Result<Vec<f64>, String> {
         return Err(format!("expected {want}, got {} numbers", a.len()));
     }
     a.iter()
-        .map(|x| x.as_f64().filter(|f| f.is_finite()).ok_or_else(|| format!("expected {want} of finite numbers")))
+        .map(|x| {
+            x.as_f64().filter(|f| f.is_finite()).ok_or_else(|| format!("expected {want} of finite numbers"))
+        })
         .collect()
 }
 
@@ -214,7 +221,8 @@ fn change(v: &Value, scene: &actgraph_scene::Scene) -> Result<Change, Bad> {
             let p = o.get("pose").ok_or_else(|| bad("add.pose", "missing"))?;
             let pose = pose(p, None).map_err(|m| bad("add.pose", m))?;
             let s = o.get("shape").ok_or_else(|| bad("add.shape", "missing"))?;
-            let shape: Shape = serde_json::from_value(s.clone()).map_err(|e| bad("add.shape", e.to_string()))?;
+            let shape: Shape =
+                serde_json::from_value(s.clone()).map_err(|e| bad("add.shape", e.to_string()))?;
             shape.validate().map_err(|e| bad("add.shape", e.to_string()))?;
             Ok(Change::Add { id, label, pose, shape })
         }
@@ -223,7 +231,11 @@ fn change(v: &Value, scene: &actgraph_scene::Scene) -> Result<Change, Bad> {
 }
 
 /// The members of a change's body, all among `allowed`.
-fn fields<'a>(kind: &str, body: &'a Value, allowed: &[&str]) -> Result<&'a serde_json::Map<String, Value>, Bad> {
+fn fields<'a>(
+    kind: &str,
+    body: &'a Value,
+    allowed: &[&str],
+) -> Result<&'a serde_json::Map<String, Value>, Bad> {
     let o = body.as_object().ok_or_else(|| bad(kind, "an object"))?;
     if let Some(k) = o.keys().find(|k| !allowed.contains(&k.as_str())) {
         return Err(bad(format!("{kind}.{k}"), format!("unknown field ({})", allowed.join(", "))));
