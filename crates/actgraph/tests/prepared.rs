@@ -195,7 +195,7 @@ proptest! {
 }
 
 #[test]
-fn a_person_in_the_small_house_corridor_is_avoided_and_removing_it_gives_the_plan_back() {
+fn a_person_in_the_small_house_corridor_is_avoided_about_as_well_as_by_a_fresh_build() {
     let m = map("small-house.json");
     let scene = m.prepared.scene();
     let goal = scene.task.goal.position.expect("goal");
