@@ -270,3 +270,64 @@ fn graph_of(s: &SavedGraph) -> Result<MovementGraph, String> {
         stats,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use actgraph_geometry::{Aabb, Obstacle};
+
+    fn room(chair_x: f64) -> ObstacleSet {
+        let chair = Obstacle::new(
+            "chair",
+            ObstacleKind::Object,
+            PlacedShape::Circle { center: Point::new(chair_x, 1.0), radius: 0.25 },
+        );
+        ObstacleSet::new(vec![chair], Some(Aabb::new(Point::new(0.0, 0.0), Point::new(4.0, 2.0))), None, 1.0)
+    }
+
+    fn saved(edges: Vec<[u32; 3]>) -> SavedGraph {
+        SavedGraph {
+            format: SAVED_FORMAT.into(),
+            version: SAVED_VERSION,
+            hash: String::new(),
+            scene: "t".into(),
+            points: vec![[0.5, 0.5], [1.5, 0.5], [2.5, 0.5]],
+            clearance: vec![0.3; 3],
+            kinds: vec![0, 1, 0],
+            edges,
+            stats: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10],
+        }
+    }
+
+    #[test]
+    fn the_hash_follows_the_obstacles_the_footprint_and_the_settings() {
+        let fp = Footprint::circle(0.2).unwrap();
+        let s = MovementSettings::default();
+        let h = map_hash(&room(2.0), &fp, &s);
+        assert!(h.starts_with("fnv1a64:") && h.len() == 8 + 16, "{h}");
+        assert_eq!(h, map_hash(&room(2.0), &fp, &s), "stable");
+        assert_ne!(h, map_hash(&room(2.0 + 1e-9), &fp, &s), "a moved chair");
+        assert_ne!(h, map_hash(&room(2.0).without(&["chair"]), &fp, &s), "a removed chair");
+        assert_ne!(h, map_hash(&room(2.0), &Footprint::circle(0.21).unwrap(), &s), "another footprint");
+        let other = MovementSettings { link_k: 11, ..MovementSettings::default() };
+        assert_ne!(h, map_hash(&room(2.0), &fp, &other), "another setting");
+    }
+
+    #[test]
+    fn a_saved_graph_is_read_back_exactly_and_bad_structure_is_refused() {
+        let g = graph_of(&saved(vec![[0, 1, 0], [1, 2, 1]])).expect("valid");
+        assert_eq!(g.points[1], Point::new(1.5, 0.5));
+        assert_eq!(g.kinds, vec![MoveNodeKind::Gvd, MoveNodeKind::Corner, MoveNodeKind::Gvd]);
+        assert_eq!(g.edges, vec![(0, 1, MoveEdgeKind::Gvd), (1, 2, MoveEdgeKind::Shortcut)]);
+        assert_eq!((g.stats.gvd.sites, g.stats.reused_nodes), (1, 10));
+        assert!(graph_of(&saved(vec![[0, 3, 0]])).unwrap_err().contains("edge 0"));
+        assert!(graph_of(&saved(vec![[1, 1, 0]])).unwrap_err().contains("a < b"));
+        assert!(graph_of(&saved(vec![[0, 1, 7]])).unwrap_err().contains("kind 7"));
+        let mut s = saved(Vec::new());
+        s.clearance.pop();
+        assert!(graph_of(&s).is_err());
+        s = saved(Vec::new());
+        s.points[0][0] = f64::NAN;
+        assert!(graph_of(&s).unwrap_err().contains("finite"));
+    }
+}
