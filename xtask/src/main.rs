@@ -13,6 +13,7 @@
 //!   crates against the layer rules of `docs/architecture.md`; exits 1 on
 //!   an edge against them.
 
+mod exp2;
 #[cfg(test)]
 mod fuzz_regressions;
 mod hri_verify;

@@ -334,7 +334,7 @@ pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
     let planner = actgraph::Planner::builtin()?;
     let registry = &planner.plugins().subsystems;
     let files = expectation_files(root, filter)?;
-    if files.is_empty() {
+    if files.is_empty() && !crate::exp2::selected(filter) {
         bail!("no expectation files under fixtures/expect matched");
     }
     let mut jobs: Vec<(PathBuf, Expectation)> = Vec::new();
@@ -378,6 +378,9 @@ pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
         let _ = &exp.description;
     }
     let hri_rows = crate::hri_verify::run(&hri_files, registry, &bar)?;
+    bar.set_message("exp2-handover (three methods)");
+    let (exp2_table, exp2_rows) =
+        if crate::exp2::selected(filter) { crate::exp2::run(root, &planner)? } else { Default::default() };
     bar.finish_and_clear();
 
     println!(
@@ -407,12 +410,12 @@ pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
             status
         );
     }
-    let hri_broken = crate::hri_verify::print(&hri_rows);
+    let hri_broken = crate::hri_verify::print(&hri_rows) + crate::exp2::print(&exp2_table, &exp2_rows);
     for e in &errors {
         println!("ERROR: {e}");
     }
     let ok = broken == 0 && hri_broken == 0 && errors.is_empty();
-    let total_rows = rows.len() + hri_rows.len();
+    let total_rows = rows.len() + hri_rows.len() + exp2_rows.len();
     println!("{} passed, {} failed", total_rows - broken - hri_broken, broken + hri_broken + errors.len());
     Ok(ok)
 }

@@ -106,6 +106,21 @@ pub struct Edge {
     pub target: Option<String>,
     /// Whether it can be used both ways (movement).
     pub undirected: bool,
+    /// An action with an action model: the expected reliability at the
+    /// execution position and the term it adds to `cost`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reliability: Option<EdgeReliability>,
+}
+
+/// The expected reliability of an action edge (actions with an action
+/// model, `docs/hri.md`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EdgeReliability {
+    /// The model's expected reliability `r` at the execution position.
+    pub value: f64,
+    /// The part of the edge's cost for it, `lambda (1 - r)` (0 when the
+    /// method ignores the model).
+    pub cost: f64,
 }
 
 /// One layer: the action possibility graph of one world state.
@@ -207,6 +222,7 @@ impl ActionGraph {
                 action: MOVEMENT.into(),
                 target: None,
                 undirected: true,
+                reliability: None,
             });
         }
         base
@@ -225,6 +241,20 @@ impl ActionGraph {
 
     /// Adds a directed action edge (a self-loop when `from == to`).
     pub fn add_action(&mut self, from: NodeId, to: NodeId, action: &str, target: &str, cost: f64) {
+        self.add_model_action(from, to, action, target, cost, None);
+    }
+
+    /// [`ActionGraph::add_action`] for an action with an action model:
+    /// `cost` includes the reliability's term.
+    pub fn add_model_action(
+        &mut self,
+        from: NodeId,
+        to: NodeId,
+        action: &str,
+        target: &str,
+        cost: f64,
+        reliability: Option<EdgeReliability>,
+    ) {
         self.edges.push(Edge {
             from,
             to,
@@ -233,6 +263,7 @@ impl ActionGraph {
             action: action.to_string(),
             target: Some(target.to_string()),
             undirected: false,
+            reliability,
         });
     }
 
@@ -255,6 +286,7 @@ impl ActionGraph {
             action: MOVEMENT.into(),
             target: None,
             undirected,
+            reliability: None,
         });
     }
 
@@ -268,6 +300,7 @@ impl ActionGraph {
             action: ARRIVAL.to_string(),
             target: None,
             undirected: false,
+            reliability: None,
         });
     }
 

@@ -4,9 +4,11 @@
 //! action graph `G*` the planners search, for every knowledge kind, by one
 //! builder ([`layered`]).
 //!
-//! Depends on geometry, scene and knowledge; must not depend on planners,
-//! hri, rendering or the command line.
+//! Depends on geometry, scene, knowledge and hri (the field of an action's
+//! target people, for actions with an action model); must not depend on
+//! planners, rendering or the command line.
 
+pub mod action_model;
 pub mod build;
 pub mod graph;
 pub mod layered;
@@ -15,10 +17,11 @@ pub mod movement;
 pub mod refine;
 pub mod settings;
 
+pub use action_model::{ActionModelSettings, ModelUse};
 pub use build::build_geometric;
 pub use graph::{
-    ARRIVAL, ActionGraph, Edge, EdgeKind, Layer, LayerAction, MOVEMENT, Node, NodeId, NodeKind,
-    ReplacedObject,
+    ARRIVAL, ActionGraph, Edge, EdgeKind, EdgeReliability, Layer, LayerAction, MOVEMENT, Node, NodeId,
+    NodeKind, ReplacedObject,
 };
 pub use layered::{
     ActionBuild, BuildError, BuildInput, DEFAULT_MAX_WORLD_STATES, SearchReport, StateInfo, StateSearch,

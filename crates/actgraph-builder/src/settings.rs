@@ -54,6 +54,9 @@ pub struct MovementSettings {
     /// of state change, so they are never used by a plan; they only show in
     /// figures (`graph --svg`).
     pub posterior_actions: bool,
+    /// Actions with an action model: how they are placed (from the field
+    /// of their target person or group) and costed (`docs/hri.md`).
+    pub action_models: crate::action_model::ActionModelSettings,
 }
 
 impl Default for MovementSettings {
@@ -75,6 +78,7 @@ impl Default for MovementSettings {
             patch_margin: 0.6,
             patch_max_fraction: 0.5,
             posterior_actions: false,
+            action_models: crate::action_model::ActionModelSettings::default(),
         }
     }
 }

@@ -414,6 +414,8 @@ mod tests {
             target: None,
             cost,
             layer,
+            reliability: None,
+            reliability_cost: None,
         };
         let mut s1 = step(StepKind::Movement, "movement", 0, 1.5);
         (s1.from, s1.to) = (Some([0.0, 0.0]), Some([1.5, 0.0]));

@@ -9,6 +9,8 @@
 //!   and held reliability (eq. 4.2).
 //! * [`field`]: the grid, the obstacle potential (computed once per map) and
 //!   the fast evaluation of the multimodal potential with radial look-up tables.
+//! * [`action_field`]: the field of an action's target person or group with
+//!   the action model as the HRI term, and its candidate execution positions.
 //! * [`approach`]: the simulation loop with its own grid path planner.
 //! * [`fit`]: least-squares fitting of a model's constants (faer).
 //! * [`expect`]: the fixture expectations of `fixtures/expect/hri-*.json`.
@@ -17,6 +19,7 @@
 //! must not know about knowledge files of actions, action graphs, the
 //! builder, the planners, the renderer or the command line.
 
+pub mod action_field;
 pub mod approach;
 pub mod error;
 pub mod expect;
@@ -31,6 +34,7 @@ pub mod rng;
 pub mod settings;
 pub mod setup;
 
+pub use action_field::{ActionCandidate, ActionField, ActionFieldSettings};
 pub use approach::{ApproachReport, run_approach};
 pub use error::HriError;
 pub use field::{Field, FieldGrid, FieldKernel, FieldPerson, ObstaclePotential};

@@ -7,6 +7,8 @@
 //!   [`load`], [`record`], [`affordance`];
 //! * Chapter 3: roles, precondition and effect scene-subgraph patterns and
 //!   prohibitions (Table 3.1, Fig. 4.12), in [`wdag`];
+//! * action models (Fig. 4.12: the expected reliability of an action at a
+//!   position, checked over its valid range) in [`action_model`];
 //! * the [`ActionPlugin`] trait, its registration and registry ([`plugin`]);
 //! * association of actions with a world state and prediction of the next
 //!   state ([`Knowledge::associate`], [`Knowledge::predict`]).
@@ -17,6 +19,7 @@
 //!
 //! Depends on geometry and scene only; knows nothing of graphs or planners.
 
+pub mod action_model;
 pub mod affordance;
 pub mod error;
 pub mod load;
@@ -26,6 +29,7 @@ pub mod ranges;
 pub mod record;
 pub mod wdag;
 
+pub use action_model::{ActionModel, ModelForm, ModelRange, Reliability};
 pub use affordance::{Affordance, NearCondition, ObjectSet, label_matches};
 pub use error::KnowledgeError;
 pub use load::{AffordanceKnowledge, Origin, load_affordance_knowledge};

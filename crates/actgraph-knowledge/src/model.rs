@@ -121,8 +121,10 @@ pub struct Action {
     pub cost: f64,
     /// For a prohibition: keep-out distance from the protected object's boundary.
     pub keep_out: Option<f64>,
-    /// The action model (an expression in `d` and `theta`), kept as written.
-    pub action_model: Option<String>,
+    /// The action model (Fig. 4.12): the expected reliability at a
+    /// position; its execution positions then come from the field of its
+    /// target person or group (`docs/hri.md`, "Action models in the action graph").
+    pub action_model: Option<crate::action_model::ActionModel>,
     /// Where the record is, for messages (`actions[2]`).
     pub field: String,
 }

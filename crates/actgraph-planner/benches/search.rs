@@ -282,6 +282,7 @@ fn layered_action_graph() -> (ActionGraph, Vec<u32>) {
                     action: "remove_object".into(),
                     target: Some(format!("object{layer}")),
                     undirected: false,
+                    reliability: None,
                 });
             }
         }
@@ -296,6 +297,7 @@ fn layered_action_graph() -> (ActionGraph, Vec<u32>) {
                 action: "speech".into(),
                 target: Some("person1".into()),
                 undirected: false,
+                reliability: None,
             });
         }
     }

@@ -728,6 +728,7 @@ mod tests {
             action: "movement".into(),
             target: None,
             undirected: true,
+            reliability: None,
         }
     }
 
@@ -740,6 +741,7 @@ mod tests {
             action: "remove_object".into(),
             target: Some("chair1".into()),
             undirected: false,
+            reliability: None,
         }
     }
 

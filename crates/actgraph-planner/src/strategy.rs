@@ -60,6 +60,14 @@ pub struct Step {
     pub cost: f64,
     /// Layer the step starts in.
     pub layer: u32,
+    /// Action with an action model: the expected reliability at its
+    /// execution position (absent for movement and actions without a model).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reliability: Option<f64>,
+    /// Action with an action model: the part of `cost` for its
+    /// reliability, `lambda (1 - r)` (`docs/hri.md`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reliability_cost: Option<f64>,
 }
 
 /// One strategy: the cheapest way into one goal layer.
@@ -172,6 +180,8 @@ pub fn plan_strategies(
                     target: None,
                     cost: round6((b - a).norm()),
                     layer,
+                    reliability: None,
+                    reliability_cost: None,
                 });
             }
             run.clear();
@@ -193,6 +203,8 @@ pub fn plan_strategies(
                     target: edge.target.clone(),
                     cost: round6(edge.cost),
                     layer: g.nodes[u as usize].layer,
+                    reliability: edge.reliability.map(|r| round6(r.value)),
+                    reliability_cost: edge.reliability.map(|r| round6(r.cost)),
                 });
             } else {
                 let l = g.nodes[u as usize].layer;

@@ -223,6 +223,7 @@ mod tests {
             action: action.into(),
             target: None,
             undirected: kind != EdgeKind::Action,
+            reliability: None,
         }
     }
 
@@ -277,6 +278,8 @@ mod tests {
             target: None,
             cost: 1.0,
             layer,
+            reliability: None,
+            reliability_cost: None,
         };
         vec![
             Strategy {
@@ -304,6 +307,8 @@ mod tests {
                         target: Some("chair1".into()),
                         cost: 2.0,
                         layer: 0,
+                        reliability: None,
+                        reliability_cost: None,
                     },
                     mv([1.5, 1.0], [2.0, 1.6], 1),
                     mv([2.0, 1.6], [3.5, 2.5], 1),

@@ -30,6 +30,7 @@
 //! every library crate and built-in plugin, and nothing but binaries and
 //! examples depends on it.
 
+mod action_models;
 #[cfg(feature = "cli")]
 pub mod cli;
 mod plugins;

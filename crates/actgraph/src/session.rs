@@ -98,8 +98,9 @@ impl Planner {
         let knowledge = match &scene.knowledge {
             None => None,
             Some(source) => {
-                let k = load_knowledge(source, &scene.source)?;
+                let mut k = load_knowledge(source, &scene.source)?;
                 k.check_plugins(&self.plugins.actions)?;
+                crate::action_models::resolve_action_models(&mut k, &self.plugins.models)?;
                 Some(k)
             }
         };

@@ -8,7 +8,7 @@ use super::placement::PlacementCache;
 use super::positions::{Feasibility, links_of};
 use super::{ActionBuild, BuildError, BuildInput, NodeSharing, Policy, StateInfo, StatesInfo, namo};
 use crate::build::link_start_and_goal;
-use crate::graph::{ActionGraph, Layer, LayerAction, NodeId, NodeKind, ReplacedObject};
+use crate::graph::{ActionGraph, EdgeReliability, Layer, LayerAction, NodeId, NodeKind, ReplacedObject};
 use actgraph_geometry::{Disc, Pose2};
 use actgraph_knowledge::{Association, Match, ProhibitionSettings};
 use actgraph_scene::scene_graph::{StateSet, WorldModel, WorldState};
@@ -34,6 +34,7 @@ struct PendingEdge {
     label: String,
     target: String,
     cost: f64,
+    reliability: Option<EdgeReliability>,
 }
 
 /// A self-loop action edge (drawn, never changes the state).
@@ -43,6 +44,7 @@ struct SelfLoop {
     label: String,
     target: String,
     cost: f64,
+    reliability: Option<EdgeReliability>,
 }
 
 /// A state of the search with what was found about it before its layer is added.
@@ -374,11 +376,21 @@ impl Build<'_, '_> {
             // the node exists even when the bound keeps its edge out, so
             // that a layer's nodes do not depend on which states are built
             let Some(to) = to else { continue };
-            let (label, target, cost) = (action.label.clone(), target.clone(), action.cost);
+            let (label, target, cost) = (action.label.clone(), target.clone(), action.cost + p.penalty);
+            let reliability = p.reliability.map(|value| EdgeReliability { value, cost: p.penalty });
             if to == j {
-                self.loops.push(SelfLoop { node: n, label, target, cost });
+                self.loops.push(SelfLoop { node: n, label, target, cost, reliability });
             } else {
-                self.pending.push(PendingEdge { from: n, pose: p.pose, to: to as u32, label, target, cost });
+                let pose = p.pose;
+                self.pending.push(PendingEdge {
+                    from: n,
+                    pose,
+                    to: to as u32,
+                    label,
+                    target,
+                    cost,
+                    reliability,
+                });
             }
         }
         Ok(Some(summary))
@@ -513,11 +525,11 @@ impl Build<'_, '_> {
             if !entries[k].contains(&head) {
                 entries[k].push(head);
             }
-            self.g.add_action(e.from, head, &e.label, &e.target, e.cost);
+            self.g.add_model_action(e.from, head, &e.label, &e.target, e.cost, e.reliability);
         }
         self.check_node_limit()?;
         for l in std::mem::take(&mut self.loops) {
-            self.g.add_action(l.node, l.node, &l.label, &l.target, l.cost);
+            self.g.add_model_action(l.node, l.node, &l.label, &l.target, l.cost, l.reliability);
         }
         let goal_layers: Vec<u32> = self.info.iter().filter(|s| s.satisfies_goal).map(|s| s.layer).collect();
         if input.scene.task.goal.position.is_none() {

@@ -383,6 +383,13 @@ impl Policy {
 /// [`crate::Node::collides`]). `association` and `namo` are Chapter 2
 /// comparisons and refused for Chapter 3 knowledge.
 pub fn build_action_graph(input: &BuildInput<'_>, method: Method) -> Result<ActionBuild, BuildError> {
+    // a registered model must have been resolved (the facade does it on load)
+    let k = input.knowledge;
+    if let Some(a) = k.actions.iter().find(|a| a.action_model.as_ref().is_some_and(|m| !m.is_resolved())) {
+        let msg = "the registered reliability model is not resolved (load the scene through actgraph::Planner, \
+                   or call ActionModel::resolve with a model from the registry)";
+        return Err(BuildError::Knowledge(k.error(format!("{}.action_model.model", a.field), msg).into()));
+    }
     let policy = Policy::of(input.knowledge.kind, method, input.states)?;
     let goal_directed = input.knowledge.kind == KnowledgeKind::Relational
         && method == Method::Full

@@ -1,13 +1,16 @@
 //! The execution positions of one match in one obstacle configuration:
-//! the plugin's poses, the footprint check (a blocked eq. 2.3 pose slides
-//! round its target), the spacing rule, and the links into the movement
-//! graph.
+//! the plugin's poses, or for an action with an action model the
+//! candidates of its target people's field ([`crate::action_model`]); the
+//! footprint check (a blocked eq. 2.3 pose slides round its target), the
+//! spacing rule, and the links into the movement graph; the expected
+//! reliability of each kept position when the action has a model.
 
 use super::BuildInput;
 use super::configuration::Configuration;
 use super::positions::{Feasibility, delaunay_neighbours, links_of, nearest_free_on_arc};
+use crate::action_model::{field_poses, target_people};
 use actgraph_geometry::{PlacedShape, Pose2};
-use actgraph_knowledge::{ActionPlugin, Match, Placement, PoseRequest};
+use actgraph_knowledge::{ActionPlugin, ExecutionPose, Match, Placement, PoseRequest};
 use actgraph_scene::scene_graph::WorldState;
 
 /// One kept execution position.
@@ -19,6 +22,11 @@ pub(crate) struct Position {
     pub(crate) links: Vec<u32>,
     /// Whether the footprint fits there (false only when unchecked).
     pub(crate) free: bool,
+    /// For an action with an action model: the expected reliability there.
+    pub(crate) reliability: Option<f64>,
+    /// The reliability's term of the action's cost, `lambda (1 - r)` (0
+    /// without a model, or when the method ignores it).
+    pub(crate) penalty: f64,
 }
 
 /// The kept positions of a match and the number of candidates dropped.
@@ -80,7 +88,20 @@ pub(crate) fn place(
     let req = PoseRequest { action, state, target: m.target, pose, shape, toward: &toward };
     let spacing = settings.action_position_spacing.max(0.01);
     let mut out = Placed::default();
-    for candidate in plugin.execution_poses(&req) {
+    let model = action.action_model.as_ref();
+    let people = model.map(|mo| target_people(state, m, mo)).unwrap_or_default();
+    let ams = &settings.action_models;
+    let candidates: Vec<ExecutionPose> = match model {
+        Some(mo) if ams.places_by_field() => {
+            let walls = !input.world.has_virtual_bounds();
+            field_poses(mo, &people, (set, walls), footprint.radius(), ams)
+                .into_iter()
+                .map(|(pose, _)| ExecutionPose { pose, via: None })
+                .collect()
+        }
+        _ => plugin.execution_poses(&req),
+    };
+    for candidate in candidates {
         let via = candidate.via.and_then(|i| neighbours.get(i).copied());
         let (pose, free) = match (feasibility, via) {
             (Feasibility::Checked, Some(_)) => {
@@ -111,7 +132,9 @@ pub(crate) fn place(
             out.rejected += 1;
             continue;
         }
-        out.kept.push(Position { pose, links, free });
+        let reliability = model.and_then(|mo| mo.group_reliability(&p, &people));
+        let penalty = reliability.map_or(0.0, |r| ams.penalty(r));
+        out.kept.push(Position { pose, links, free, reliability, penalty });
     }
     out
 }

@@ -602,3 +602,43 @@ fn limits_on_the_command_line_override_the_scene_and_name_themselves() {
     assert_eq!(run.code, Some(2), "{run:#?}");
     assert!(run.stderr.contains("--weight: must be a number in [1, 100]"), "{}", run.stderr);
 }
+
+#[test]
+fn action_models_with_an_unknown_variable_a_division_by_zero_or_values_outside_0_1() {
+    let dir = TempDir::new("action-model");
+    let record = |model: &str| {
+        format!(
+            r#", "knowledge": {{"format": "wdag", "actions": [{{"label": "handover",
+            "roles": [{{"name": "item", "label": "bottle", "at": "robot"}}, {{"name": "person", "label": "person", "at": "environment"}}],
+            "target": "person", "appropriate_distance": 0.5, "cost": 0.3, "action_model": {model}}}]}}"#
+        )
+    };
+    let cases = [
+        (r#""0.4 * k""#, "knowledge.actions[0].action_model", "unknown variable 'k'"),
+        (r#"{"expression": "0.1 / d"}"#, "knowledge.actions[0].action_model.expression", "division by zero"),
+        (
+            r#"{"expression": "0.5 * d", "range": {"d": [0.3, 3.0]}}"#,
+            "knowledge.actions[0].action_model.expression",
+            "[0, 1]",
+        ),
+        (
+            r#"{"expression": "0.5", "range": {"d": [3.0, 0.3]}}"#,
+            "knowledge.actions[0].action_model.range.d",
+            "min < max",
+        ),
+        (
+            r#"{"model": "sonar"}"#,
+            "knowledge.actions[0].action_model.model",
+            "unknown reliability model 'sonar'",
+        ),
+        (
+            r#"{"model": "image", "params": {"peek": 0.4}}"#,
+            "knowledge.actions[0].action_model.params.peek",
+            "unknown",
+        ),
+    ];
+    for (i, (model, field, words)) in cases.into_iter().enumerate() {
+        let scene = dir.write(&format!("model-{i}.json"), scene_with(&record(model)));
+        bad(s(&scene), field, &[words]);
+    }
+}

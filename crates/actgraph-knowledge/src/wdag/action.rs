@@ -100,8 +100,8 @@ pub struct WdagAction {
     /// For a prohibition: keep-out distance from the protected object's
     /// boundary, when the record gives one.
     pub keep_out: Option<f64>,
-    /// The action model (an expression in `d` and `theta`), kept as written.
-    pub action_model: Option<String>,
+    /// The action model (Fig. 4.12), checked over its valid range.
+    pub action_model: Option<crate::action_model::ActionModel>,
     /// The format the record was read from.
     pub format: SourceFormat,
 }

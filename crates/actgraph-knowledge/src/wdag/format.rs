@@ -103,13 +103,27 @@ struct RawAction {
     #[serde(default)]
     keep_out: Option<f64>,
     #[serde(default)]
-    action_model: Option<String>,
+    action_model: Option<serde_json::Value>,
 }
 
 /// A distance in [0, [`crate::ranges::MAX_ACTION_DISTANCE`]] metres, or an
 /// error naming the field.
 pub(crate) fn distance(ctx: &Ctx, field: &str, v: f64) -> Result<f64, SceneError> {
     crate::ranges::distance(v).map_err(|m| ctx.err(field, m))
+}
+
+/// The `action_model` of a record, read and checked over its valid range
+/// (errors name `action_model` and the key within it).
+pub(crate) fn action_model(
+    ctx: &Ctx,
+    v: Option<&serde_json::Value>,
+) -> Result<Option<crate::action_model::ActionModel>, SceneError> {
+    match v {
+        None | Some(serde_json::Value::Null) => Ok(None),
+        Some(v) => crate::action_model::ActionModel::from_value(v)
+            .map(Some)
+            .map_err(|(f, m)| ctx.err(&format!("action_model{f}"), m)),
+    }
 }
 
 /// A cost in [0, [`crate::ranges::MAX_ACTION_COST`]], or an error naming the
@@ -209,6 +223,7 @@ pub(crate) fn parse_action(v: &serde_json::Value, ctx: &Ctx) -> Result<WdagActio
                 (raw.keep_out.is_some(), "keep_out"),
                 (appropriate_distance.is_some(), "appropriate_distance"),
                 (raw.action_positions.is_some(), "action_positions"),
+                (raw.action_model.is_some(), "action_model"),
             ] {
                 if present {
                     return Err(ctx.err(field, "movement is only a label and a cost per metre"));
@@ -252,6 +267,7 @@ pub(crate) fn parse_action(v: &serde_json::Value, ctx: &Ctx) -> Result<WdagActio
             for (present, field) in [
                 (appropriate_distance.is_some(), "appropriate_distance"),
                 (raw.action_positions.is_some(), "action_positions"),
+                (raw.action_model.is_some(), "action_model"),
             ] {
                 if present {
                     return Err(ctx.err(field, "a prohibition is never executed; it has no action positions"));
@@ -290,7 +306,7 @@ pub(crate) fn parse_action(v: &serde_json::Value, ctx: &Ctx) -> Result<WdagActio
         action_positions,
         cost,
         keep_out: raw.keep_out,
-        action_model: raw.action_model,
+        action_model: action_model(ctx, raw.action_model.as_ref())?,
         format: SourceFormat::Wdag,
     })
 }

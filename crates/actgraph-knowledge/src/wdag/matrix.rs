@@ -14,7 +14,7 @@ use super::action::check_effect_locations;
 use super::action::{
     ActionEffect, ActionKind, DEFAULT_ACTION_POSITIONS, MAX_ACTION_POSITIONS, Role, SourceFormat, WdagAction,
 };
-use super::format::{Ctx, cost, distance};
+use super::format::{Ctx, action_model, cost, distance};
 use actgraph_scene::SceneError;
 use actgraph_scene::scene_graph::{EffectPattern, Location, Pattern, PatternRelation, Predicate, RoleSpec};
 use serde::Deserialize;
@@ -37,7 +37,7 @@ struct MatrixRecord {
     #[serde(default)]
     number_of_action_position: Option<u32>,
     #[serde(default)]
-    action_model: Option<String>,
+    action_model: Option<serde_json::Value>,
     /// Extension: the related object the action is executed at (default:
     /// the first one in the environment before the action).
     #[serde(default)]
@@ -228,7 +228,7 @@ pub(crate) fn import(v: &Value, ctx: &Ctx) -> Result<WdagAction, SceneError> {
         action_positions,
         cost: cost(ctx, "cost", r.cost)?,
         keep_out: None,
-        action_model: r.action_model,
+        action_model: action_model(ctx, r.action_model.as_ref())?,
         format: SourceFormat::Matrix,
     })
 }

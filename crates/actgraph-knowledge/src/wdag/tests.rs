@@ -133,7 +133,8 @@ fn matrix_record_reads_as_the_text_says() {
     assert_eq!(eff, [(0, "held", 3), (2, "free", 2)]);
     assert!(e.at.contains(&(0, Location::Environment)) && e.at.contains(&(2, Location::Robot)));
     assert_eq!((a.appropriate_distance, a.action_positions, a.cost), (Some(1.0), 4, 0.3));
-    assert_eq!(a.action_model.as_deref(), Some("0.9 - 0.1 * d"));
+    let model = a.action_model.as_ref().expect("an action model");
+    assert!((model.reliability(1.0, 0.0).unwrap() - 0.8).abs() < 1e-12);
 }
 
 #[test]

@@ -259,7 +259,9 @@ fn the_fig_4_12_record_imports_and_means_what_the_text_says() {
     let h = &imported.actions[0];
     assert_eq!((h.label.as_str(), h.format), ("handover", SourceFormat::Matrix));
     assert_eq!((h.appropriate_distance, h.action_positions, h.cost), (Some(1.0), 4, 0.3));
-    assert_eq!(h.action_model.as_deref(), Some("<expression in d and theta>"));
+    // the expression is checked at load time and evaluated: 0.46 at 1.1 m in front
+    let model = h.action_model.as_ref().expect("Fig. 4.12 carries an action model");
+    assert!((model.reliability(1.1, 0.0).unwrap() - 0.46).abs() < 1e-9);
     assert_eq!(h.roles[h.target.unwrap()].label, "person");
     // before: the bottle is held by the manipulator (so it only matches when holding)
     assert!(imported.matches(&w0(false, false)).is_empty());

@@ -29,6 +29,7 @@ fn two_layers() -> (ActionGraph, ObstacleSet) {
         action: "speech1".into(),
         target: Some("person1".into()),
         undirected: false,
+        reliability: None,
     });
     g.layers.push(Layer {
         index: 0,

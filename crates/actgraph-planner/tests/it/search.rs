@@ -25,6 +25,7 @@ fn random_graph(n: usize, edges: &[(usize, usize, f64)]) -> ActionGraph {
             action: "movement".into(),
             target: None,
             undirected: true,
+            reliability: None,
         });
     }
     g
@@ -67,6 +68,7 @@ fn directed_edges_are_one_way() {
         action: "speech1".into(),
         target: Some("person1".into()),
         undirected: false,
+        reliability: None,
     });
     let sp = SearchGraph::new(&g).dijkstra(0);
     assert_eq!(sp.cost(1), 1.0);

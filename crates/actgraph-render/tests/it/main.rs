@@ -158,6 +158,7 @@ fn two_layer_graph(scene: &Scene, world: &WorldGeometry) -> ActionGraph {
         action: "remove_object".into(),
         target: Some("person1".into()),
         undirected: false,
+        reliability: None,
     });
     g.layers.push(Layer {
         index: 1,

@@ -364,7 +364,11 @@ impl LowerBound {
         let shape = w.placed_shape(target)?;
         let action = &self.knowledge.actions[adder.action];
         let mut region: Option<(Arc<[Point]>, f64)> = None;
+        // an action with an action model may stand anywhere its field
+        // reaches (`crate::action_model`): the disc below, grown to that reach
+        let model_reach = action.action_model.as_ref().map(|m| m.group_radius + m.range.d[1]);
         if action.placement != Placement::TowardReachable
+            && model_reach.is_none()
             && let Ok(plugin) = self.knowledge.plugin_of(action, &self.plugins)
         {
             // the candidates themselves: the builder keeps a subset of them, unmoved;
@@ -387,7 +391,8 @@ impl LowerBound {
                     vertices.iter().map(|v| (v - c).norm()).fold(0.0, f64::max)
                 }
             };
-            (vec![c].into(), outline + adder.appropriate_distance + 1e-6)
+            let reach = adder.appropriate_distance.max(model_reach.unwrap_or(0.0));
+            (vec![c].into(), outline + reach + 1e-6)
         });
         let mut cache = self.regions.borrow_mut();
         let r = Region { id: cache.len() as u32, points, radius };

@@ -58,8 +58,9 @@ pub(crate) struct Found {
 struct Successor {
     to: u32,
     cost: f64,
-    /// Execution positions (nodes of the state's layer graph).
-    positions: Vec<Pose2>,
+    /// Execution positions (nodes of the state's layer graph), each with
+    /// the reliability term of its action's cost (0 without an action model).
+    positions: Vec<(Pose2, f64)>,
 }
 
 /// What is known about an expanded world state.
@@ -501,7 +502,7 @@ impl Search<'_, '_> {
                     i
                 }
             };
-            let positions = placed.kept.iter().map(|p| p.pose).collect();
+            let positions = placed.kept.iter().map(|p| (p.pose, p.penalty)).collect();
             successors.push(Successor { to: to as u32, cost: action.cost, positions });
         }
         // the start (W_0) and the goal position, linked as the action graph links them
@@ -641,11 +642,11 @@ impl Search<'_, '_> {
         }
         let mut relax: Vec<(u32, Pose2, f64)> = Vec::new();
         for succ in &e.successors {
-            for pose in &succ.positions {
+            for (pose, penalty) in &succ.positions {
                 let node = e.node_at[&bits2(&pose.position())];
                 let d = dist[(node - e.first_own) as usize];
                 if d.is_finite() {
-                    relax.push((succ.to, *pose, g + d + succ.cost));
+                    relax.push((succ.to, *pose, g + d + succ.cost + penalty));
                 }
             }
         }

@@ -121,9 +121,11 @@ fn text_report(
                             );
                         }
                         (None, Some(at)) => {
+                            let r =
+                                st.reliability.map(|r| format!(", reliability {r:.2}")).unwrap_or_default();
                             let _ = writeln!(
                                 o,
-                                "  -> {} to {} at ({:.2}, {:.2})  [{:.2}]",
+                                "  -> {} to {} at ({:.2}, {:.2})  [{:.2}{r}]",
                                 st.action,
                                 st.target.as_deref().unwrap_or("-"),
                                 at[0],

@@ -1,0 +1,275 @@
+//! The field of an action's target person or group with the action model
+//! as the HRI term (Section 4.6, eqs. 4.7-4.11), and its candidate
+//! execution positions: the local minima under a threshold, thinned by
+//! non-maximum suppression (`docs/hri.md`, "Action models in the action graph").
+//!
+//! For target people `i = 1..n` (the target alone, or its group) and the
+//! action model `r^a(d, theta)`, the field over candidate robot positions `x` is
+//!
+//! `P(x) = -(1/n) sum_i r^a(d_i(x), theta_i(x)) + sum_j P^O_j(x)`,
+//!
+//! eq. 4.11 with the action potential `P^H_i = -r^a` as the only person
+//! term (the action model already says how reliable the action is there,
+//! so the image and voice terms are not added again), divided by `n` so
+//! that `-P` is the group's mean reliability where `P^O` vanishes.
+//!
+//! Candidates: the cells whose clearance admits the footprint and whose
+//! reliability is at least the threshold (`max(min_reliability,
+//! min_fraction * best)`), taken greedily from the lowest potential; a cell
+//! within `nms_radius` of one already taken is suppressed. So the first
+//! candidate is the field's feasible global minimum, and each next one is
+//! the minimum of what the earlier ones leave, which is a local minimum of
+//! the field outside their suppression discs. At most `max_candidates`.
+//!
+//! The caller (the builder) still checks each candidate with the exact
+//! footprint test and for a link into its movement graph.
+
+use crate::field::FieldGrid;
+use crate::obstacle::ObstaclePotential;
+use crate::settings::ObstacleSettings;
+use actgraph_geometry::{Aabb, ObstacleSet, Point, Pose2};
+use serde::{Deserialize, Serialize};
+
+/// How an action's field is sampled and its candidates chosen.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ActionFieldSettings {
+    /// Cell side of the field's grid, metres.
+    pub resolution: f64,
+    /// Smallest reliability a candidate may have.
+    pub min_reliability: f64,
+    /// A candidate's reliability is at least this fraction of the best cell's.
+    pub min_fraction: f64,
+    /// Non-maximum suppression radius, metres: candidates are at least this far apart.
+    pub nms_radius: f64,
+    /// Most candidates per target.
+    pub max_candidates: usize,
+    /// The obstacle potential `P^O`.
+    pub obstacle: ObstacleSettings,
+}
+
+impl Default for ActionFieldSettings {
+    fn default() -> Self {
+        Self {
+            resolution: 0.05,
+            min_reliability: 0.05,
+            min_fraction: 0.75,
+            nms_radius: 0.4,
+            max_candidates: 16,
+            obstacle: ObstacleSettings::default(),
+        }
+    }
+}
+
+/// One candidate execution position.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActionCandidate {
+    /// Where the robot stands, facing the people's centroid.
+    pub pose: Pose2,
+    /// The field's value there.
+    pub potential: f64,
+    /// The people's mean expected reliability there.
+    pub reliability: f64,
+}
+
+/// An evaluated action field.
+#[derive(Debug, Clone)]
+pub struct ActionField {
+    /// The grid.
+    pub grid: FieldGrid,
+    /// `P` per cell, row-major.
+    pub potential: Vec<f32>,
+    /// The people's mean reliability per cell.
+    pub reliability: Vec<f32>,
+    /// The clearance of each cell centre (capped at the obstacle cut-off).
+    pub clearance: Vec<f32>,
+    /// The people's centroid (where the robot faces).
+    pub centroid: Point,
+}
+
+/// The grid that covers every position within `reach` of a person,
+/// clipped to `bounds` when given.
+pub fn grid_around(people: &[Pose2], reach: f64, resolution: f64, bounds: Option<Aabb>) -> FieldGrid {
+    let (mut lo, mut hi) =
+        (Point::new(f64::INFINITY, f64::INFINITY), Point::new(f64::NEG_INFINITY, f64::NEG_INFINITY));
+    for p in people {
+        lo = Point::new(lo.x.min(p.x - reach), lo.y.min(p.y - reach));
+        hi = Point::new(hi.x.max(p.x + reach), hi.y.max(p.y + reach));
+    }
+    if let Some(b) = bounds {
+        lo = Point::new(lo.x.max(b.min.x), lo.y.max(b.min.y));
+        hi = Point::new(hi.x.min(b.max.x), hi.y.min(b.max.y));
+    }
+    if !(lo.x < hi.x && lo.y < hi.y) {
+        hi = Point::new(lo.x.max(hi.x) + resolution, lo.y.max(hi.y) + resolution);
+    }
+    FieldGrid::over(&Aabb::new(lo, hi), resolution)
+}
+
+/// Evaluates the field of `people` with the action model `reliability`
+/// (`(d, theta) -> r` in `[0, 1]`, `theta` signed, see
+/// [`person_distance_and_angle`]) over `grid`, with the obstacle potential
+/// of `set` (`walls`: the set's bounds are a real wall).
+pub fn action_field(
+    people: &[Pose2],
+    reliability: &dyn Fn(f64, f64) -> f64,
+    set: &ObstacleSet,
+    walls: bool,
+    grid: &FieldGrid,
+    settings: &ActionFieldSettings,
+) -> ActionField {
+    let obstacles = ObstaclePotential::compute(set, walls, grid, &settings.obstacle);
+    let n = people.len().max(1) as f64;
+    let mut potential = obstacles.potential().to_vec();
+    let mut rel = vec![0.0f32; grid.len()];
+    for (k, (p, r)) in potential.iter_mut().zip(rel.iter_mut()).enumerate() {
+        let x = grid.center_of(k);
+        let mean = people
+            .iter()
+            .map(|q| {
+                let (d, t) = person_distance_and_angle(q, &x);
+                reliability(d, t)
+            })
+            .sum::<f64>()
+            / n;
+        *r = mean as f32;
+        *p -= mean as f32;
+    }
+    let centroid = if people.is_empty() {
+        grid.center_of(0)
+    } else {
+        let s = people.iter().fold(Point::origin(), |a, q| a + q.position().coords);
+        Point::from(s.coords / n)
+    };
+    ActionField {
+        grid: *grid,
+        potential,
+        reliability: rel,
+        clearance: obstacles.clearance().to_vec(),
+        centroid,
+    }
+}
+
+/// The distance `d` and signed angle `theta` in `(-pi, pi]` from a person
+/// (position and facing) to a robot position (positive at the person's left).
+pub fn person_distance_and_angle(person: &Pose2, at: &Point) -> (f64, f64) {
+    let v = at - person.position();
+    let d = v.norm();
+    if d < 1e-12 {
+        return (0.0, 0.0);
+    }
+    let (c, s) = (person.yaw.cos(), person.yaw.sin());
+    (d, (c * v.y - s * v.x).atan2(c * v.x + s * v.y))
+}
+
+impl ActionField {
+    /// The candidate positions (see the module documentation) for a robot
+    /// that needs `min_clearance` metres around its centre.
+    pub fn candidates(&self, settings: &ActionFieldSettings, min_clearance: f64) -> Vec<ActionCandidate> {
+        let clear = min_clearance as f32;
+        let feasible: Vec<usize> =
+            (0..self.potential.len()).filter(|&k| self.clearance[k] >= clear).collect();
+        let best = feasible.iter().map(|&k| self.reliability[k]).fold(0.0f32, f32::max);
+        let threshold = (settings.min_reliability as f32).max(settings.min_fraction as f32 * best);
+        let mut cells: Vec<usize> = feasible
+            .into_iter()
+            .filter(|&k| self.reliability[k] >= threshold && self.reliability[k] > 0.0)
+            .collect();
+        cells.sort_by(|&a, &b| self.potential[a].total_cmp(&self.potential[b]).then(a.cmp(&b)));
+        let mut out: Vec<ActionCandidate> = Vec::new();
+        let r2 = settings.nms_radius * settings.nms_radius;
+        for k in cells {
+            if out.len() >= settings.max_candidates {
+                break;
+            }
+            let x = self.grid.center_of(k);
+            if out.iter().any(|c| (c.pose.position() - x).norm_squared() < r2) {
+                continue;
+            }
+            let to = self.centroid - x;
+            let yaw = if to.norm() > 1e-9 { to.y.atan2(to.x) } else { 0.0 };
+            out.push(ActionCandidate {
+                pose: Pose2::new(x.x, x.y, yaw),
+                potential: f64::from(self.potential[k]),
+                reliability: f64::from(self.reliability[k]),
+            });
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use actgraph_geometry::{Obstacle, ObstacleKind, Shape};
+
+    /// A reliability that peaks at 1 m in front of the person.
+    fn front(d: f64, theta: f64) -> f64 {
+        (0.5 * (-(d - 1.0).powi(2) / 0.2).exp() * (1.0 - 0.25 * theta.abs())).max(0.0)
+    }
+
+    fn room() -> ObstacleSet {
+        ObstacleSet::new(Vec::new(), Some(Aabb::new(Point::new(0.0, 0.0), Point::new(6.0, 6.0))), None, 1.0)
+    }
+
+    #[test]
+    fn the_first_candidate_is_in_front_and_the_others_are_suppressed_apart() {
+        let person = Pose2::new(3.0, 3.0, 0.0);
+        let s = ActionFieldSettings::default();
+        let grid = grid_around(
+            &[person],
+            3.0,
+            s.resolution,
+            Some(Aabb::new(Point::new(0.0, 0.0), Point::new(6.0, 6.0))),
+        );
+        let f = action_field(&[person], &front, &room(), true, &grid, &s);
+        let c = f.candidates(&s, 0.22);
+        assert!(c.len() >= 2, "{c:?}");
+        assert!((c[0].pose.x - 4.0).abs() <= 0.05 && (c[0].pose.y - 3.0).abs() <= 0.05, "{:?}", c[0]);
+        assert!((c[0].reliability - 0.5).abs() < 0.01);
+        // facing the person
+        assert!((c[0].pose.yaw.abs() - std::f64::consts::PI).abs() < 0.1);
+        for (i, a) in c.iter().enumerate() {
+            assert!(a.reliability >= s.min_fraction * c[0].reliability - 1e-6);
+            assert!(a.potential >= c[0].potential);
+            for b in &c[..i] {
+                assert!((a.pose.position() - b.pose.position()).norm() >= s.nms_radius - 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn cells_the_footprint_does_not_fit_give_no_candidate() {
+        // a table right in front of the person: the best cells are blocked
+        let person = Pose2::new(2.0, 3.0, 0.0);
+        let table = Shape::Box([1.0, 1.0]).placed(&Pose2::new(3.0, 3.0, 0.0));
+        let table = Obstacle::new("table", ObstacleKind::Object, table);
+        let set = ObstacleSet::new(
+            vec![table],
+            Some(Aabb::new(Point::new(0.0, 0.0), Point::new(6.0, 6.0))),
+            None,
+            1.0,
+        );
+        let s = ActionFieldSettings::default();
+        let grid = grid_around(&[person], 3.0, s.resolution, set.bounds());
+        let f = action_field(&[person], &front, &set, true, &grid, &s);
+        let c = f.candidates(&s, 0.22);
+        assert!(!c.is_empty());
+        for a in &c {
+            assert!(set.clearance(&a.pose.position(), 1.0) >= 0.22 - 0.05, "{a:?}");
+        }
+        assert!(c[0].reliability < 0.5, "the unblocked peak is inside the table");
+    }
+
+    #[test]
+    fn a_group_field_is_the_mean_of_its_members() {
+        let people = [Pose2::new(2.0, 3.0, 0.0), Pose2::new(4.0, 3.0, std::f64::consts::PI)];
+        let s = ActionFieldSettings::default();
+        let grid = grid_around(&people, 3.0, s.resolution, None);
+        let f = action_field(&people, &front, &room(), true, &grid, &s);
+        let c = f.candidates(&s, 0.22);
+        // between the two, facing both: each member at 1 m in front
+        assert!((c[0].pose.x - 3.0).abs() <= 0.05, "{:?}", c[0]);
+        assert!((c[0].reliability - 0.5).abs() < 0.02, "{:?}", c[0]);
+    }
+}
