@@ -100,3 +100,24 @@ pub(crate) fn print(rows: &[HriRow]) -> usize {
     }
     broken
 }
+
+/// The approaches' rows of the verify summary: the final held
+/// reliabilities beside Table 4.4's; a row passes when every check of its
+/// expectation holds.
+pub(crate) fn summary_rows(rows: &[HriRow]) -> Vec<crate::summary::SummaryRow> {
+    rows.iter()
+        .map(|r| {
+            let held: Vec<String> =
+                r.report.final_state.held_reliability.values().map(|v| format!("{v:.2}")).collect();
+            let table = table_4_4(&r.name);
+            let name = if table == "-" { r.name.clone() } else { format!("{} (Table 4.4)", r.name) };
+            crate::summary::SummaryRow::new(
+                name,
+                "approach: final held r",
+                held.join("/"),
+                (table != "-").then(|| table.to_string()),
+                r.problems.is_empty(),
+            )
+        })
+        .collect()
+}

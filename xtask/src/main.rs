@@ -1,14 +1,16 @@
 //! `cargo xtask`: the workspace's long jobs.
 //!
 //! * `cargo xtask verify [--filter TEXT]`: runs every fixture expectation
-//!   under `fixtures/expect/`, shows progress, prints a table and exits
-//!   non-zero when an expectation breaks.
+//!   under `fixtures/expect/`, shows progress, prints a table, ends with one
+//!   summary table over all chapters (`fixture | check | ours |
+//!   dissertation | pass/fail`) and exits non-zero when a row fails.
 //! * `cargo xtask peer [--scenes DIR]`: runs the Python peer and actgraph
 //!   side by side on the same scenes (both as cold processes), checks
 //!   feasibility and cost against the peer and the exact reference, and
 //!   prints the tables.
 //! * `cargo xtask refine [--filter TEXT]`: the Clarabel action-position
-//!   refinement on the execution positions of the fixtures' best plans.
+//!   refinement on the execution positions of the fixtures' best plans
+//!   (the batch view of `actgraph plan --refine`).
 //! * `cargo xtask tidy`: checks every `Cargo.toml`'s dependencies on our
 //!   crates against the layer rules of `docs/architecture.md`; exits 1 on
 //!   an edge against them.
@@ -19,6 +21,7 @@ mod hri_verify;
 mod mutate;
 mod peer;
 mod refine;
+mod summary;
 mod tidy;
 mod verify;
 

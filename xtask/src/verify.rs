@@ -6,8 +6,10 @@
 //! the number of strategies, which are feasible, the best one, and bounds
 //! on the costs; `dissertation` gives the dissertation's value for the
 //! side-by-side table. Every movement step of every feasible strategy is
-//! also re-checked for collisions.
+//! also re-checked for collisions. The run ends with one summary table over
+//! all chapters ([`crate::summary`]).
 
+use crate::summary::SummaryRow;
 use actgraph_builder::Method;
 use anyhow::{Context, bail};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -27,8 +29,9 @@ struct Expectation {
 }
 
 /// How far a cost may be from the dissertation's before it is a failure
-/// (unless the run names it in `known_deviations`).
-const DISSERTATION_TOLERANCE: f64 = 0.25;
+/// (unless the run names it in `known_deviations`). Chapter 2's worst row
+/// is 7 % away (`docs/reproduction.md`).
+const DISSERTATION_TOLERANCE: f64 = 0.10;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -54,7 +57,7 @@ struct Run {
     /// Per strategy: `[min, max]` cost bounds, or null for no bound.
     #[serde(default)]
     cost_bounds: Vec<Option<[f64; 2]>>,
-    /// Per strategy: the dissertation's cost; a cost more than 25 % away
+    /// Per strategy: the dissertation's cost; a cost more than 10 % away
     /// from it breaks the run unless `known_deviations` explains it.
     #[serde(default)]
     dissertation: Vec<Option<f64>>,
@@ -276,8 +279,9 @@ fn check_run(
             && !run.known_deviations.contains_key(&(k + 1).to_string())
         {
             problems.push(format!(
-                "cost {c:.2} is {:+.0} % from the dissertation's {d:.2} (more than 25 %, and not in known_deviations)",
-                100.0 * (c - d) / d
+                "cost {c:.2} is {:+.0} % from the dissertation's {d:.2} (more than {:.0} %, and not in known_deviations)",
+                100.0 * (c - d) / d,
+                100.0 * DISSERTATION_TOLERANCE
             ));
         }
         if let Some(s) = s {
@@ -414,5 +418,30 @@ pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
     let ok = broken == 0 && hri_broken == 0 && errors.is_empty();
     let total_rows = rows.len() + hri_rows.len();
     println!("{} passed, {} failed", total_rows - broken - hri_broken, broken + hri_broken + errors.len());
-    Ok(ok)
+
+    let mut summary: Vec<SummaryRow> = rows.iter().map(summary_row).collect();
+    summary.extend(crate::hri_verify::summary_rows(&hri_rows));
+    summary.extend(errors.iter().map(|e| SummaryRow::new("(error)", e.clone(), "-", None, false)));
+    println!();
+    print!("{}", crate::summary::render(&summary));
+    Ok(ok && crate::summary::all_pass(&summary))
+}
+
+/// A strategy's row of the summary: its cost beside the dissertation's; it
+/// passes when every expectation of the strategy holds (the 10 % band
+/// around the dissertation's cost among them).
+fn summary_row(r: &Row) -> SummaryRow {
+    let fixture = if r.table.is_empty() { r.fixture.clone() } else { format!("{} ({})", r.fixture, r.table) };
+    let ours = if r.feasible { fmt_cost(r.cost) } else { "N/A".to_string() };
+    let dissertation = r.dissertation.map(|d| match r.cost {
+        Some(c) => format!("{d:.2} ({:+.0} %)", 100.0 * (c - d) / d),
+        None => format!("{d:.2}"),
+    });
+    SummaryRow::new(
+        fixture,
+        format!("{} strategy {} cost", r.method, r.strategy),
+        ours,
+        dissertation,
+        r.problems.is_empty(),
+    )
 }

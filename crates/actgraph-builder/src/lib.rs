@@ -27,7 +27,7 @@ pub use layered::{
 pub use method::Method;
 pub use movement::{MovementGraph, build_movement_graph};
 pub use refine::{
-    Kept, RefineError, RefineProblem, RefineSettings, Refined, ReliabilityAt, StepInput, StepRefinement, refine_position,
-    refine_step,
+    Kept, RefineError, RefineProblem, RefineSettings, Refined, ReliabilityAt, StepInput, StepRefinement,
+    refine_position, refine_step,
 };
 pub use settings::MovementSettings;

@@ -263,7 +263,8 @@ impl Scp<'_, '_> {
 
     /// The clearance gain the objective rewards at `p`.
     fn gain(&self, p: &Point) -> f64 {
-        (self.problem.obstacles.clearance(p, Self::CAP) - self.radius).clamp(0.0, self.settings.max_clearance_gain)
+        (self.problem.obstacles.clearance(p, Self::CAP) - self.radius)
+            .clamp(0.0, self.settings.max_clearance_gain)
     }
 
     /// The true objective (the merit) at `p`.
@@ -381,7 +382,10 @@ impl Scp<'_, '_> {
 
 /// Refines one execution position (see the module docs). `Err` only when
 /// Clarabel refuses the program's set-up.
-pub fn refine_position(problem: &RefineProblem<'_>, settings: &RefineSettings) -> Result<Refined, RefineError> {
+pub fn refine_position(
+    problem: &RefineProblem<'_>,
+    settings: &RefineSettings,
+) -> Result<Refined, RefineError> {
     let (p0, t, set) = (problem.candidate, problem.target, problem.obstacles);
     let cap = Scp::CAP;
     let before_clear = set.clearance(&p0, cap);
@@ -481,7 +485,11 @@ mod tests {
     }
 
     pub(super) fn person() -> Obstacle {
-        Obstacle::new("p", ObstacleKind::Object, PlacedShape::Circle { center: Point::new(2.0, 2.0), radius: 0.2 })
+        Obstacle::new(
+            "p",
+            ObstacleKind::Object,
+            PlacedShape::Circle { center: Point::new(2.0, 2.0), radius: 0.2 },
+        )
     }
 
     fn problem<'a>(
@@ -519,8 +527,11 @@ mod tests {
         let set = room(vec![person(), shelf]);
         let fp = Footprint::circle(0.22).unwrap();
         // 0.5 m below the person, 0.45 m right of a shelf: 0.3 m clearance
-        let r = refine_position(&problem(&set, &fp, Point::new(2.0, 1.5), None, None), &RefineSettings::default())
-            .unwrap();
+        let r = refine_position(
+            &problem(&set, &fp, Point::new(2.0, 1.5), None, None),
+            &RefineSettings::default(),
+        )
+        .unwrap();
         assert_eq!(r.kept, None, "{r:?}");
         assert!(r.clearance[1] > r.clearance[0] + 0.05, "{r:?}");
         assert!((r.distance[1] - 0.5).abs() <= 0.15 + 1e-6, "{r:?}");
@@ -532,8 +543,11 @@ mod tests {
         let set = room(vec![person()]);
         let fp = Footprint::circle(0.22).unwrap();
         // the person faces +x; the candidate is at 90 degrees (beside them)
-        let r = refine_position(&problem(&set, &fp, Point::new(2.0, 2.5), Some(0.0), None), &RefineSettings::default())
-            .unwrap();
+        let r = refine_position(
+            &problem(&set, &fp, Point::new(2.0, 2.5), Some(0.0), None),
+            &RefineSettings::default(),
+        )
+        .unwrap();
         assert_eq!(r.kept, None);
         assert!(r.field_of_view);
         let [a0, a1] = r.facing_angle_deg.unwrap();
@@ -545,8 +559,11 @@ mod tests {
     fn behind_a_person_the_view_cannot_be_reached_and_is_dropped() {
         let set = room(vec![]);
         let fp = Footprint::circle(0.22).unwrap();
-        let r = refine_position(&problem(&set, &fp, Point::new(1.5, 2.0), Some(0.0), None), &RefineSettings::default())
-            .unwrap();
+        let r = refine_position(
+            &problem(&set, &fp, Point::new(1.5, 2.0), Some(0.0), None),
+            &RefineSettings::default(),
+        )
+        .unwrap();
         assert_eq!(r.kept, None);
         assert!(!r.field_of_view);
     }
@@ -566,7 +583,8 @@ mod tests {
         // no facing: only the model pulls the robot round to the front
         let settings = RefineSettings { step: 0.15, max_shift: 0.5, ..RefineSettings::default() };
         let model: &dyn ReliabilityAt = &gaussian;
-        let r = refine_position(&problem(&set, &fp, Point::new(2.0, 2.5), None, Some(model)), &settings).unwrap();
+        let r =
+            refine_position(&problem(&set, &fp, Point::new(2.0, 2.5), None, Some(model)), &settings).unwrap();
         assert_eq!(r.kept, None, "{r:?}");
         let [r0, r1] = r.reliability.unwrap();
         assert!((r0 - gaussian(Point::new(2.0, 2.5), 0.0)).abs() < 1e-12);
@@ -585,7 +603,8 @@ mod tests {
         // in front of the person at the band's outer edge nearest the peak (0.6 m)
         let settings = RefineSettings { clearance_weight: 0.0, ..RefineSettings::default() };
         let model: &dyn ReliabilityAt = &gaussian;
-        let r = refine_position(&problem(&set, &fp, Point::new(2.6, 2.0), Some(0.0), Some(model)), &settings).unwrap();
+        let r = refine_position(&problem(&set, &fp, Point::new(2.6, 2.0), Some(0.0), Some(model)), &settings)
+            .unwrap();
         assert_eq!(r.kept, Some(Kept::NoImprovement), "{r:?}");
         assert_eq!(r.position, Point::new(2.6, 2.0));
     }
@@ -609,7 +628,10 @@ mod tests {
         };
         let set = room(vec![wall(2.72, 3.0), wall(2.0, 2.28)]);
         let fp = Footprint::circle(0.22).unwrap();
-        let p = RefineProblem { target: Point::new(2.0, 2.1), ..problem(&set, &fp, Point::new(2.0, 2.5), None, None) };
+        let p = RefineProblem {
+            target: Point::new(2.0, 2.1),
+            ..problem(&set, &fp, Point::new(2.0, 2.5), None, None)
+        };
         let r = refine_position(&p, &RefineSettings::default()).unwrap();
         assert_eq!(r.kept, Some(Kept::Infeasible), "{r:?}");
         assert_eq!(r.position, Point::new(2.0, 2.5));

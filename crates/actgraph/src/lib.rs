@@ -9,6 +9,8 @@
 //!   built once (`Plugins::builtin()`, plus `.with_action(...)` for one's own);
 //! * [`Planner`] and [`Session`]: a scene and its knowledge loaded **once**,
 //!   then `build`, `plan`, `hri` (the potential field's setup) and `approach`;
+//! * [`refine::refine_strategy`]: the Clarabel refinement of a plan's
+//!   execution positions (`plan --refine`);
 //! * re-exports of the types a plugin author or user needs, and the member
 //!   crates under their short names ([`geometry`], [`scene`], [`knowledge`],
 //!   [`builder`], [`planner`](mod@planner), [`hri`], [`render`], [`export`]);
@@ -33,6 +35,7 @@
 #[cfg(feature = "cli")]
 pub mod cli;
 mod plugins;
+pub mod refine;
 mod session;
 
 pub use plugins::Plugins;

@@ -82,7 +82,9 @@ impl StepRefinement {
         let report = PositionReport {
             position: xy(&p.candidate),
             cost: round6(input.cost),
-            reliability: p.model.map(|m| round6(m.reliability_at(p.candidate, heading(&p.candidate, &p.target)))),
+            reliability: p
+                .model
+                .map(|m| round6(m.reliability_at(p.candidate, heading(&p.candidate, &p.target)))),
             clearance: round6(p.obstacles.clearance(&p.candidate, 10.0)),
             distance: round6((p.candidate - p.target).norm()),
             facing_angle_deg: p.facing.map(|f| round6(super::facing_angle(&p.target, f, &p.candidate))),

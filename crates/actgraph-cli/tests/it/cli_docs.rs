@@ -133,6 +133,7 @@ fn the_help_parser_sees_the_flags() {
         "--json",
         "--svg",
         "--no-shorten",
+        "--refine",
         "--limit",
         "--search",
         "--max-world-states",

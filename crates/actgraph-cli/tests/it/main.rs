@@ -13,4 +13,5 @@ mod determinism;
 mod export;
 mod golden;
 mod outcome;
+mod refine;
 mod wdag;

@@ -30,6 +30,9 @@ pub(crate) enum Command {
         /// Do not shorten movement runs by line of sight.
         #[arg(long)]
         no_shorten: bool,
+        /// Refine the best strategy's execution positions (Clarabel SCP); report each action step before and after.
+        #[arg(long)]
+        refine: bool,
         /// Raise (or lower) a resource limit, NAME=VALUE (repeatable; names: max_grid_cells, max_objects, max_map_pixels, max_world_states, max_graph_nodes).
         #[arg(long = "limit", value_name = "NAME=VALUE")]
         limit: Vec<String>,

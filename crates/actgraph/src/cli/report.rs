@@ -111,6 +111,9 @@ pub(crate) struct PlanReport<'a> {
     pub(crate) timing_ms: Timing,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub(crate) reason: Option<String>,
+    /// `--refine`: the best strategy's refined execution positions.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(crate) refinement: Option<&'a crate::refine::PlanRefinement>,
 }
 
 /// One node in `graph --json`.

@@ -16,10 +16,10 @@ use crate::cli::exit::CliError;
 /// Runs the parsed command; returns the exit code on success paths.
 pub(crate) fn run(cli: &Cli, planner: &crate::Planner) -> Result<i32, CliError> {
     match &cli.command {
-        Command::Plan { scene, method, json, svg, no_shorten, limit, search } => {
+        Command::Plan { scene, method, json, svg, no_shorten, refine, limit, search } => {
             let (planner, limits) = with_search(planner, limit, search)?;
             let scene = Input { path: scene, limits: &limits };
-            plan::run(&planner, &scene, (*method).into(), *json, svg.as_deref(), !*no_shorten)
+            plan::run(&planner, &scene, (*method).into(), *json, svg.as_deref(), !*no_shorten, *refine)
         }
         Command::Graph { scene, method, json, svg, limit, search } => {
             let (planner, limits) = with_search(planner, limit, search)?;

@@ -15,6 +15,7 @@ pub(crate) fn run(
     json: bool,
     svg: Option<&Path>,
     shorten: bool,
+    refine: bool,
 ) -> Result<i32, CliError> {
     let mut planner = planner.clone();
     planner.planning = PlanSettings { shorten, ..planner.planning.clone() };
@@ -42,6 +43,20 @@ pub(crate) fn run(
         write_figure(svg_path, fig.as_bytes())?;
     }
     let reason = best.is_none().then(|| why_no_plan(built.states.as_ref(), &session.states()));
+    let refinement = match (refine, best, session.knowledge()) {
+        (true, Some(b), Some(knowledge)) => Some(
+            crate::refine::refine_strategy(
+                &planned,
+                scene,
+                knowledge,
+                &strategies[b - 1],
+                &actgraph_builder::RefineSettings::default(),
+                &crate::refine::no_models,
+            )
+            .map_err(|e| CliError::Other(format!("{}: {e}", input.path.display())))?,
+        ),
+        _ => None,
+    };
     if json {
         let report = PlanReport {
             scene: &scene.name,
@@ -52,10 +67,11 @@ pub(crate) fn run(
             warnings: &planned.warnings,
             timing_ms: Timing { build: ms(built.build_time), plan: Some(ms(plan_time)) },
             reason: reason.clone(),
+            refinement: refinement.as_ref(),
         };
         crate::cli::output::emit_json(&report);
     } else {
-        crate::cli::output::emit(&text_report(
+        let mut text = text_report(
             &scene.name,
             method,
             &built.graph,
@@ -66,7 +82,11 @@ pub(crate) fn run(
             scene,
             &planned.warnings,
             reason.as_deref(),
-        ));
+        );
+        if let Some(r) = &refinement {
+            text.push_str(&refinement_text(r));
+        }
+        crate::cli::output::emit(&text);
     }
     if let Some(reason) = &reason {
         eprintln!("actgraph: {}: no path: {reason}", input.path.display());
@@ -149,6 +169,39 @@ fn text_report(
         None => {
             let _ = writeln!(o, "best: none ({})", reason.unwrap_or("no strategy reaches the goal"));
         }
+    }
+    o
+}
+
+/// The `--refine` table: each action step's position, the plan's cost and
+/// the model's reliability before and after.
+fn refinement_text(r: &crate::refine::PlanRefinement) -> String {
+    use std::fmt::Write as _;
+    let mut o = String::new();
+    let _ = writeln!(o, "refinement of strategy {}: cost {:.2} -> {:.2}", r.strategy, r.cost[0], r.cost[1]);
+    let _ = writeln!(
+        o,
+        "  {:>4}  {:<13} {:<9} {:>14} {:>14} {:>14} {:>12}  outcome",
+        "step", "action", "target", "before", "after", "cost", "reliability"
+    );
+    for s in &r.steps {
+        let (b, a) = (&s.refinement.before, &s.refinement.after);
+        let rel = match (b.reliability, a.reliability) {
+            (Some(x), Some(y)) => format!("{x:.2} -> {y:.2}"),
+            _ => "-".to_string(),
+        };
+        let outcome = s.refinement.kept.map_or("refined".to_string(), |k| format!("kept: {k}"));
+        let _ = writeln!(
+            o,
+            "  {:>4}  {:<13} {:<9} {:>14} {:>14} {:>14} {:>12}  {outcome}",
+            s.step,
+            s.action,
+            s.target,
+            format!("({:.2}, {:.2})", b.position[0], b.position[1]),
+            format!("({:.2}, {:.2})", a.position[0], a.position[1]),
+            format!("{:.2} -> {:.2}", b.cost, a.cost),
+            rel
+        );
     }
     o
 }
