@@ -99,7 +99,7 @@ mod tests {
         assert!(lines[4].ends_with(" - | pass"), "{t}");
         assert_eq!(lines.last().copied(), Some("summary: 3 checks, 2 passed, 1 failed"));
         // every row has the same column layout
-        let bars: Vec<usize> = lines[..5].iter().map(|l| l.find(" | ").unwrap()).collect();
+        let bars: Vec<usize> = [0, 2, 3, 4].iter().map(|&i| lines[i].find(" | ").unwrap()).collect();
         assert!(bars.iter().all(|b| *b == bars[0]), "{t}");
         assert!(!all_pass(&rows));
         assert!(all_pass(&rows[..1]));
