@@ -11,6 +11,8 @@
 //!   then `build`, `plan`, `hri` (the potential field's setup) and `approach`;
 //! * [`PreparedMap`] (`Planner::prepare(&scene)`): a map's movement graph
 //!   built once, then `.plan(start, goal, &changes)` per query;
+//! * [`refine::refine_strategy`]: the Clarabel refinement of a plan's
+//!   execution positions (`plan --refine`);
 //! * re-exports of the types a plugin author or user needs, and the member
 //!   crates under their short names ([`geometry`], [`scene`], [`knowledge`],
 //!   [`builder`], [`planner`](mod@planner), [`hri`], [`render`], [`export`]);
@@ -38,6 +40,7 @@ pub mod cli;
 mod plugins;
 mod prepared;
 mod saved;
+pub mod refine;
 mod session;
 
 pub use plugins::Plugins;

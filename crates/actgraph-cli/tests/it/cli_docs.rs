@@ -135,6 +135,7 @@ fn the_help_parser_sees_the_flags() {
         "--no-shorten",
         "--queries",
         "--graph",
+        "--refine",
         "--limit",
         "--search",
         "--max-world-states",

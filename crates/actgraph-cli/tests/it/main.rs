@@ -14,4 +14,5 @@ mod export;
 mod golden;
 mod outcome;
 mod prepared;
+mod refine;
 mod wdag;

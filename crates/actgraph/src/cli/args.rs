@@ -36,6 +36,9 @@ pub(crate) enum Command {
         /// Reuse the movement graph saved by `graph --save` instead of building it (checked against the scene).
         #[arg(long, value_name = "FILE")]
         graph: Option<PathBuf>,
+        /// Refine the best strategy's execution positions (Clarabel SCP); report each action step before and after.
+        #[arg(long)]
+        refine: bool,
         /// Raise (or lower) a resource limit, NAME=VALUE (repeatable; names: max_grid_cells, max_objects, max_map_pixels, max_world_states, max_graph_nodes).
         #[arg(long = "limit", value_name = "NAME=VALUE")]
         limit: Vec<String>,

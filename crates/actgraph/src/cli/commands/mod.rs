@@ -17,11 +17,11 @@ use crate::cli::exit::CliError;
 /// Runs the parsed command; returns the exit code on success paths.
 pub(crate) fn run(cli: &Cli, planner: &crate::Planner) -> Result<i32, CliError> {
     match &cli.command {
-        Command::Plan { scene, method, json, svg, no_shorten, queries, graph, limit, search } => {
+        Command::Plan { scene, method, json, svg, no_shorten, queries, graph, refine, limit, search } => {
             let (planner, limits) = with_search(planner, limit, search)?;
             let scene = Input { path: scene, limits: &limits };
             let prepared = plan::Prepared { queries: queries.as_deref(), graph: graph.as_deref() };
-            plan::run(&planner, &scene, (*method).into(), *json, svg.as_deref(), !*no_shorten, &prepared)
+            plan::run(&planner, &scene, (*method).into(), *json, svg.as_deref(), !*no_shorten, &prepared, *refine)
         }
         Command::Graph { scene, method, json, svg, save, limit, search } => {
             let (planner, limits) = with_search(planner, limit, search)?;
