@@ -4,12 +4,24 @@
 //! 10 Hz, the robot following a sub-goal a fixed distance ahead on the
 //! path, and the stop rule: the destination reached and every person's
 //! held reliability close to what the image model promises there.
+//!
+//! Not in the dissertation (`docs/hri.md`, "Seeing everyone at once"): the
+//! destination is the field's minimum among the cells from which every
+//! person fits into the camera's view together (their bearings span at most
+//! the field of view less `approach.view_margin`, nobody beyond
+//! `camera.max_range`), the destination stays while the robot cannot see
+//! everyone and otherwise moves only when the minimum is lower than the
+//! current destination's value by `destination_move_cost` per metre
+//! between the two, and the robot
+//! faces the bisector of the people's bearings whenever they
+//! fit.
 
 use crate::HriSetup;
 use crate::field::{FieldPerson, distance_and_angle, evaluate_into};
 use crate::person::HeldReliability;
 use crate::plan::{GridPlanner, point_along};
 use crate::rng::Rng;
+use crate::view::{ViewMap, enclosing_arc};
 use actgraph_geometry::pose::normalize_angle;
 use actgraph_geometry::{Footprint, Point};
 use serde::Serialize;
@@ -27,6 +39,9 @@ pub struct FinalState {
     pub held_reliability: BTreeMap<String, f64>,
     /// The field's destination at the end.
     pub destination: [f64; 2],
+    /// The width (degrees) of the smallest arc holding every person's
+    /// bearing from the final position (0 with one person).
+    pub view_spread_deg: f64,
 }
 
 /// One person at the end of the run.
@@ -42,6 +57,24 @@ pub struct FinalPerson {
     pub image_reliability: f64,
     /// Expected voice reliability `r^v` there.
     pub voice_reliability: f64,
+    /// Bearing of the person from the robot's heading (degrees, left positive).
+    pub bearing_deg: f64,
+    /// Whether the person is inside the camera's view (angle and range).
+    pub in_view: bool,
+}
+
+/// How the camera's view shaped the destination.
+#[derive(Debug, Clone, Serialize)]
+pub struct ViewReport {
+    /// The camera's horizontal field of view (degrees).
+    pub fov_deg: f64,
+    /// The widest spread of the people's bearings a destination may have
+    /// (degrees): the field of view less `approach.view_margin`.
+    pub max_spread_deg: f64,
+    /// Whether some free cell has everyone within that spread and the
+    /// camera's range; when none has, the destination is the plain free
+    /// minimum of the field (and the people cannot all be seen at once).
+    pub fits_somewhere: bool,
 }
 
 /// Held reliability over time (Fig. 4.17 c).
@@ -98,6 +131,12 @@ pub struct ApproachReport {
     pub path_length: f64,
     /// Why it stopped.
     pub stop_reason: String,
+    /// Why the destination was not reached with converged reliabilities
+    /// (only when `reached` is false).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+    /// The camera's view and the destination.
+    pub view: ViewReport,
     /// Wall-clock timing.
     pub timing_ms: ApproachTiming,
 }
@@ -133,14 +172,12 @@ pub fn run_approach(
     let per_step = |hz: f64| ((1.0 / (hz * a.dt)).round() as usize).max(1);
     let (perceive_every, plan_every) = (per_step(a.perception_hz), per_step(a.planning_hz));
     let steps = (a.max_duration / a.dt).ceil() as usize;
-    let centroid = if setup.people.is_empty() {
-        start.position()
-    } else {
-        Point::from(
-            setup.people.iter().fold(actgraph_geometry::Vector::zeros(), |s, p| s + p.position.coords)
-                / setup.people.len() as f64,
-        )
-    };
+    // Where everyone fits into the view (the people do not move: once per run).
+    let positions: Vec<Point> = setup.people.iter().map(|p| p.position).collect();
+    let max_spread = cam.fov() - a.view_margin;
+    let view = ViewMap::compute(&setup.grid, &positions);
+    let in_view = view.clearance_in_view(po.clearance(), max_spread, cam.max_range);
+    let fits_somewhere = in_view.iter().any(|&c| f64::from(c) >= radius);
     let (mut pos, mut yaw) = (start.position(), start.yaw);
     let mut trajectory = Vec::with_capacity(steps + 1);
     let mut log = ReliabilityLog::default();
@@ -150,6 +187,7 @@ pub fn run_approach(
     let mut buf = Vec::new();
     let mut path: Option<Vec<Point>> = None;
     let mut dest = pos;
+    let mut dest_cell: Option<usize> = None;
     let (mut replans, mut field_s, mut plan_s) = (0usize, 0.0, 0.0);
     let mut reached = false;
     let mut stop_reason = format!("time limit {} s", a.max_duration);
@@ -186,8 +224,33 @@ pub fn run_approach(
             let tf = Instant::now();
             let field = evaluate_into(&po, &kernel, &people, setup.w_s, std::mem::take(&mut buf));
             field_s += tf.elapsed().as_secs_f64();
-            if let Some(k) = field.min_where_clear(&po, radius) {
+            let mask = if fits_somewhere { &in_view[..] } else { po.clearance() };
+            // The destination stays (it had a path) while the robot cannot
+            // see everyone from where it is: the held values of the people
+            // out of view only decay, which is no news about where to
+            // stand, and following them made the goal swing from one side
+            // of a group to the other. With everyone in view it moves only
+            // when the minimum is clearly lower than at the current
+            // destination by `destination_move_cost` per metre between
+            // the two, else two
+            // almost equal minima (a symmetric table, the two ends of a
+            // row of people) take turns.
+            let sees_all = enclosing_arc(&pos, &positions).is_none_or(|arc| arc.width <= cam.fov());
+            let k = field.min_where(mask, radius).map(|k| match dest_cell {
+                Some(d) if path.is_some() && f64::from(mask[d]) >= radius => {
+                    let moved = (setup.grid.center_of(k) - setup.grid.center_of(d)).norm();
+                    let margin = a.destination_move_cost * moved;
+                    if !sees_all || f64::from(field.values[d]) <= f64::from(field.values[k]) + margin {
+                        d
+                    } else {
+                        k
+                    }
+                }
+                _ => k,
+            });
+            if let Some(k) = k {
                 dest = setup.grid.center_of(k);
+                dest_cell = Some(k);
             }
             buf = field.values;
             let tp = Instant::now();
@@ -223,28 +286,25 @@ pub fn run_approach(
                 pos = next;
             }
         }
-        // Face the people (the head camera turns with the base here): their
-        // centroid when everyone fits in the field of view from here, else
-        // the person whose held reliability lags most behind the model.
-        let bearing_to = |q: &Point| (q - pos).y.atan2((q - pos).x);
-        let to_centroid = bearing_to(&centroid);
-        let all_fit = setup
-            .people
-            .iter()
-            .all(|p| normalize_angle(bearing_to(&p.position) - to_centroid).abs() <= 0.9 * cam.half_fov());
-        let target = if all_fit || setup.people.is_empty() {
-            centroid
-        } else {
-            let lag = |i: usize| {
-                let (d, phi) = distance_and_angle(&setup.people[i], &pos);
-                held[i].at(t) / setup.image.evaluate(d, phi).max(1e-6)
-            };
-            let i = (0..setup.people.len()).min_by(|&x, &y| lag(x).total_cmp(&lag(y))).expect("people");
-            setup.people[i].position
-        };
-        if (target - pos).norm() > 1e-6 {
-            let turn = normalize_angle(bearing_to(&target) - yaw)
-                .clamp(-a.max_turn_rate * a.dt, a.max_turn_rate * a.dt);
+        // Face the people (the head camera turns with the base here): the
+        // bisector of their bearings when everyone fits in the field of view
+        // from here, else the person whose held reliability lags most behind
+        // the model.
+        let target = enclosing_arc(&pos, &positions).map(|arc| {
+            if arc.width <= cam.fov() {
+                arc.bisector
+            } else {
+                let lag = |i: usize| {
+                    let (d, phi) = distance_and_angle(&setup.people[i], &pos);
+                    held[i].at(t) / setup.image.evaluate(d, phi).max(1e-6)
+                };
+                let i = (0..setup.people.len()).min_by(|&x, &y| lag(x).total_cmp(&lag(y))).expect("people");
+                let q = setup.people[i].position - pos;
+                q.y.atan2(q.x)
+            }
+        });
+        if let Some(target) = target {
+            let turn = normalize_angle(target - yaw).clamp(-a.max_turn_rate * a.dt, a.max_turn_rate * a.dt);
             yaw = normalize_angle(yaw + turn);
         }
     }
@@ -254,12 +314,16 @@ pub fn run_approach(
         .iter()
         .map(|p| {
             let (d, phi) = distance_and_angle(p, &pos);
+            let v = p.position - pos;
+            let bearing = normalize_angle(v.y.atan2(v.x) - yaw);
             FinalPerson {
                 id: p.id.clone(),
                 distance: round(d, 4),
                 angle_deg: round(phi.to_degrees(), 2),
                 image_reliability: round(setup.image.evaluate(d, phi), 4),
                 voice_reliability: round(setup.voice.evaluate(d, phi), 4),
+                bearing_deg: round(bearing.to_degrees(), 2),
+                in_view: bearing.abs() <= cam.half_fov() && d <= cam.max_range,
             }
         })
         .collect();
@@ -273,7 +337,21 @@ pub fn run_approach(
             .map(|(p, h)| (p.id.clone(), round(h.at(t), 4)))
             .collect(),
         destination: [round(dest.x, 4), round(dest.y, 4)],
+        view_spread_deg: round(enclosing_arc(&pos, &positions).map_or(0.0, |a| a.width.to_degrees()), 2),
     };
+    let reason = (!reached).then(|| {
+        not_reached_reason(&NotReached {
+            setup,
+            pos,
+            dest,
+            path_found: path.is_some(),
+            t,
+            held: &held,
+            seen: &seen,
+            fits_somewhere,
+            max_spread,
+        })
+    });
     for row in &mut trajectory {
         for v in &mut row[1..] {
             *v = round(*v, 4);
@@ -295,6 +373,12 @@ pub fn run_approach(
         replans,
         path_length: round(travelled, 4),
         stop_reason,
+        reason,
+        view: ViewReport {
+            fov_deg: round(cam.fov().to_degrees(), 2),
+            max_spread_deg: round(max_spread.to_degrees(), 2),
+            fits_somewhere,
+        },
         timing_ms: ApproachTiming {
             total: round(clock.elapsed().as_secs_f64() * 1e3, 3),
             obstacles: round(obstacles_ms, 3),
@@ -302,6 +386,64 @@ pub fn run_approach(
             plan_mean: round(plan_s * 1e3 / n, 4),
         },
     }
+}
+
+/// The state at the end of a run that did not reach.
+struct NotReached<'a> {
+    setup: &'a HriSetup,
+    pos: Point,
+    dest: Point,
+    path_found: bool,
+    t: f64,
+    held: &'a [HeldReliability],
+    seen: &'a [bool],
+    fits_somewhere: bool,
+    max_spread: f64,
+}
+
+/// Why a run that stopped at the time limit did not reach: every part of
+/// the stop rule that fails, and whether the view constraint could hold.
+fn not_reached_reason(s: &NotReached<'_>) -> String {
+    let a = s.setup.knowledge.approach;
+    let mut parts = Vec::new();
+    if !s.fits_somewhere {
+        parts.push(format!(
+            "no free cell has all {} people within {:.1} deg and {} m of the camera, so they cannot be seen \
+             at once",
+            s.setup.people.len(),
+            s.max_spread.to_degrees(),
+            s.setup.knowledge.camera.max_range
+        ));
+    }
+    let off = (s.pos - s.dest).norm();
+    if !s.path_found {
+        parts.push(format!("no free path to the destination ({:.2}, {:.2})", s.dest.x, s.dest.y));
+    }
+    if off > a.goal_tolerance {
+        parts.push(format!(
+            "the robot is {off:.2} m from the destination ({:.2}, {:.2}), more than the goal tolerance {} m",
+            s.dest.x, s.dest.y, a.goal_tolerance
+        ));
+    }
+    for ((p, h), &seen) in s.setup.people.iter().zip(s.held).zip(s.seen) {
+        let (d, phi) = distance_and_angle(p, &s.pos);
+        let want = a.stop_fraction * s.setup.image.evaluate(d, phi);
+        if !seen {
+            parts.push(format!("{} was never seen", p.id));
+        } else if h.at(s.t) < want {
+            parts.push(format!(
+                "{}'s held reliability {:.3} is below {} x the expected {:.3}",
+                p.id,
+                h.at(s.t),
+                a.stop_fraction,
+                want / a.stop_fraction
+            ));
+        }
+    }
+    if parts.is_empty() {
+        parts.push("the stop rule did not hold at any replan before the time limit".into());
+    }
+    format!("time limit {} s: {}", a.max_duration, parts.join("; "))
 }
 
 /// The exact check: the footprint at every trajectory point and swept

@@ -473,7 +473,16 @@ impl Field {
 
     /// The first minimum among cells whose clearance is at least `r`.
     pub fn min_where_clear(&self, obstacles: &ObstaclePotential, r: f64) -> Option<usize> {
-        first_min(&self.values, Some((obstacles.clearance(), r as f32))).map(|(k, _)| k)
+        self.min_where(obstacles.clearance(), r)
+    }
+
+    /// The first minimum among cells whose entry of `clearance` (one per
+    /// cell, row-major) is at least `r`: [`Field::min_where_clear`] with a
+    /// clearance of one's own, e.g. minus infinity where the people do not
+    /// fit into the camera's view ([`crate::view::ViewMap::clearance_in_view`]).
+    pub fn min_where(&self, clearance: &[f32], r: f64) -> Option<usize> {
+        assert_eq!(clearance.len(), self.values.len(), "one clearance per cell");
+        first_min(&self.values, Some((clearance, r as f32))).map(|(k, _)| k)
     }
 }
 

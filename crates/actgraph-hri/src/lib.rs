@@ -9,6 +9,8 @@
 //!   and held reliability (eq. 4.2).
 //! * [`field`]: the grid, the obstacle potential (computed once per map) and
 //!   the fast evaluation of the multimodal potential with radial look-up tables.
+//! * [`view`]: who fits into the camera's view from where (the people's
+//!   enclosing arc of bearings, per cell of the grid).
 //! * [`approach`]: the simulation loop with its own grid path planner.
 //! * [`fit`]: least-squares fitting of a model's constants (faer).
 //! * [`expect`]: the fixture expectations of `fixtures/expect/hri-*.json`.
@@ -30,6 +32,7 @@ pub mod plan;
 pub mod rng;
 pub mod settings;
 pub mod setup;
+pub mod view;
 
 pub use approach::{ApproachReport, run_approach};
 pub use error::HriError;

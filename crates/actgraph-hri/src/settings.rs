@@ -143,6 +143,11 @@ impl CameraSettings {
     pub fn half_fov(&self) -> f64 {
         (0.5 * self.width / self.fx).atan()
     }
+
+    /// The horizontal field of view (rad).
+    pub fn fov(&self) -> f64 {
+        2.0 * self.half_fov()
+    }
 }
 
 /// The simulated approaching-people loop (Figs. 4.9-4.11).
@@ -176,6 +181,17 @@ pub struct ApproachSettings {
     pub detection_threshold: f64,
     /// Default noise seed.
     pub seed: u64,
+    /// The destination is a cell from which the people's bearings span at
+    /// most the camera's horizontal field of view less this margin (rad),
+    /// so that everyone fits into the view together (`docs/hri.md`,
+    /// "Seeing everyone at once"; not in the dissertation).
+    pub view_margin: f64,
+    /// The destination stays where it is unless the field's minimum is
+    /// lower than the field there by more than this per metre between the
+    /// two (potential units per m), so that two almost equal minima far
+    /// apart do not take turns, and a far move, which costs time in which
+    /// the held values decay, needs a larger gain (not in the dissertation).
+    pub destination_move_cost: f64,
 }
 
 impl Default for ApproachSettings {
@@ -194,6 +210,11 @@ impl Default for ApproachSettings {
             noise_std: 0.015,
             detection_threshold: 0.05,
             seed: 1,
+            // 5.7 deg: the goal tolerance and the turn still to make at the stop
+            view_margin: 0.1,
+            // 1.7 m across a table: 0.034, several times what the noise of
+            // the held values moves (0.015 x r^I <= 0.007)
+            destination_move_cost: 0.02,
         }
     }
 }
@@ -321,6 +342,19 @@ impl HriKnowledge {
         unit(a.detection_threshold, "approach.detection_threshold")?;
         unit(a.noise_std, "approach.noise_std")?;
         non_neg(a.clearance_margin, "approach.clearance_margin", MAX_LENGTH)?;
+        non_neg(a.destination_move_cost, "approach.destination_move_cost", 10.0)?;
+        let fov = c.fov();
+        if !(a.view_margin.is_finite() && a.view_margin >= 0.0 && a.view_margin < fov) {
+            return Err(HriError::new(
+                path,
+                "approach.view_margin",
+                format!(
+                    "must be in [0, {}) rad, below the camera's field of view, got {}",
+                    show_number((fov * 1e4).floor() / 1e4),
+                    show_number(a.view_margin)
+                ),
+            ));
+        }
         Ok(())
     }
 }
@@ -369,5 +403,21 @@ mod tests {
     fn camera_field_of_view_is_about_58_degrees() {
         let h = CameraSettings::default().half_fov().to_degrees();
         assert!((h - 30.0).abs() < 1.0, "{h}");
+        assert!((CameraSettings::default().fov() - 2.0 * h.to_radians()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn view_margin_must_leave_part_of_the_view() {
+        for text in [
+            r#"{"approach": {"view_margin": -0.1}}"#,
+            r#"{"approach": {"view_margin": 1.1}}"#,
+            r#"{"camera": {"fx": 5000}, "approach": {"view_margin": 0.2}}"#,
+        ] {
+            let e = HriKnowledge::parse(text, Path::new("k.json")).unwrap_err();
+            assert_eq!(e.field, "approach.view_margin", "{text}: {e}");
+            assert!(e.message.contains("below the camera's field of view"), "{e}");
+        }
+        let k = HriKnowledge::parse(r#"{"approach": {"view_margin": 0}}"#, Path::new("k.json")).unwrap();
+        assert_eq!(k.approach.view_margin, 0.0);
     }
 }

@@ -42,20 +42,23 @@ fn fixture_expectations_hold() {
         .filter(|p| p.file_name().unwrap().to_str().unwrap().starts_with("hri-"))
         .collect();
     files.sort();
-    assert_eq!(files.len(), 8, "scenarios 1.1-4.2");
-    let mut runs: BTreeMap<String, (Expectation, ApproachReport)> = BTreeMap::new();
+    // scenarios 1.1-4.2 (4.x with the default camera), 4.x with the wide
+    // view, and two people at a table
+    assert_eq!(files.len(), 11, "{files:?}");
+    let mut runs: BTreeMap<String, (Expectation, ApproachReport, f64)> = BTreeMap::new();
     for f in &files {
         let e: Expectation = serde_json::from_str(&std::fs::read_to_string(f).unwrap()).unwrap();
         assert_eq!(e.command, "approach");
         let s = scene(&f.parent().unwrap().join(&e.scene));
         let setup = HriSetup::new(&s, &models()).unwrap();
         let r = run_approach(&s.name, &setup, s.robot.pose, &s.robot.footprint, e.seed);
-        runs.insert(f.file_stem().unwrap().to_str().unwrap().to_string(), (e, r));
+        let limit = setup.knowledge.approach.max_duration;
+        runs.insert(f.file_stem().unwrap().to_str().unwrap().to_string(), (e, r, limit));
     }
     let mut problems = Vec::new();
-    for (name, (e, r)) in &runs {
-        let other = e.nearer_than.as_ref().and_then(|n| runs.get(n)).map(|(_, r)| r);
-        for p in check(e, r, other) {
+    for (name, (e, r, limit)) in &runs {
+        let other = e.nearer_than.as_ref().and_then(|n| runs.get(n)).map(|(_, r, _)| r);
+        for p in check(e, r, other, *limit) {
             problems.push(format!("{name}: {p}"));
         }
     }
@@ -216,4 +219,99 @@ fn hri_knowledge_numbers_are_range_checked() {
     }
     let k = HriKnowledge::parse(r#"{"approach": {"dt": 0.01, "max_duration": 600}}"#, Path::new("k.json"));
     assert!(k.is_ok(), "{k:?}");
+}
+
+fn run_scene(path: &Path, seed: Option<u64>) -> (HriSetup, ApproachReport) {
+    let s = scene(path);
+    let setup = HriSetup::new(&s, &models()).unwrap();
+    let r = run_approach(&s.name, &setup, s.robot.pose, &s.robot.footprint, seed);
+    (setup, r)
+}
+
+/// Issue 10, item 6: two people at a table, about 88 deg apart from the
+/// plain field minimum, more than the default camera's view. The loop
+/// used to turn from one to the other for 60 s; now it stands where both
+/// fit into the view, faces them and converges, for every seed tried.
+#[test]
+fn issue_10_two_people_at_a_table_are_reached_with_the_default_camera() {
+    let path = root().join("fixtures/scenes/hri-table-pair.json");
+    let s = scene(&path);
+    let setup = HriSetup::new(&s, &models()).unwrap();
+    let cam = setup.knowledge.camera;
+    assert_eq!(cam, actgraph_hri::settings::CameraSettings::default(), "the default camera");
+    // the plain free minimum of the field has them farther apart than the view
+    let po = setup.obstacle_potential();
+    let f = actgraph_hri::field::evaluate(&po, &setup.kernel(), &setup.people, setup.w_s);
+    let radius = setup.footprint_radius + setup.knowledge.approach.clearance_margin;
+    let plain = setup.grid.center_of(f.min_where_clear(&po, radius).unwrap());
+    let positions: Vec<_> = setup.people.iter().map(|p| p.position).collect();
+    let spread = actgraph_hri::view::enclosing_arc(&plain, &positions).unwrap().width;
+    assert!(spread > cam.fov() + 0.2, "{} deg at {plain}", spread.to_degrees());
+    for seed in [1, 2, 3, 4, 5] {
+        let r = run_approach(&s.name, &setup, s.robot.pose, &s.robot.footprint, Some(seed));
+        assert!(r.reached && r.collision_free, "seed {seed}: {:?} {}", r.reason, r.stop_reason);
+        assert!(r.reason.is_none());
+        assert!(r.people.iter().all(|p| p.in_view), "seed {seed}: {:?}", r.people);
+        assert!(r.final_state.view_spread_deg <= r.view.max_spread_deg + 2.0, "{:?}", r.final_state);
+        assert!(r.view.fits_somewhere && r.duration_s < 59.0);
+        // the robot faces the middle of the two: their bearings are mirror images
+        let b: Vec<f64> = r.people.iter().map(|p| p.bearing_deg).collect();
+        assert!((b[0] + b[1]).abs() < 8.0, "seed {seed}: bearings {b:?}");
+    }
+}
+
+/// Scenario 4 (a group of two and a group of three) with the default
+/// camera is reached with all five people in view at the end.
+#[test]
+fn issue_10_scenario_4_with_the_default_camera_sees_all_five() {
+    for name in ["hri-4.1", "hri-4.2"] {
+        let (setup, r) = run_scene(&root().join(format!("fixtures/scenes/{name}.json")), None);
+        assert_eq!(setup.knowledge.camera, actgraph_hri::settings::CameraSettings::default());
+        assert!(r.reached, "{name}: {:?}", r.reason);
+        assert_eq!(r.people.len(), 5);
+        assert!(r.people.iter().all(|p| p.in_view), "{name}: {:?}", r.people);
+    }
+}
+
+/// A run that cannot reach says why: people in the four corners of a small
+/// room span more than 180 deg from every cell inside, so no camera holds
+/// them together; and a short time limit stops any run.
+#[test]
+fn issue_10_an_approach_that_does_not_reach_gives_its_reason() {
+    let text = |hri: &str| {
+        format!(
+            r#"{{"name": "ring", "bounds": {{"min": [0, 0], "max": [4, 4]}},
+            "objects": [
+              {{"id": "p1", "label": "person", "pose": [0.5, 0.5, 0.785], "shape": {{"circle": 0.3}}}},
+              {{"id": "p2", "label": "person", "pose": [3.5, 0.5, 2.356], "shape": {{"circle": 0.3}}}},
+              {{"id": "p3", "label": "person", "pose": [3.5, 3.5, -2.356], "shape": {{"circle": 0.3}}}},
+              {{"id": "p4", "label": "person", "pose": [0.5, 3.5, -0.785], "shape": {{"circle": 0.3}}}}],
+            "robot": {{"name": "r", "pose": [2, 1.2, 0], "footprint": {{"circle": 0.2}}, "subsystems": ["mobile_base"]}},
+            "hri": {hri}}}"#
+        )
+    };
+    let reg = SubsystemRegistry::from_inventory().unwrap();
+    let opts = LoadOptions { subsystems: &reg, check_positions: true };
+    let run = |hri: &str| {
+        let s = parse_scene_str(&text(hri), false, Path::new("ring.json"), &opts).unwrap();
+        let setup = HriSetup::new(&s, &models()).unwrap();
+        run_approach(&s.name, &setup, s.robot.pose, &s.robot.footprint, None)
+    };
+    let r = run("{}");
+    assert!(!r.reached && !r.view.fits_somewhere);
+    let reason = r.reason.as_deref().unwrap();
+    assert!(reason.starts_with("time limit 60 s: no free cell has all 4 people within 54.3 deg"), "{reason}");
+    assert!(reason.contains("cannot be seen at once"), "{reason}");
+    // stopped by the time limit on the way
+    let r = run(r#"{"knowledge": {"approach": {"max_duration": 1}}}"#);
+    assert!(!r.reached);
+    let reason = r.reason.unwrap();
+    assert!(reason.starts_with("time limit 1 s: "), "{reason}");
+    assert!(reason.contains("from the destination") || reason.contains("held reliability"), "{reason}");
+    // the JSON has the reason only when not reached
+    let v = serde_json::to_value(run("{}")).unwrap();
+    assert!(v["reason"].is_string());
+    let (_, ok) = run_scene(&root().join("fixtures/scenes/hri-1.1.json"), None);
+    assert!(ok.reached);
+    assert!(serde_json::to_value(ok).unwrap().get("reason").is_none());
 }
