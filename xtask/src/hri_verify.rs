@@ -1,10 +1,11 @@
 //! The approaching-people part of `cargo xtask verify`: runs the approach
 //! loop for every `fixtures/expect/hri-*.json` (format in `docs/hri.md`) and
-//! checks it with `actgraph_hri::expect::check`, printing the final
-//! reliabilities beside Table 4.4's.
+//! checks it with `actgraph_hri::expect::checks`: a summary line per run,
+//! then one row per check (fixture, check, ours, expected, source, pass),
+//! Table 4.4's reliabilities among them.
 
 use crate::verify::status_text;
-use actgraph_hri::expect::{Expectation, check, mean_person_distance};
+use actgraph_hri::expect::{CheckRow, Expectation, checks, mean_person_distance};
 use actgraph_hri::{ApproachReport, HriSetup, ModelRegistry, run_approach};
 use actgraph_scene::{LoadOptions, SubsystemRegistry, load_scene};
 use anyhow::Context;
@@ -16,18 +17,9 @@ use std::path::PathBuf;
 pub(crate) struct HriRow {
     name: String,
     report: ApproachReport,
+    /// Every check of the run, in the shape of a one-table summary's rows.
+    checks: Vec<CheckRow>,
     problems: Vec<String>,
-}
-
-/// Table 4.4 of the dissertation: final image reliability per person when
-/// serving drinks.
-fn table_4_4(name: &str) -> &'static str {
-    match name {
-        "hri-1.2" => "0.45",
-        "hri-2.2" => "0.43/0.45",
-        "hri-3.2" => "0.43/0.48/0.50",
-        _ => "-",
-    }
 }
 
 /// Runs every HRI expectation file.
@@ -40,7 +32,7 @@ pub(crate) fn run(
         return Ok(Vec::new());
     }
     let models = ModelRegistry::from_inventory().map_err(|e| anyhow::anyhow!("{e}"))?;
-    let mut runs: BTreeMap<String, (Expectation, ApproachReport)> = BTreeMap::new();
+    let mut runs: BTreeMap<String, (Expectation, ApproachReport, f64)> = BTreeMap::new();
     for f in files {
         let name = f.file_stem().unwrap_or_default().to_string_lossy().to_string();
         bar.set_message(format!("{name} (approach)"));
@@ -52,20 +44,21 @@ pub(crate) fn run(
             .map_err(|err| anyhow::anyhow!("{err}"))?;
         let setup = HriSetup::new(&scene, &models).map_err(|err| anyhow::anyhow!("{err}"))?;
         let report = run_approach(&scene.name, &setup, scene.robot.pose, &scene.robot.footprint, e.seed);
-        runs.insert(name, (e, report));
+        runs.insert(name, (e, report, setup.knowledge.approach.max_duration));
         bar.inc(1);
     }
     let mut rows = Vec::new();
-    for (name, (e, r)) in &runs {
-        let other = e.nearer_than.as_ref().and_then(|n| runs.get(n)).map(|(_, r)| r);
-        let mut problems = check(e, r, other);
+    for (name, (e, r, limit)) in &runs {
+        let other = e.nearer_than.as_ref().and_then(|n| runs.get(n)).map(|(_, r, _)| r);
+        let checks = checks(e, r, other, *limit);
+        let mut problems: Vec<String> = checks.iter().filter(|c| !c.pass).map(CheckRow::problem).collect();
         if e.nearer_than.as_ref().is_some_and(|n| !runs.contains_key(n)) {
             problems.push(format!(
                 "nearer_than names an unknown run '{}'",
                 e.nearer_than.as_deref().unwrap_or("")
             ));
         }
-        rows.push(HriRow { name: name.clone(), report: r.clone(), problems });
+        rows.push(HriRow { name: name.clone(), report: r.clone(), checks, problems });
     }
     Ok(rows)
 }
@@ -77,8 +70,8 @@ pub(crate) fn print(rows: &[HriRow]) -> usize {
     }
     println!();
     println!(
-        "{:<10} {:>8} {:>10} {:>9} {:>11} {:>18} {:>16}  status",
-        "approach", "reached", "collision", "time s", "mean dist", "final held r", "Table 4.4"
+        "{:<22} {:>8} {:>10} {:>9} {:>11} {:>9} {:>18}  status",
+        "approach", "reached", "collision", "time s", "mean dist", "spread", "final held r"
     );
     let mut broken = 0;
     for r in rows {
@@ -87,16 +80,31 @@ pub(crate) fn print(rows: &[HriRow]) -> usize {
         let status = status_text(&r.problems);
         broken += usize::from(!r.problems.is_empty());
         println!(
-            "{:<10} {:>8} {:>10} {:>9.1} {:>11.2} {:>18} {:>16}  {}",
+            "{:<22} {:>8} {:>10} {:>9.1} {:>11.2} {:>9} {:>18}  {}",
             r.name,
             if r.report.reached { "yes" } else { "no" },
             if r.report.collision_free { "free" } else { "HIT" },
             r.report.duration_s,
             mean_person_distance(&r.report),
+            format!("{:.0} deg", r.report.final_state.view_spread_deg),
             held.join("/"),
-            table_4_4(&r.name),
             status
         );
+    }
+    println!();
+    println!("{:<22} {:<20} {:>8} {:>14} {:<12} pass", "approach", "check", "ours", "expected", "source");
+    for r in rows {
+        for c in &r.checks {
+            println!(
+                "{:<22} {:<20} {:>8} {:>14} {:<12} {}",
+                r.name,
+                c.check,
+                c.ours,
+                c.expected,
+                c.source,
+                if c.pass { "yes" } else { "NO" }
+            );
+        }
     }
     broken
 }

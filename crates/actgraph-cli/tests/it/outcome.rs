@@ -240,3 +240,40 @@ fn plugins_lists_the_built_in_subsystems() {
         assert!(line.contains(capability), "{name} lacks {capability}: {line}");
     }
 }
+
+/// Issue 10, item 6: an approach that does not reach exits 3, prints its
+/// report with a `reason` and says why on stderr; one that reaches exits 0
+/// without a `reason`.
+#[test]
+fn issue_10_approach_not_reached_exits_3_with_a_reason() {
+    let dir = TempDir::new("approach-not-reached");
+    let scene = dir.write(
+        "short.json",
+        r#"{"name": "short", "bounds": {"min": [0, 0], "max": [5, 5]},
+            "objects": [{"id": "p1", "label": "person", "pose": [4, 4, -2.356], "shape": {"circle": 0.3}}],
+            "robot": {"name": "r", "pose": [0.6, 0.6, 0], "footprint": {"circle": 0.2}, "subsystems": ["mobile_base"]},
+            "hri": {"knowledge": {"approach": {"max_duration": 2}}}}"#,
+    );
+    let svg = dir.join("run.svg");
+    let run = actgraph(["approach", s(&scene), "--json", "--svg", s(&svg)]);
+    assert_eq!(run.code, Some(3), "{run:#?}");
+    let report = json(&run.stdout);
+    assert_eq!(get(&report, "reached"), &Value::Bool(false));
+    let reason = get(&report, "reason").as_str().expect("a reason");
+    assert!(reason.starts_with("time limit 2 s: the robot is "), "{reason}");
+    assert!(reason.contains("from the destination"), "{reason}");
+    assert!(
+        run.stderr.starts_with(&format!("actgraph: {}: not reached: time limit 2 s", s(&scene))),
+        "{run:#?}"
+    );
+    assert_eq!(run.stderr.lines().count(), 1, "{run:#?}");
+    // the report and the figure are outcomes, written as for a reached run
+    assert!(svg.exists());
+    let text = actgraph(["approach", s(&scene)]);
+    assert_eq!(text.code, Some(3));
+    assert!(text.stdout.contains("not reached: time limit 2 s"), "{text:#?}");
+    let ok = json(&stdout_of(&["approach", "fixtures/scenes/hri-table-pair.json", "--json"], 0));
+    assert_eq!(get(&ok, "reached"), &Value::Bool(true));
+    assert!(ok.get("reason").is_none(), "{ok}");
+    assert!(arr(&ok, "people").iter().all(|p| get(p, "in_view") == &Value::Bool(true)), "{ok}");
+}

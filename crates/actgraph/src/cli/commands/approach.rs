@@ -59,6 +59,9 @@ pub(crate) fn run(
             report.replans,
             report.path_length
         );
+        if let Some(reason) = &report.reason {
+            let _ = writeln!(o, "not reached: {reason}");
+        }
         let _ = writeln!(
             o,
             "final position ({:.3}, {:.3}), w_s {} ({})",
@@ -82,6 +85,12 @@ pub(crate) fn run(
             report.timing_ms.total, report.timing_ms.field_mean, report.timing_ms.plan_mean
         );
         crate::cli::output::emit(&o);
+    }
+    // Not reached is an outcome, like `plan` without a strategy: exit 3
+    // after the report (and the figures), with the reason on stderr.
+    if let Some(reason) = &report.reason {
+        eprintln!("actgraph: {}: not reached: {reason}", input.path.display());
+        return Ok(3);
     }
     Ok(0)
 }
