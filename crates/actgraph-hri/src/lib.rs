@@ -11,6 +11,8 @@
 //!   the fast evaluation of the multimodal potential with radial look-up tables.
 //! * [`action_field`]: the field of an action's target person or group with
 //!   the action model as the HRI term, and its candidate execution positions.
+//! * [`view`]: who fits into the camera's view from where (the people's
+//!   enclosing arc of bearings, per cell of the grid).
 //! * [`approach`]: the simulation loop with its own grid path planner.
 //! * [`fit`]: least-squares fitting of a model's constants (faer).
 //! * [`expect`]: the fixture expectations of `fixtures/expect/hri-*.json`.
@@ -33,6 +35,7 @@ pub mod plan;
 pub mod rng;
 pub mod settings;
 pub mod setup;
+pub mod view;
 
 pub use action_field::{ActionCandidate, ActionField, ActionFieldSettings};
 pub use approach::{ApproachReport, run_approach};
