@@ -109,23 +109,21 @@ pub(crate) fn print(rows: &[HriRow]) -> usize {
     broken
 }
 
-/// The approaches' rows of the verify summary: the final held
-/// reliabilities beside Table 4.4's; a row passes when every check of its
-/// expectation holds.
+/// The approaches' rows of the verify summary: one row per check of each
+/// run's expectation (Table 4.4's reliabilities among them); the
+/// dissertation's column names the expected value and where it comes from.
 pub(crate) fn summary_rows(rows: &[HriRow]) -> Vec<crate::summary::SummaryRow> {
     rows.iter()
-        .map(|r| {
-            let held: Vec<String> =
-                r.report.final_state.held_reliability.values().map(|v| format!("{v:.2}")).collect();
-            let table = table_4_4(&r.name);
-            let name = if table == "-" { r.name.clone() } else { format!("{} (Table 4.4)", r.name) };
-            crate::summary::SummaryRow::new(
-                name,
-                "approach: final held r",
-                held.join("/"),
-                (table != "-").then(|| table.to_string()),
-                r.problems.is_empty(),
-            )
+        .flat_map(|r| {
+            r.checks.iter().map(|c| {
+                crate::summary::SummaryRow::new(
+                    r.name.clone(),
+                    c.check.clone(),
+                    c.ours.clone(),
+                    Some(format!("{} ({})", c.expected, c.source)),
+                    c.pass,
+                )
+            })
         })
         .collect()
 }

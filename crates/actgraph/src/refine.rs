@@ -33,9 +33,9 @@ pub fn no_models<'m>(_: &Action, _: &Object, _: &PlacedShape) -> Option<Box<dyn 
 /// within that radius in `scene` (the mean, as in the graph's edge cost).
 /// The heading does not enter: the models are functions of `d` and `theta`
 /// seen from the person.
-pub fn knowledge_models(
-    scene: &Scene,
-) -> impl Fn(&Action, &Object, &PlacedShape) -> Option<Box<dyn ReliabilityAt + '_>> + '_ {
+pub fn knowledge_models<'s>(
+    scene: &'s Scene,
+) -> impl Fn(&Action, &Object, &PlacedShape) -> Option<Box<dyn ReliabilityAt + 's>> + 's {
     move |action, object, shape| {
         let model = action.action_model.clone().filter(|m| m.is_resolved())?;
         let centre = shape.center();

@@ -85,6 +85,7 @@ pub(crate) fn batch(
             warnings: &planned.warnings,
             timing_ms: Timing { build: ms(planned.built.build_time), plan: Some(ms(planned.plan_time)) },
             reason,
+            refinement: None,
         };
         out.push_str(&serde_json::to_string(&report).expect("reports serialise"));
         out.push('\n');
