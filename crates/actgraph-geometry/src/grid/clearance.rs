@@ -7,8 +7,16 @@
 //! distance to the nearest blocked *square* lies in `[D - res*sqrt2, D + res/sqrt2]`,
 //! so most queries are decided by the transform alone; only borderline ones
 //! look at the individual cells around the point.
+//!
+//! The transform covers only the free cells' bounding box grown by one cell
+//! (everything outside it is blocked, and the ring around the box is
+//! blocked, so no free cell has its nearest blocked cell outside): a small
+//! house in a large unknown map costs its own size. Large windows use both
+//! cores (column strips, then rows); the numbers are the same on one. The
+//! same pass finds the map's Voronoi sites, so sampling a map does not
+//! scan the grid again.
 
-use super::OccupancyGrid;
+use super::{CellState, OccupancyGrid};
 use crate::{Aabb, Point};
 
 /// Clearance queries against a grid's blocked cells (cells outside the grid
@@ -16,23 +24,45 @@ use crate::{Aabb, Point};
 #[derive(Debug, Clone)]
 pub struct GridClearance {
     grid: OccupancyGrid,
-    /// Padded width (grid width + 2); the padding ring is blocked.
-    pw: usize,
-    ph: usize,
-    /// Distance (metres) from each padded cell centre to the nearest blocked centre.
+    /// The window of the padded grid (the grid with a ring of blocked cells
+    /// around it) the transform covers: the free cells'
+    /// bounding box grown by one cell. Every cell outside it is blocked.
+    window: Window,
+    /// Distance (metres) from each window cell centre to the nearest blocked centre.
     dist: Vec<f32>,
     /// Boundary cells (blocked, with a free 4-neighbour; outside cells
     /// included) bucketed in squares of [`BUCKET`] cells: the only squares
     /// a free point can be nearest to.
     boundary: Vec<Vec<(i32, i32)>>,
     bw: usize,
+    /// The Voronoi sites of the map: blocked cells inside the grid with a
+    /// free 8-neighbour, row by row from the bottom (see
+    /// [`OccupancyGrid::boundary_cell_centers`]).
+    sites: Vec<(i32, i32)>,
+}
+
+/// A rectangle of padded cells `[x0, x0 + w) x [y0, y0 + h)`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Window {
+    x0: usize,
+    y0: usize,
+    w: usize,
+    h: usize,
 }
 
 /// Side of a boundary bucket, in cells.
 const BUCKET: i64 = 8;
 
+/// Grids with at least this many window cells use both cores (rayon) for
+/// the transform and the boundary cells; smaller ones are not worth a
+/// thread. The result is the same either way.
+const PARALLEL_CELLS: usize = 1 << 16;
+
 const SQRT2: f64 = std::f64::consts::SQRT_2;
 
+/// The squared 1-D distance transform of `f` (squared distances along a
+/// column) into `d`: the lower envelope of parabolas (Felzenszwalb &
+/// Huttenlocher). `v` and `z` are scratch of `n` and `n + 1` entries.
 fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
     let n = f.len();
     let mut k = 0usize;
@@ -71,68 +101,202 @@ fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
     }
 }
 
-impl GridClearance {
-    /// Builds the distance transform of `grid` (linear in the cell count).
-    pub fn new(grid: OccupancyGrid) -> Self {
-        let (w, h) = (grid.width(), grid.height());
-        let (pw, ph) = (w + 2, h + 2);
-        const INF: f64 = 1e20;
-        let mut f = vec![INF; pw * ph];
-        for py in 0..ph {
-            for px in 0..pw {
-                if grid.is_blocked(px as i64 - 1, py as i64 - 1) {
-                    f[py * pw + px] = 0.0;
-                }
+/// Runs `f` on every item, on both cores when `parallel`; the results are
+/// the same either way (every item is independent).
+fn for_each<T: Send>(items: Vec<T>, parallel: bool, f: impl Fn(T) + Sync + Send) {
+    if parallel {
+        use rayon::prelude::*;
+        items.into_par_iter().for_each(f);
+    } else {
+        items.into_iter().for_each(f);
+    }
+}
+
+/// The blocked cells of the padded grid's `window` with a ring of one
+/// more cell around it (`true` = blocked), row-major, `(w + 2) x (h + 2)`.
+fn blocked_mask(grid: &OccupancyGrid, win: Window) -> Vec<bool> {
+    let (mw, mh) = (win.w + 2, win.h + 2);
+    let mut mask = vec![true; mw * mh];
+    let cells = grid.cells();
+    for my in 0..mh {
+        // padded row win.y0 - 1 + my is grid row iy
+        let iy = (win.y0 + my) as i64 - 2;
+        if iy < 0 || iy >= grid.height() as i64 {
+            continue;
+        }
+        let row = &cells[iy as usize * grid.width()..(iy as usize + 1) * grid.width()];
+        for mx in 0..mw {
+            let ix = (win.x0 + mx) as i64 - 2;
+            if ix >= 0 && ix < grid.width() as i64 {
+                mask[my * mw + mx] = row[ix as usize] != CellState::Free;
             }
         }
-        let n = pw.max(ph);
-        let (mut col, mut out) = (vec![0.0; n], vec![0.0; n]);
-        let (mut v, mut z) = (vec![0usize; n], vec![0.0; n + 1]);
-        // columns: on a binary image the 1-D transform is the squared
-        // distance to the nearest blocked cell of the column, found by one
-        // sweep up and one down (row by row, so memory is read in order)
-        let mut near = vec![INF; pw];
-        for py in 0..ph {
-            let row = &mut f[py * pw..(py + 1) * pw];
-            for (d, n) in row.iter_mut().zip(near.iter_mut()) {
-                *n = if *d == 0.0 { 0.0 } else { *n + 1.0 };
+    }
+    mask
+}
+
+/// The free cells' bounding box grown by one cell, in padded cells (empty
+/// when no cell is free).
+fn free_window(grid: &OccupancyGrid) -> Window {
+    let (w, h) = (grid.width(), grid.height());
+    let cells = grid.cells();
+    let (mut x0, mut x1, mut y0, mut y1) = (usize::MAX, 0, usize::MAX, 0);
+    for iy in 0..h {
+        let row = &cells[iy * w..(iy + 1) * w];
+        let Some(first) = row.iter().position(|c| *c == CellState::Free) else {
+            continue;
+        };
+        let last = row.iter().rposition(|c| *c == CellState::Free).unwrap_or(first);
+        x0 = x0.min(first);
+        x1 = x1.max(last);
+        y0 = y0.min(iy);
+        y1 = y1.max(iy);
+    }
+    if x0 == usize::MAX {
+        return Window { x0: 0, y0: 0, w: 0, h: 0 };
+    }
+    // grid cell i is padded cell i + 1; grow by one
+    Window { x0, y0, w: x1 - x0 + 3, h: y1 - y0 + 3 }
+}
+
+/// The exact Euclidean distance transform of the window's blocked cell
+/// centres, in metres.
+fn distance_transform(mask: &[bool], win: Window, res: f64, parallel: bool) -> Vec<f32> {
+    let (w, h) = (win.w, win.h);
+    let mw = w + 2;
+    const INF: f64 = 1e20;
+    // columns: on a binary image the 1-D transform is the distance to the
+    // nearest blocked cell of the column, found by one sweep up and one down
+    // (row by row, so memory is read in order), in strips of columns
+    let mut col = vec![0.0f64; w * h];
+    let strips = if parallel { 2 } else { 1 };
+    let strip_w = w.div_ceil(strips).max(1);
+    let mut pieces: Vec<(usize, Vec<&mut [f64]>)> = (0..strips).map(|s| (s * strip_w, Vec::new())).collect();
+    for row in col.chunks_mut(w.max(1)) {
+        let mut rest = row;
+        for (k, piece) in pieces.iter_mut().enumerate() {
+            let take = if k + 1 == strips { rest.len() } else { strip_w.min(rest.len()) };
+            let (a, b) = rest.split_at_mut(take);
+            piece.1.push(a);
+            rest = b;
+        }
+    }
+    for_each(pieces, parallel, |(x0, mut rows)| {
+        let sw = rows.first().map_or(0, |r| r.len());
+        let mut near = vec![INF; sw];
+        for (y, row) in rows.iter_mut().enumerate() {
+            let m = &mask[(y + 1) * mw + 1 + x0..(y + 1) * mw + 1 + x0 + sw];
+            for ((d, n), b) in row.iter_mut().zip(near.iter_mut()).zip(m) {
+                *n = if *b { 0.0 } else { *n + 1.0 };
                 *d = *n;
             }
         }
         near.fill(INF);
-        for py in (0..ph).rev() {
-            let row = &mut f[py * pw..(py + 1) * pw];
+        for row in rows.iter_mut().rev() {
             for (d, n) in row.iter_mut().zip(near.iter_mut()) {
                 *n = if *d == 0.0 { 0.0 } else { (*n + 1.0).min(*d) };
                 *d = *n * *n;
             }
         }
-        // rows
-        for py in 0..ph {
-            col[..pw].copy_from_slice(&f[py * pw..(py + 1) * pw]);
-            edt_1d(&col[..pw], &mut out[..pw], &mut v, &mut z);
-            f[py * pw..(py + 1) * pw].copy_from_slice(&out[..pw]);
+    });
+    // rows: the lower envelope of parabolas, then metres
+    let mut dist = vec![0.0f32; w * h];
+    let rows: Vec<(&[f64], &mut [f32])> = col.chunks(w.max(1)).zip(dist.chunks_mut(w.max(1))).collect();
+    let chunk = rows.len().div_ceil(if parallel { 8 } else { 1 }).max(1);
+    let mut groups: Vec<Vec<(&[f64], &mut [f32])>> = Vec::new();
+    let mut it = rows.into_iter().peekable();
+    while it.peek().is_some() {
+        groups.push(it.by_ref().take(chunk).collect());
+    }
+    for_each(groups, parallel, |group| {
+        let (mut out, mut v, mut z) = (vec![0.0; w], vec![0usize; w], vec![0.0; w + 1]);
+        for (f, d) in group {
+            edt_1d(f, &mut out, &mut v, &mut z);
+            for (o, d2) in d.iter_mut().zip(&out) {
+                *o = (d2.sqrt() * res) as f32;
+            }
         }
-        let res = grid.resolution();
-        let dist = f.iter().map(|d2| (d2.sqrt() * res) as f32).collect();
+    });
+    dist
+}
+
+/// The window's boundary cells (blocked, with a free 4-neighbour) and the
+/// map's Voronoi sites (blocked and inside the grid, with a free
+/// 8-neighbour), as grid cells, row by row from the bottom.
+fn boundary_cells(
+    mask: &[bool],
+    win: Window,
+    grid: &OccupancyGrid,
+    parallel: bool,
+) -> (Vec<(i32, i32)>, Vec<(i32, i32)>) {
+    let mw = win.w + 2;
+    let (gw, gh) = (grid.width() as i64, grid.height() as i64);
+    let row_cells = |y: usize| {
+        let (mut four, mut eight) = (Vec::new(), Vec::new());
+        let at = |x: usize, y: usize| mask[y * mw + x];
+        let my = y + 1;
+        for mx in 1..=win.w {
+            if !at(mx, my) {
+                continue;
+            }
+            let free4 = !at(mx - 1, my) || !at(mx + 1, my) || !at(mx, my - 1) || !at(mx, my + 1);
+            let free8 = free4
+                || !at(mx - 1, my - 1)
+                || !at(mx + 1, my - 1)
+                || !at(mx - 1, my + 1)
+                || !at(mx + 1, my + 1);
+            let (ix, iy) = ((win.x0 + mx) as i64 - 2, (win.y0 + my) as i64 - 2);
+            if free4 {
+                four.push((ix as i32, iy as i32));
+            }
+            if free8 && ix >= 0 && iy >= 0 && ix < gw && iy < gh {
+                eight.push((ix as i32, iy as i32));
+            }
+        }
+        (four, eight)
+    };
+    let per_row: Vec<(Vec<(i32, i32)>, Vec<(i32, i32)>)> = if parallel {
+        use rayon::prelude::*;
+        (0..win.h).into_par_iter().map(row_cells).collect()
+    } else {
+        (0..win.h).map(row_cells).collect()
+    };
+    let mut four = Vec::new();
+    let mut eight = Vec::new();
+    for (f, e) in per_row {
+        four.extend(f);
+        eight.extend(e);
+    }
+    (four, eight)
+}
+
+impl GridClearance {
+    /// Builds the distance transform of `grid` (linear in the cells of the
+    /// free cells' bounding box; both cores on large maps, with the same
+    /// result as on one).
+    pub fn new(grid: OccupancyGrid) -> Self {
+        let (w, h) = (grid.width(), grid.height());
+        let (pw, ph) = (w + 2, h + 2);
+        let window = free_window(&grid);
+        let parallel = window.w * window.h >= PARALLEL_CELLS && rayon::current_num_threads() > 1;
+        let mask = blocked_mask(&grid, window);
+        let dist = distance_transform(&mask, window, grid.resolution(), parallel);
+        let (four, sites) = boundary_cells(&mask, window, &grid, parallel);
         let bw = (pw as i64 + BUCKET - 1) / BUCKET;
         let bh = (ph as i64 + BUCKET - 1) / BUCKET;
         let mut boundary = vec![Vec::new(); (bw * bh) as usize];
-        for iy in -1..=h as i64 {
-            for ix in -1..=w as i64 {
-                if !grid.is_blocked(ix, iy) {
-                    continue;
-                }
-                let touches_free = [(1, 0), (-1, 0), (0, 1), (0, -1)]
-                    .iter()
-                    .any(|(dx, dy)| !grid.is_blocked(ix + dx, iy + dy));
-                if touches_free {
-                    let (bx, by) = ((ix + 1) / BUCKET, (iy + 1) / BUCKET);
-                    boundary[(by * bw + bx) as usize].push((ix as i32, iy as i32));
-                }
-            }
+        for (ix, iy) in four {
+            let (bx, by) = ((i64::from(ix) + 1) / BUCKET, (i64::from(iy) + 1) / BUCKET);
+            boundary[(by * bw + bx) as usize].push((ix, iy));
         }
-        Self { grid, pw, ph, dist, boundary, bw: bw as usize }
+        Self { grid, window, dist, boundary, bw: bw as usize, sites }
+    }
+
+    /// Map-frame centres of the map's Voronoi sites: the blocked cells with
+    /// a free 8-neighbour, as [`OccupancyGrid::boundary_cell_centers`]
+    /// gives them (same order), found once with the transform.
+    pub fn boundary_cell_centers(&self) -> impl Iterator<Item = Point> + '_ {
+        self.sites.iter().map(|&(ix, iy)| self.grid.cell_center(i64::from(ix), i64::from(iy)))
     }
 
     /// Whether the grid-frame segment `ab` keeps a distance of at least `r`
@@ -168,14 +332,15 @@ impl GridClearance {
         &self.grid
     }
 
-    /// Distance from the centre of cell `(ix, iy)` to the nearest blocked centre.
+    /// Distance from the centre of cell `(ix, iy)` to the nearest blocked
+    /// centre (0 for every cell outside the window: they are all blocked).
     fn center_distance(&self, ix: i64, iy: i64) -> f64 {
-        let px = (ix + 1).clamp(0, self.pw as i64 - 1) as usize;
-        let py = (iy + 1).clamp(0, self.ph as i64 - 1) as usize;
-        if ix + 1 != px as i64 || iy + 1 != py as i64 {
+        let win = self.window;
+        let (x, y) = (ix + 1 - win.x0 as i64, iy + 1 - win.y0 as i64);
+        if x < 0 || y < 0 || x >= win.w as i64 || y >= win.h as i64 {
             return 0.0;
         }
-        f64::from(self.dist[py * self.pw + px])
+        f64::from(self.dist[y as usize * win.w + x as usize])
     }
 
     /// Distance from a grid-frame point to the square of cell `(ix, iy)`.
@@ -316,7 +481,7 @@ fn convex_overlaps_square(hull: &[Point], cx: i64, cy: i64, res: f64) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{CellState, Pose2};
+    use crate::Pose2;
 
     fn room(w: usize, h: usize, res: f64) -> OccupancyGrid {
         let mut cells = vec![CellState::Free; w * h];
@@ -347,6 +512,65 @@ mod tests {
             let got = c.clearance(&p, 10.0);
             assert!((exact - got).abs() < 1e-9, "at {p:?}: {got} vs {exact}");
         }
+    }
+
+    /// A grid with walls, scattered blocked cells and an unknown region.
+    fn scattered(w: usize, h: usize) -> OccupancyGrid {
+        let mut cells = vec![CellState::Free; w * h];
+        for iy in 0..h {
+            for ix in 0..w {
+                let k = (ix * 7919 + iy * 104_729) % 97;
+                cells[iy * w + ix] = if ix > 3 * w / 4 && iy > h / 2 {
+                    CellState::Unknown
+                } else if k < 6 || ix == 5 {
+                    CellState::Occupied
+                } else {
+                    CellState::Free
+                };
+            }
+        }
+        cells[(h / 2) * w + 5] = CellState::Free; // a door in the wall
+        OccupancyGrid::new(w, h, 0.05, Pose2::identity(), cells).unwrap()
+    }
+
+    #[test]
+    fn the_transform_is_the_exact_centre_distance() {
+        let g = scattered(61, 37);
+        let c = GridClearance::new(g.clone());
+        let blocked: Vec<(i64, i64)> = (-1..=g.height() as i64)
+            .flat_map(|iy| (-1..=g.width() as i64).map(move |ix| (ix, iy)))
+            .filter(|&(ix, iy)| g.is_blocked(ix, iy))
+            .collect();
+        for iy in -1..=g.height() as i64 {
+            for ix in -1..=g.width() as i64 {
+                let brute = blocked
+                    .iter()
+                    .map(|&(bx, by)| (((bx - ix).pow(2) + (by - iy).pow(2)) as f64).sqrt() * 0.05)
+                    .fold(f64::INFINITY, f64::min);
+                let got = c.center_distance(ix, iy);
+                assert!((got - brute).abs() < 1e-6, "cell ({ix}, {iy}): {got} vs {brute}");
+            }
+        }
+    }
+
+    #[test]
+    fn both_cores_give_the_same_transform_and_boundary() {
+        let g = scattered(83, 41);
+        let win = free_window(&g);
+        let mask = blocked_mask(&g, win);
+        let one = distance_transform(&mask, win, 0.05, false);
+        let two = distance_transform(&mask, win, 0.05, true);
+        assert_eq!(one, two);
+        assert_eq!(boundary_cells(&mask, win, &g, false), boundary_cells(&mask, win, &g, true));
+    }
+
+    #[test]
+    fn a_grid_without_free_cells_is_blocked_everywhere() {
+        let g = OccupancyGrid::new(4, 3, 0.1, Pose2::identity(), vec![CellState::Unknown; 12]).unwrap();
+        let c = GridClearance::new(g);
+        assert_eq!(c.clearance(&Point::new(0.2, 0.15), 1.0), 0.0);
+        assert_eq!(c.boundary_cell_centers().count(), 0);
+        assert!(!c.capsule_free(&Point::new(0.05, 0.05), &Point::new(0.35, 0.25), 0.01));
     }
 
     #[test]

@@ -83,6 +83,11 @@ impl OccupancyGrid {
         self.cells[iy * self.width + ix]
     }
 
+    /// All cells, row-major from the bottom row.
+    pub(crate) fn cells(&self) -> &[CellState] {
+        &self.cells
+    }
+
     /// Whether the cell is occupied, unknown or outside the grid.
     pub fn is_blocked(&self, ix: i64, iy: i64) -> bool {
         if ix < 0 || iy < 0 || ix >= self.width as i64 || iy >= self.height as i64 {

@@ -122,3 +122,58 @@ proptest! {
         }
     }
 }
+
+/// A grid that is unknown but for a random free patch: the transform covers
+/// only the patch's box, and must still give every query's exact answer.
+fn arb_patch_grid() -> impl Strategy<Value = actgraph_geometry::OccupancyGrid> {
+    use actgraph_geometry::{CellState, OccupancyGrid, Pose2};
+    (8usize..48, 8usize..48, 0usize..8, 0usize..8, 1usize..12, 1usize..12, 0.02..0.2f64).prop_flat_map(
+        |(w, h, x0, y0, pw, ph, res)| {
+            prop::collection::vec(0.0..1.0f64, w * h).prop_map(move |u| {
+                let cells = (0..w * h)
+                    .map(|i| {
+                        let (ix, iy) = (i % w, i / w);
+                        let inside = ix >= x0 && ix < x0 + pw && iy >= y0 && iy < y0 + ph;
+                        match (inside, u[i] < 0.15) {
+                            (true, false) => CellState::Free,
+                            (true, true) => CellState::Occupied,
+                            (false, _) => CellState::Unknown,
+                        }
+                    })
+                    .collect();
+                OccupancyGrid::new(w, h, res, Pose2::new(-0.3, 0.2, 0.0), cells).expect("valid grid")
+            })
+        },
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// The Voronoi sites found with the transform are the grid's own
+    /// boundary cell centres, in the same order.
+    #[test]
+    fn grid_sites_equal_the_boundary_cell_centres(grid in arb_grid(6.0, true)) {
+        let c = GridClearance::new(grid.clone());
+        let ours: Vec<Point> = c.boundary_cell_centers().collect();
+        prop_assert_eq!(ours, grid.boundary_cell_centers());
+    }
+
+    /// A free patch inside a large unknown grid: exact clearance everywhere
+    /// (the transform is cut to the patch's box) and the same sites.
+    #[test]
+    fn grid_clearance_of_a_free_patch_equals_brute_force(
+        grid in arb_patch_grid(),
+        fr in prop::collection::vec((0.0..1.0f64, 0.0..1.0f64), 32),
+    ) {
+        let c = GridClearance::new(grid.clone());
+        let reference = GridRef { grid: &grid };
+        for p in queries(&grid, &fr) {
+            let expected = reference.point_distance(&p);
+            let got = c.clearance(&p, 1e3);
+            prop_assert!((got - expected).abs() <= 1e-9, "at {:?}: {} vs brute {}", p, got, expected);
+        }
+        let ours: Vec<Point> = c.boundary_cell_centers().collect();
+        prop_assert_eq!(ours, grid.boundary_cell_centers());
+    }
+}
