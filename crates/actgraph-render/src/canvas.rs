@@ -157,7 +157,7 @@ pub(crate) struct Svg {
 }
 
 /// The font used for all text.
-pub(crate) const FONT: &str = "Helvetica, Arial, sans-serif";
+pub(crate) const FONT: &str = "DejaVu Sans, Helvetica, Arial, sans-serif";
 
 impl Svg {
     /// Starts a document of `width x height` pixels with a white background.
@@ -242,6 +242,27 @@ impl Svg {
         self.buf.push_str("</svg>\n");
         self.buf
     }
+}
+
+/// Outer margin of every figure (px).
+pub(crate) const MARGIN: f64 = 16.0;
+/// Gap between panels, and between the panels and the legend (px).
+pub(crate) const GAP: f64 = 18.0;
+/// Height of a figure's title block (px).
+pub(crate) const TITLE_HEIGHT: f64 = 42.0;
+
+/// The figure title (bold) and a grey subtitle line under it.
+pub(crate) fn draw_title(svg: &mut Svg, title: &str, subtitle: &str, max_width: f64) {
+    svg.text(
+        (MARGIN, MARGIN + 14.0),
+        &fit_text(title, max_width, 16.0),
+        &format!("font-size=\"16\" font-weight=\"bold\" fill=\"{}\"", crate::palette::TEXT),
+    );
+    svg.text(
+        (MARGIN, MARGIN + 31.0),
+        &fit_text(subtitle, max_width, 11.0),
+        "font-size=\"11\" fill=\"#555555\"",
+    );
 }
 
 #[cfg(test)]

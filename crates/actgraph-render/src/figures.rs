@@ -2,41 +2,22 @@
 //! and one panel per layer with the best strategy (Fig. 2.12 style).
 //! Layout only; the drawing is in the layer modules.
 
-use crate::canvas::{Svg, fit_text};
-use crate::legend::{self, LEGEND_WIDTH, cost_text};
-use crate::options::FigureOptions;
+use crate::candidates::Candidate;
+use crate::canvas::{GAP, MARGIN, Svg, TITLE_HEIGHT, draw_title, fit_text};
+use crate::legend::{self, Entry, LEGEND_WIDTH, Swatch, cost_text};
+use crate::options::{FigureOptions, GRID_WIDTH, Layout};
 use crate::palette;
 use crate::panel::{Panel, defs, draw_panel};
 use crate::scale_bar::{self, SCALE_HEIGHT};
-use crate::view::view;
+use crate::view::{View, view};
 use actgraph_builder::ActionGraph;
 use actgraph_planner::Strategy;
 use actgraph_scene::{Scene, WorldGeometry};
 
-/// Outer margin (px).
-const MARGIN: f64 = 16.0;
-/// Gap between panels and between the panels and the legend (px).
-const GAP: f64 = 18.0;
-/// Height of the figure title block (px).
-const TITLE_HEIGHT: f64 = 42.0;
 /// Height of a panel's title block in the layered figure (px).
 const PANEL_HEADER: f64 = 36.0;
 /// At most this many panels side by side.
 const MAX_COLUMNS: usize = 3;
-
-/// The figure title and a grey subtitle line.
-fn draw_title(svg: &mut Svg, title: &str, subtitle: &str, max_width: f64) {
-    svg.text(
-        (MARGIN, MARGIN + 14.0),
-        &fit_text(title, max_width, 16.0),
-        &format!("font-size=\"16\" font-weight=\"bold\" fill=\"{}\"", palette::TEXT),
-    );
-    svg.text(
-        (MARGIN, MARGIN + 31.0),
-        &fit_text(subtitle, max_width, 11.0),
-        "font-size=\"11\" fill=\"#555555\"",
-    );
-}
 
 /// Fig. 2.3(e) style: all layers of the graph over the scene in one panel.
 pub(crate) fn graph_svg(
@@ -71,6 +52,9 @@ pub(crate) fn graph_svg(
         removed: &[],
         replaced: &[],
         strategy: highlight,
+        strategy_steps: None,
+        strategy_colour: palette::PATH,
+        candidates: &[],
         execution_rings: false,
         emphasis: false,
     };
@@ -80,25 +64,82 @@ pub(crate) fn graph_svg(
     svg.finish()
 }
 
-/// Fig. 2.12 style: one panel per layer, rows of at most three.
+/// The colour of a layer's own strategy when it is not the best one.
+pub(crate) const OWN_STRATEGY: &str = "#111111";
+
+/// The cheapest feasible strategy ending in `layer` (ties: the lower id).
+fn own_strategy(strategies: &[Strategy], layer: u32) -> Option<&Strategy> {
+    strategies.iter().filter(|s| s.layer == layer && s.feasible && s.cost.is_some_and(f64::is_finite)).min_by(
+        |a, b| {
+            a.cost.unwrap_or(f64::INFINITY).total_cmp(&b.cost.unwrap_or(f64::INFINITY)).then(a.id.cmp(&b.id))
+        },
+    )
+}
+
+/// Columns and view of the plan figure: in the grid layout the number of
+/// columns (1 to 3) that gives the largest scale with the figure at most
+/// [`GRID_WIDTH`] wide and not much taller than wide (more columns on a
+/// tie); in the row layout every panel in one row at the asked scale.
+fn arrange(v: View, panels: usize, layout: Layout) -> (usize, View) {
+    let panels = panels.max(1);
+    if layout == Layout::Row {
+        return (panels, v);
+    }
+    let fixed = 2.0 * MARGIN + GAP + LEGEND_WIDTH;
+    let scaled = |cols: usize| {
+        let avail = (GRID_WIDTH - fixed - (cols - 1) as f64 * GAP) / cols as f64;
+        let ppm = v.ppm.min(avail / v.area.width()).max(1.0);
+        let rows = panels.div_ceil(cols) as f64;
+        let height = rows * (PANEL_HEADER + v.area.height() * ppm) + (rows - 1.0) * GAP;
+        (ppm, height)
+    };
+    let options: Vec<(usize, f64, f64)> =
+        (1..=panels.min(MAX_COLUMNS)).map(|c| (c, scaled(c).0, scaled(c).1)).collect();
+    let tall = 1.5 * GRID_WIDTH;
+    let pick = options
+        .iter()
+        .filter(|o| o.2 <= tall)
+        .max_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
+        .or_else(|| options.iter().min_by(|a, b| a.2.total_cmp(&b.2)))
+        .copied()
+        .unwrap_or((1, v.ppm, 0.0));
+    let ppm = pick.1;
+    (pick.0, View { area: v.area, ppm, width: v.area.width() * ppm, height: v.area.height() * ppm })
+}
+
+/// Fig. 2.12 style: one panel per layer, each with the strategy ending in
+/// it, and the model-based candidates of its layer.
 pub(crate) fn plan_svg(
     scene: &Scene,
     world: &WorldGeometry,
     graph: &ActionGraph,
     strategies: &[Strategy],
     best: Option<usize>,
+    candidates: &[Candidate],
     opts: &FigureOptions,
 ) -> String {
-    let v = view(scene, world, graph, opts);
     let best_s = best.and_then(|id| strategies.iter().find(|s| s.id == id));
-    let entries = legend::legend_entries(scene, world, graph, best_s, true);
     type Shown<'g> = (u32, &'g [String], &'g [actgraph_builder::ReplacedObject]);
     let layers: Vec<Shown<'_>> = if graph.layers.is_empty() {
         vec![(0, &[][..], &[][..])]
     } else {
         graph.layers.iter().map(|l| (l.index, l.removed.as_slice(), l.replaced.as_slice())).collect()
     };
-    let cols = layers.len().clamp(1, MAX_COLUMNS);
+    let (cols, v) = arrange(view(scene, world, graph, opts), layers.len(), opts.layout);
+    let mut entries = legend::legend_entries(scene, world, graph, best_s, true);
+    let others = layers.iter().any(|(index, _, _)| {
+        own_strategy(strategies, *index).is_some_and(|s| best_s.is_none_or(|b| b.id != s.id))
+    });
+    if others {
+        entries
+            .push(Entry { swatch: Swatch::Strategy(OWN_STRATEGY), text: "the layer's own strategy".into() });
+    }
+    if !candidates.is_empty() {
+        entries.push(Entry { swatch: Swatch::Reliability, text: "candidate reliability 0\u{2013}1".into() });
+        if candidates.iter().any(|c| c.chosen) {
+            entries.push(Entry { swatch: Swatch::Chosen, text: "chosen candidate".into() });
+        }
+    }
     let rows = layers.len().div_ceil(cols);
     let cell_h = PANEL_HEADER + v.height;
     let grid_w = cols as f64 * v.width + (cols - 1) as f64 * GAP;
@@ -117,6 +158,7 @@ pub(crate) fn plan_svg(
         Some(s) => subtitle.push_str(&format!("; best {}", cost_text(s))),
         None => subtitle.push_str("; no best strategy"),
     }
+    subtitle.push_str("; each panel: the cheapest strategy ending in its layer");
     draw_title(&mut svg, &title, &subtitle, width - 2.0 * MARGIN);
 
     for (i, (index, removed, replaced)) in layers.iter().enumerate() {
@@ -137,23 +179,31 @@ pub(crate) fn plan_svg(
             &fit_text(&head, v.width, 13.0),
             &format!("font-size=\"13\" font-weight=\"bold\" fill=\"{}\"", palette::TEXT),
         );
-        let here: Vec<&Strategy> = strategies.iter().filter(|s| s.layer == *index).collect();
+        let own = own_strategy(strategies, *index);
         let is_best_goal = best_s.is_some_and(|b| b.layer == *index);
-        let mut sub: Vec<String> = here.iter().map(|s| cost_text(s)).collect();
-        if is_best_goal {
-            sub.push("best".to_string());
-        }
+        let shown = if is_best_goal { best_s } else { own };
+        let sub = match shown {
+            Some(s) if is_best_goal => format!("{} \u{b7} best", cost_text(s)),
+            Some(s) => cost_text(s),
+            None => match strategies.iter().find(|s| s.layer == *index) {
+                Some(s) => cost_text(s),
+                None => "no strategy ends here".to_string(),
+            },
+        };
         let sub_fill = if is_best_goal { palette::PATH } else { "#555555" };
         svg.text(
             (x, y + 29.0),
-            &fit_text(&sub.join(" \u{b7} "), v.width, 11.0),
+            &fit_text(&sub, v.width, 11.0),
             &format!("font-size=\"11\" fill=\"{sub_fill}\""),
         );
         let panel = Panel {
             filter: Some(*index),
             removed,
             replaced,
-            strategy: best_s,
+            strategy: shown,
+            strategy_steps: None,
+            strategy_colour: if is_best_goal { palette::PATH } else { OWN_STRATEGY },
+            candidates,
             execution_rings: true,
             emphasis: is_best_goal,
         };
@@ -343,7 +393,7 @@ mod tests {
         let g = graph();
         let st = strategies();
         let opts = FigureOptions { title: Some("Fig".into()), ..Default::default() };
-        let svg = plan_svg(&s, &w, &g, &st, Some(2), &opts);
+        let svg = plan_svg(&s, &w, &g, &st, Some(2), &[], &opts);
         well_formed(&svg);
         assert_eq!(svg.matches("class=\"panel\"").count(), 2);
         assert_eq!(svg.matches("<circle").count(), g.nodes.len());
@@ -354,11 +404,18 @@ mod tests {
         assert!(svg.contains("stroke-dasharray=\"4 3\""), "removed chair is dashed");
         assert!(svg.contains("class=\"execution-positions\""));
         // Deterministic.
-        assert_eq!(svg, plan_svg(&s, &w, &g, &st, Some(2), &opts));
+        assert_eq!(svg, plan_svg(&s, &w, &g, &st, Some(2), &[], &opts));
     }
 
-    #[test]
-    fn panels_wrap_after_three() {
+    /// The `y` of each panel's `translate(x y)`, in order.
+    fn panel_rows(svg: &str) -> Vec<String> {
+        svg.lines()
+            .filter(|l| l.starts_with("<g class=\"panel\""))
+            .map(|l| l.split(' ').nth(3).unwrap_or("").to_string())
+            .collect()
+    }
+
+    fn five_layers() -> (Scene, WorldGeometry, ActionGraph) {
         let s = scene();
         let w = WorldGeometry::new(&s, &WorldGeometrySettings::default());
         let mut s = s;
@@ -374,17 +431,101 @@ mod tests {
                 replaced: Vec::new(),
             });
         }
-        let svg = plan_svg(&s, &w, &g, &[], None, &FigureOptions::default());
+        (s, w, g)
+    }
+
+    fn figure_width(svg: &str) -> f64 {
+        let w = svg.split("width=\"").nth(1).and_then(|r| r.split('"').next()).unwrap();
+        w.parse().unwrap()
+    }
+
+    #[test]
+    fn grid_layout_fits_the_width_and_wraps() {
+        let (s, w, g) = five_layers();
+        let svg = plan_svg(&s, &w, &g, &[], None, &[], &FigureOptions::default());
         well_formed(&svg);
-        let ys: Vec<&str> = svg
-            .lines()
-            .filter(|l| l.starts_with("<g class=\"panel\""))
-            .map(|l| l.split(' ').nth(3).unwrap_or(""))
-            .collect();
+        let ys = panel_rows(&svg);
         assert_eq!(ys.len(), 5);
-        assert_eq!(ys[0], ys[2]);
-        assert_ne!(ys[2], ys[3]);
-        assert_eq!(ys[3], ys[4]);
+        // The small room fits two panels a row at the full scale.
+        assert_eq!(ys[0], ys[1]);
+        assert_ne!(ys[1], ys[2]);
+        assert_eq!(ys[2], ys[3]);
+        assert_ne!(ys[3], ys[4]);
+        assert!(figure_width(&svg) <= GRID_WIDTH + 1e-9, "{}", figure_width(&svg));
+        // A large scale is lowered to keep the width.
+        let big = FigureOptions { pixels_per_metre: 400.0, ..Default::default() };
+        let svg = plan_svg(&s, &w, &g, &[], None, &[], &big);
+        assert!(figure_width(&svg) <= GRID_WIDTH + 1e-9, "{}", figure_width(&svg));
+    }
+
+    #[test]
+    fn row_layout_puts_every_panel_in_one_row() {
+        let (s, w, g) = five_layers();
+        let opts = FigureOptions { layout: Layout::Row, ..Default::default() };
+        let svg = plan_svg(&s, &w, &g, &[], None, &[], &opts);
+        let ys = panel_rows(&svg);
+        assert_eq!(ys.len(), 5);
+        assert!(ys.iter().all(|y| *y == ys[0]));
+        assert!(figure_width(&svg) > GRID_WIDTH);
+    }
+
+    #[test]
+    fn each_panel_draws_its_own_strategy() {
+        let s = scene();
+        let w = WorldGeometry::new(&s, &WorldGeometrySettings::default());
+        let g = graph();
+        let mut st = strategies();
+        // A feasible strategy ending in layer 0 (straight to the goal).
+        st[0] = Strategy {
+            id: 1,
+            feasible: true,
+            cost: Some(6.5),
+            state_changes: vec![],
+            steps: vec![Step {
+                kind: actgraph_planner::StepKind::Movement,
+                action: "movement".into(),
+                from: Some([0.5, 0.5]),
+                to: Some([3.5, 2.5]),
+                at: None,
+                target: None,
+                cost: 6.5,
+                layer: 0,
+            }],
+            layer: 0,
+            collision_free: true,
+        };
+        let svg = plan_svg(&s, &w, &g, &st, Some(2), &[], &FigureOptions::default());
+        well_formed(&svg);
+        assert_eq!(svg.matches("class=\"strategy\" data-strategy=\"1\"").count(), 1);
+        assert_eq!(svg.matches("class=\"strategy\" data-strategy=\"2\"").count(), 1);
+        assert!(svg.contains(&format!("stroke=\"{OWN_STRATEGY}\" stroke-width=\"3.5\"")));
+        assert!(svg.contains(&format!("stroke=\"{}\" stroke-width=\"3.5\"", palette::PATH)));
+        assert!(svg.contains(">the layer&apos;s own strategy<"));
+        // The best strategy's whole path is in its panel: its first step
+        // (in layer 0) starts at the robot.
+        let best = svg.split("data-strategy=\"2\"").nth(1).unwrap();
+        assert!(best.contains("stroke-width=\"3.5\""));
+        assert!(best.contains("remove_object chair1"));
+    }
+
+    #[test]
+    fn candidates_are_shaded_in_their_layer() {
+        let s = scene();
+        let w = WorldGeometry::new(&s, &WorldGeometrySettings::default());
+        let g = graph();
+        let st = strategies();
+        let c = |layer, x, reliability, chosen| Candidate { layer, position: [x, 1.0], reliability, chosen };
+        let cands =
+            [c(0, 1.0, 0.2, false), c(0, 1.5, 0.9, true), c(1, 2.5, 0.5, false), c(7, 0.0, 1.0, false)];
+        let svg = plan_svg(&s, &w, &g, &st, Some(2), &cands, &FigureOptions::default());
+        well_formed(&svg);
+        assert!(svg.contains("class=\"candidates\" data-count=\"2\""));
+        assert!(svg.contains("class=\"candidates\" data-count=\"1\""));
+        assert!(svg.contains(&crate::candidates::shade(0.2)) && svg.contains(&crate::candidates::shade(0.9)));
+        assert!(svg.contains(">candidate reliability 0\u{2013}1<") && svg.contains(">chosen candidate<"));
+        // No candidates, no legend rows and no groups.
+        let plain = plan_svg(&s, &w, &g, &st, Some(2), &[], &FigureOptions::default());
+        assert!(!plain.contains("candidates") && !plain.contains("candidate,"));
     }
 
     #[test]
@@ -392,7 +533,7 @@ mod tests {
         let s = scene();
         let w = WorldGeometry::new(&s, &WorldGeometrySettings::default());
         let g = graph();
-        let v = view(&s, &w, &g, &FigureOptions { pixels_per_metre: 10_000.0, title: None });
+        let v = view(&s, &w, &g, &FigureOptions { pixels_per_metre: 10_000.0, ..Default::default() });
         assert!(v.width <= 2400.0 + 1e-9 && v.height <= 2400.0 + 1e-9);
         assert!(v.area.min.x < 0.0 && v.area.max.x > 4.0);
     }

@@ -157,7 +157,9 @@ pub(crate) fn diamond(d: &mut PathData, (x, y): (f64, f64), r: f64) {
 
 /// The strategy's steps of the layer: movements as one thick line (with a
 /// white casing), actions as a labelled diamond at `at`.
-pub(crate) fn draw_strategy(svg: &mut Svg, s: &Strategy, filter: LayerFilter, t: &Transform) {
+/// Draws `s`'s steps of the `filter` layer (every step for `None`) thick in
+/// `colour` with a white casing; action steps as labelled diamonds.
+pub(crate) fn draw_strategy(svg: &mut Svg, s: &Strategy, filter: LayerFilter, colour: &str, t: &Transform) {
     let mut d = PathData::new();
     let mut last: Option<[f64; 2]> = None;
     let mut actions = Vec::new();
@@ -180,15 +182,15 @@ pub(crate) fn draw_strategy(svg: &mut Svg, s: &Strategy, filter: LayerFilter, t:
     svg.open_group(&format!("class=\"strategy\" data-strategy=\"{}\"", s.id));
     let base = "fill=\"none\" stroke-linecap=\"round\" stroke-linejoin=\"round\"";
     svg.path(&d, &format!("{base} stroke=\"#ffffff\" stroke-width=\"7\" stroke-opacity=\"0.85\""));
-    svg.path(&d, &format!("{base} stroke=\"{}\" stroke-width=\"3.5\"", palette::PATH));
+    svg.path(&d, &format!("{base} stroke=\"{colour}\" stroke-width=\"3.5\""));
     let fs = (0.14 * t.ppm()).clamp(8.0, 11.0);
     let r = ring_radius(t) + 1.5;
     for (at, step) in actions {
         let p = t.apply(&pt(&at));
         let mut m = PathData::new();
         diamond(&mut m, p, r);
-        let colour = palette::action_color(&step.action);
-        svg.path(&m, &format!("fill=\"{colour}\" stroke=\"{}\" stroke-width=\"2\"", palette::PATH));
+        let fill = palette::action_color(&step.action);
+        svg.path(&m, &format!("fill=\"{fill}\" stroke=\"{colour}\" stroke-width=\"2\""));
         let label = match &step.target {
             Some(target) => format!("{} {target}", step.action),
             None => step.action.clone(),
@@ -196,7 +198,7 @@ pub(crate) fn draw_strategy(svg: &mut Svg, s: &Strategy, filter: LayerFilter, t:
         svg.text(
             (p.0 + r + 3.0, p.1 - r),
             &label,
-            &format!("font-size=\"{}\" font-weight=\"bold\" fill=\"{}\" {HALO}", num(fs), palette::PATH),
+            &format!("font-size=\"{}\" font-weight=\"bold\" fill=\"{colour}\" {HALO}", num(fs)),
         );
     }
     svg.close_group();

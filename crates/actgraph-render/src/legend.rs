@@ -27,6 +27,18 @@ pub(crate) enum Swatch {
     Path,
     /// An action marker of a colour.
     Diamond(&'static str),
+    /// A person of a colour (disc with a facing arrow).
+    Person(&'static str),
+    /// A cross of a colour (a minimum, a destination).
+    Cross(&'static str),
+    /// The robot (ring with a heading line).
+    Robot,
+    /// Model-based candidates, shaded by reliability (low to high).
+    Reliability,
+    /// The chosen candidate.
+    Chosen,
+    /// A line of a colour drawn with a white casing (a layer's own strategy).
+    Strategy(&'static str),
 }
 
 /// One legend row.
@@ -116,6 +128,25 @@ fn swatch(svg: &mut Svg, s: &Swatch, (x, y): (f64, f64)) {
             let mut d = PathData::new();
             crate::graph_layer::diamond(&mut d, c, 6.0);
             svg.path(&d, &format!("fill=\"{colour}\" stroke=\"{}\" stroke-width=\"1.5\"", palette::PATH));
+        }
+        Swatch::Person(colour) => {
+            crate::marks::draw_person(svg, (x + 8.0, y), 0.0, 5.0, 14.0, colour, "");
+        }
+        Swatch::Cross(colour) => crate::marks::draw_cross(svg, c, 5.0, colour),
+        Swatch::Robot => crate::marks::draw_robot(svg, (x + 8.0, y), 0.0, 6.0),
+        Swatch::Reliability => {
+            for (k, r) in [0.0, 0.5, 1.0].into_iter().enumerate() {
+                crate::candidates::draw_candidate(svg, (x + 3.0 + 9.0 * k as f64, y), r, false);
+            }
+        }
+        Swatch::Chosen => crate::candidates::draw_candidate(svg, c, 1.0, true),
+        Swatch::Strategy(colour) => {
+            svg.line((x, y), (x + 24.0, y), "stroke=\"#ffffff\" stroke-width=\"6\" stroke-linecap=\"round\"");
+            svg.line(
+                (x, y),
+                (x + 24.0, y),
+                &format!("stroke=\"{colour}\" stroke-width=\"3\" stroke-linecap=\"round\""),
+            );
         }
     }
 }

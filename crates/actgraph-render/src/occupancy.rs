@@ -112,7 +112,7 @@ pub(crate) fn grid_markup(grid: &OccupancyGrid, t: &Transform, max_path_bytes: u
     out
 }
 
-fn hex_rgb(hex: &str) -> [u8; 3] {
+pub(crate) fn hex_rgb(hex: &str) -> [u8; 3] {
     let v = u32::from_str_radix(hex.trim_start_matches('#'), 16).unwrap_or(0);
     [(v >> 16) as u8, (v >> 8) as u8, v as u8]
 }
@@ -123,7 +123,7 @@ fn png_image(grid: &OccupancyGrid, t: &Transform) -> String {
     let (w, h) = (grid.width() as u32, grid.height() as u32);
     let occ = hex_rgb(palette::OBSTACLE);
     let unk = hex_rgb(palette::UNKNOWN);
-    let mut img = image::RgbaImage::new(w, h);
+    let mut rgba = vec![0u8; (w * h * 4) as usize];
     for iy in 0..grid.height() {
         for ix in 0..grid.width() {
             let px = match grid.cell(ix, iy) {
@@ -132,13 +132,13 @@ fn png_image(grid: &OccupancyGrid, t: &Transform) -> String {
                 CellState::Unknown => [unk[0], unk[1], unk[2], 255],
             };
             // Row 0 of the grid is the bottom; row 0 of an image the top.
-            img.put_pixel(ix as u32, h - 1 - iy as u32, image::Rgba(px));
+            let k = ((h as usize - 1 - iy) * w as usize + ix) * 4;
+            rgba[k..k + 4].copy_from_slice(&px);
         }
     }
-    let mut bytes = Vec::new();
-    if img.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png).is_err() {
+    let Some(bytes) = crate::png::rgba_png(w, h, rgba) else {
         return String::new();
-    }
+    };
     let o = grid.origin();
     let (px, py) = t.apply(&o.position());
     let wp = t.len(grid.width() as f64 * grid.resolution());

@@ -44,6 +44,12 @@ pub(crate) struct Panel<'a> {
     pub(crate) replaced: &'a [actgraph_builder::ReplacedObject],
     /// The strategy drawn thick.
     pub(crate) strategy: Option<&'a Strategy>,
+    /// Which of its steps: those of this layer, or all (`None`).
+    pub(crate) strategy_steps: LayerFilter,
+    /// The strategy's colour.
+    pub(crate) strategy_colour: &'a str,
+    /// Model-based candidates (those of the panel's layer are drawn).
+    pub(crate) candidates: &'a [crate::candidates::Candidate],
     /// Whether execution positions get rings.
     pub(crate) execution_rings: bool,
     /// Whether the frame is drawn in the path colour.
@@ -93,8 +99,9 @@ pub(crate) fn draw_panel(
     if let Some(g) = scene.task.goal.position {
         scene_layer::draw_goal(svg, &g, &t);
     }
+    crate::candidates::draw_candidates(svg, p.candidates, p.filter, &t);
     if let Some(s) = p.strategy {
-        graph_layer::draw_strategy(svg, s, p.filter, &t);
+        graph_layer::draw_strategy(svg, s, p.strategy_steps, p.strategy_colour, &t);
     }
     if show_start {
         scene_layer::draw_start_goal_captions(svg, scene, &t);
