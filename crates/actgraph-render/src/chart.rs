@@ -156,8 +156,7 @@ pub(crate) fn draw_chart(svg: &mut Svg, c: &ChartFigure<'_>, (x, y): (f64, f64),
     }
     for (i, s) in c.points.iter().enumerate() {
         let mut d = PathData::new();
-        for p in
-            s.points.iter().filter(|p| inside(p) && p[1] >= y0 && p[1] <= y1 && p[0] >= x0 && p[0] <= x1)
+        for p in s.points.iter().filter(|p| inside(p) && p[1] >= y0 && p[1] <= y1 && p[0] >= x0 && p[0] <= x1)
         {
             d.disc(to(p[0], p[1]), 3.0);
         }
