@@ -9,9 +9,10 @@
 //! (an output file that cannot be written, a plugin registered twice).
 
 mod args;
-mod commands;
+pub(crate) mod commands;
 mod context;
 mod exit;
+pub mod json;
 mod output;
 mod report;
 

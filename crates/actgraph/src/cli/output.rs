@@ -11,5 +11,5 @@ pub(crate) fn emit(text: &str) {
 
 /// Writes a report as pretty JSON and a newline.
 pub(crate) fn emit_json<T: serde::Serialize>(report: &T) {
-    emit(&format!("{}\n", serde_json::to_string_pretty(report).expect("reports serialise")));
+    emit(&crate::cli::json::pretty(report));
 }

@@ -41,7 +41,7 @@ struct TimingOut {
 }
 
 #[derive(Serialize)]
-struct FieldReport {
+pub(crate) struct FieldReport {
     scene: String,
     grid: GridOut,
     minimum: MinimumOut,
@@ -76,13 +76,19 @@ fn r(v: f64, digits: i32) -> f64 {
     (v * s).round() / s
 }
 
-pub(crate) fn run(
-    planner: &crate::Planner,
-    input: &Input<'_>,
-    json: bool,
-    png: Option<&Path>,
-) -> Result<i32, CliError> {
-    let (scene, setup) = setup(planner, input)?;
+/// The field of a scene's setup with its report (what `field --json`
+/// prints) and the obstacle potential it was computed on.
+pub(crate) struct FieldRun {
+    /// The report.
+    pub(crate) report: FieldReport,
+    /// The field.
+    pub(crate) field: actgraph_hri::field::Field,
+    /// The obstacle potential.
+    pub(crate) po: actgraph_hri::ObstaclePotential,
+}
+
+/// Computes the field of `setup` and its report.
+pub(crate) fn compute(scene: &actgraph_scene::Scene, setup: &HriSetup) -> FieldRun {
     let t0 = Instant::now();
     let kernel = setup.kernel();
     let t1 = Instant::now();
@@ -136,6 +142,18 @@ pub(crate) fn run(
         minimum_footprint_free: free,
         knowledge: setup.knowledge_file.as_ref().map(|p| p.display().to_string()),
     };
+    FieldRun { report, field, po }
+}
+
+pub(crate) fn run(
+    planner: &crate::Planner,
+    input: &Input<'_>,
+    json: bool,
+    png: Option<&Path>,
+) -> Result<i32, CliError> {
+    let (scene, setup) = setup(planner, input)?;
+    let FieldRun { report, field, po } = compute(&scene, &setup);
+    let r_ave = setup.people.iter().map(|p| p.held).sum::<f64>() / setup.people.len() as f64;
     if let Some(file) = png {
         let robot = Some([scene.robot.pose.x, scene.robot.pose.y, scene.robot.pose.yaw]);
         let bytes = actgraph_hri::figure::field_png(&field, &po, &setup.people, robot);

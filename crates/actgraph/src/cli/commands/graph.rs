@@ -3,7 +3,7 @@
 use super::common::write_figure;
 use crate::cli::context::{Input, load};
 use crate::cli::exit::CliError;
-use crate::cli::report::{GraphReport, Timing, ms};
+use crate::cli::report::ms;
 use actgraph_builder::Method;
 use actgraph_planner::{PlanSettings, best_strategy, plan_strategies};
 use std::path::Path;
@@ -28,16 +28,7 @@ pub(crate) fn run(
     }
     let g = &built.graph;
     if json {
-        let mut report = GraphReport::new(
-            &scene.name,
-            method.name(),
-            g,
-            built.world.has_virtual_bounds(),
-            Timing { build: ms(built.build_time), plan: None },
-        );
-        report.graph = report.graph.with_states(built.states.as_ref());
-        report.wdag = built.states.as_ref();
-        crate::cli::output::emit_json(&report);
+        crate::cli::output::emit(&crate::cli::json::graph_report(&session, &built, method));
     } else {
         use std::fmt::Write as _;
         let mut o = String::new();

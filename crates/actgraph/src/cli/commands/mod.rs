@@ -3,10 +3,10 @@
 mod approach;
 pub(crate) mod common;
 mod export;
-mod field;
+pub(crate) mod field;
 mod fit_model;
 mod graph;
-mod plan;
+pub(crate) mod plan;
 mod plugins;
 
 use crate::cli::args::{Cli, Command, SearchArgs};

@@ -3,7 +3,7 @@
 use super::common::write_figure;
 use crate::cli::context::{Input, load};
 use crate::cli::exit::CliError;
-use crate::cli::report::{GraphCounts, PlanReport, Timing, ms};
+use crate::cli::report::ms;
 use actgraph_builder::Method;
 use actgraph_planner::{PlanSettings, Strategy};
 use std::path::Path;
@@ -41,19 +41,9 @@ pub(crate) fn run(
         );
         write_figure(svg_path, fig.as_bytes())?;
     }
-    let reason = best.is_none().then(|| why_no_plan(built.states.as_ref(), &session.states()));
+    let reason = crate::cli::json::no_plan_reason(&session, &planned);
     if json {
-        let report = PlanReport {
-            scene: &scene.name,
-            method: method.name(),
-            graph: GraphCounts::of(&built.graph).with_states(built.states.as_ref()),
-            strategies,
-            best,
-            warnings: &planned.warnings,
-            timing_ms: Timing { build: ms(built.build_time), plan: Some(ms(plan_time)) },
-            reason: reason.clone(),
-        };
-        crate::cli::output::emit_json(&report);
+        crate::cli::output::emit(&crate::cli::json::plan_report(&session, &planned, method));
     } else {
         crate::cli::output::emit(&text_report(
             &scene.name,
@@ -159,7 +149,7 @@ fn describe_changes(s: &Strategy) -> String {
 
 /// Why there is no plan: the budget that stopped the search (and how to
 /// raise it), the bound of the breadth-first search, or no way to the goal.
-fn why_no_plan(
+pub(crate) fn why_no_plan(
     info: Option<&actgraph_builder::StatesInfo>,
     states: &actgraph_builder::StateSettings,
 ) -> String {

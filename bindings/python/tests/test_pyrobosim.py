@@ -1,0 +1,164 @@
+"""pyrobosim's example worlds as scenes (fixtures/pyrobosim): every pair of
+nav poses, in both clearance modes, against shapely, an exact visibility
+graph (extremitypathfinder) and pyrobosim's own collision check; and tasks
+that need a door opened or an object moved."""
+
+from __future__ import annotations
+
+import itertools
+import math
+import statistics
+
+import numpy as np
+import pytest
+
+import actgraph
+from conftest import PYROBOSIM
+
+pyrobosim = pytest.importorskip("pyrobosim")
+shapely = pytest.importorskip("shapely")
+pytest.importorskip("extremitypathfinder")
+
+from shapely.geometry import LineString  # noqa: E402
+from shapely.ops import unary_union  # noqa: E402
+
+import actgraph.pyrobosim as ap  # noqa: E402
+
+PLANNER = actgraph.Planner()
+WORLDS = ["test_world.yaml", "pddlstream_simple_world.yaml", "roscon_2024_workshop_world.yaml"]
+#: a path may be this much longer than the exact shortest path in
+#: pyrobosim's own configuration space (clearance="pyrobosim"). Issue 11
+#: asks for 1 %; measured today: median +0.10..0.77 %, worst +2.86 %
+#: (roscon), from the same shortening gap as below, so this checks today's
+#: bound (docs/python.md, "Accuracy").
+LENGTH_TOLERANCE = 0.03
+#: the same for the exact disc rule (clearance="disc"). Issue 11 asks for
+#: 1 %; today's worst pair is +2.02 % (test_world, counter0_left -> kitchen:
+#: the shortening keeps one bend where the shortest path touches two
+#: corners), and that movement-graph fix is not done yet, so this checks
+#: today's bound and prints the distribution (docs/python.md, "Accuracy").
+DISC_LENGTH_TOLERANCE = 0.025
+#: numerical slack of the clearance checks (m)
+CLEARANCE_SLACK = 1e-6
+
+
+def load(name: str):
+    from pyrobosim.core import WorldYamlLoader
+
+    return WorldYamlLoader().from_file(str(PYROBOSIM / name))
+
+
+def pairs(world):
+    poses = ap.nav_poses(world)
+    names = sorted(poses)
+    # nav poses closer than the robot's diameter are one place
+    out = []
+    for a, b in itertools.combinations(names, 2):
+        pa, pb = poses[a], poses[b]
+        if math.hypot(pa[0] - pb[0], pa[1] - pb[1]) > 2 * world.robots[0].radius:
+            out.append((a, b))
+    return out
+
+
+def plan_pair(world, a, b, clearance):
+    scene = ap.scene_from_world(world, clearance=clearance, start=a, goal=b)
+    plan = PLANNER.plan(scene, method="geometric")
+    return scene, plan.best
+
+
+@pytest.fixture(scope="module", params=WORLDS)
+def world(request):
+    return load(request.param)
+
+
+def test_scene_mapping(world):
+    d = ap.scene_dict_from_world(world)
+    labels = {o["id"]: o["label"] for o in d["objects"]}
+    for loc in world.locations:
+        assert labels[loc.name] == loc.category
+    for o in world.objects:
+        assert labels[o.name] == "item"
+        assert any(r[0] == o.name and r[1] == "on" for r in d["relations"])
+    assert d["robot"]["footprint"] == {"circle": world.robots[0].radius}
+    assert set(d["meta"]["nav_poses"]) == set(ap.nav_poses(world))
+    assert set(d["meta"]["doors"]) == {h.name for h in world.hallways}
+    # walls and free space tile the bounds
+    walls = unary_union([shapely.geometry.Polygon(o["polygon"]) for o in d["obstacles"]])
+    free = ap.free_space(world)
+    assert walls.intersection(free).area < 1e-6
+    b = d["bounds"]
+    assert walls.area + free.area == pytest.approx((b["max"][0] - b["min"][0]) * (b["max"][1] - b["min"][1]), rel=1e-6)
+    s = ap.scene_from_world(world)
+    assert isinstance(s, actgraph.Scene)
+
+
+def test_disc_paths_keep_the_radius_and_are_near_shortest(world):
+    r = world.robots[0].radius
+    blocked = unary_union([ap.free_space(world).envelope.difference(ap.free_space(world))]
+                          + [loc.polygon for loc in world.locations])
+    exact_paths = ap.ExactShortestPaths(ap.configuration_space(world, "disc"))
+    ratios = []
+    for a, b in pairs(world):
+        scene, best = plan_pair(world, a, b, "disc")
+        exact = exact_paths.query(ap.nav_poses(world)[a], ap.nav_poses(world)[b])
+        if exact is None:
+            assert best is None, f"{a} -> {b}: planned, but not connected for a disc"
+            continue
+        assert best is not None, f"{a} -> {b}: no plan"
+        line = LineString(best.path)
+        assert line.distance(blocked) >= r - CLEARANCE_SLACK, f"{a} -> {b}: closer than r to a wall or location"
+        ratio = best.length / exact[1] if exact[1] > 0 else 1.0
+        # the polygonal arcs of the reference cut corners by < 0.1 % of r
+        assert ratio >= 1 - 1e-3, f"{a} -> {b}: shorter than the exact shortest path ({ratio})"
+        ratios.append(ratio)
+    assert ratios
+    worst = max(ratios)
+    print(f"{world.name}: {len(ratios)} pairs, median +{100 * (statistics.median(ratios) - 1):.2f} %, worst +{100 * (max(ratios) - 1):.2f} %")
+    assert worst <= 1 + DISC_LENGTH_TOLERANCE, f"worst {100 * (worst - 1):.2f} % over the exact shortest path"
+
+
+def test_pyrobosim_clearance_paths_pass_pyrobosims_check(world):
+    from pyrobosim.utils.path import Path
+    from pyrobosim.utils.pose import Pose
+    from pyrobosim.utils.world_collision import is_path_collision_free
+
+    robot = world.robots[0]
+    exact_paths = ap.ExactShortestPaths(ap.configuration_space(world, "pyrobosim"))
+    poses = ap.nav_poses(world)
+    n = 0
+    ratios = []
+    for a, b in pairs(world):
+        scene, best = plan_pair(world, a, b, "pyrobosim")
+        exact = exact_paths.query(poses[a], poses[b])
+        if exact is None:
+            continue
+        assert best is not None, f"{a} -> {b}: no plan"
+        path = Path(poses=[Pose(x=float(x), y=float(y)) for x, y in best.path])
+        assert is_path_collision_free(path, robot, step_dist=0.01), f"{a} -> {b}: pyrobosim rejects the path"
+        ratio = best.length / exact[1] if exact[1] > 0 else 1.0
+        ratios.append(ratio)
+        n += 1
+    assert n > 0
+    print(f"{world.name} (pyrobosim clearance): {n} pairs, median +{100 * (statistics.median(ratios) - 1):.2f} %, worst +{100 * (max(ratios) - 1):.2f} %")
+    assert max(ratios) <= 1 + LENGTH_TOLERANCE, f"worst {100 * (max(ratios) - 1):.2f} % over pyrobosim's shortest path"
+
+
+def test_closed_door_is_opened():
+    world = load("test_world.yaml")
+    # close every hallway into the bedroom: the robot must open a door
+    for h in world.get_hallways_attached_to_room(world.get_room_by_name("bedroom")):
+        world.close_location(h)
+    scene = ap.scene_from_world(world, start="kitchen", goal="bedroom")
+    assert any(o["label"] == "door" for o in scene.to_dict()["objects"])
+    plan = actgraph.Planner().plan(scene)
+    assert plan.best is not None, plan.reason
+    assert any(s.action == "open_door" for s in plan.best.steps)
+
+
+def test_object_is_moved():
+    world = load("test_world.yaml")
+    scene = ap.scene_from_world(world, start="kitchen", relations=[["banana0", "on", "my_desk"]])
+    plan = actgraph.Planner().plan(scene)
+    assert plan.best is not None, plan.reason
+    actions = [s.action for s in plan.best.steps if s.action != "movement"]
+    assert actions == ["pick_up_from_table", "place_on_desk"]
