@@ -495,6 +495,8 @@ mod tests {
                 target: None,
                 cost: 6.5,
                 layer: 0,
+                reliability: None,
+                reliability_cost: None,
             }],
             layer: 0,
             collision_free: true,
