@@ -73,7 +73,8 @@ impl ModelRange {
 #[derive(Clone)]
 pub struct Expression {
     source: String,
-    expr: FlatEx<f64>,
+    /// Boxed: a parsed expression is some 19 kB inline.
+    expr: Box<FlatEx<f64>>,
     /// Where each variable of `expr` comes from.
     vars: Vec<Var>,
 }
@@ -136,7 +137,7 @@ impl Expression {
                 },
             });
         }
-        Ok(Self { source: source.to_string(), expr, vars })
+        Ok(Self { source: source.to_string(), expr: Box::new(expr), vars })
     }
 
     /// The expression as written.
