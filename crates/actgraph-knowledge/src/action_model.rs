@@ -528,8 +528,12 @@ mod tests {
         let (_, t) = distance_and_angle(&person, &Point::new(0.0, 1.0));
         assert!((t - std::f64::consts::FRAC_PI_2).abs() < 1e-12, "left is positive: {t}");
         let m = ActionModel::from_value(&json!("0.5 - 0.1*abs(theta)")).unwrap();
-        let g =
-            m.group_reliability(&Point::new(1.0, 2.5), &[person, Pose2::new(1.0, 3.5, -std::f64::consts::FRAC_PI_2)]).unwrap();
+        let g = m
+            .group_reliability(
+                &Point::new(1.0, 2.5),
+                &[person, Pose2::new(1.0, 3.5, -std::f64::consts::FRAC_PI_2)],
+            )
+            .unwrap();
         assert!((g - 0.5).abs() < 1e-6, "{g}");
     }
 }
