@@ -81,6 +81,10 @@ fn a_query_of_the_scene_s_own_start_and_goal_is_the_fresh_plan_on_every_fixture(
         };
         let planned = prepared.plan(scene.robot.pose, goal, &[]).expect("the scene's own query");
         identical(&fresh, &planned, &what);
+        // and the builder's one-shot build, which does not go through the prepared map
+        let world = actgraph::scene::WorldGeometry::new(&scene, &planner().geometry);
+        let one_shot = actgraph::builder::build_geometric(&scene, &world, &planner().movement);
+        assert_eq!(one_shot, planned.built.graph, "{what}: one-shot build");
         // the saved graph gives the same again
         let loaded =
             prepared.clone().with_saved(&prepared.to_saved_bytes(), Path::new("g.bin")).expect("loads");
