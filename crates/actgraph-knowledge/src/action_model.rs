@@ -73,7 +73,8 @@ impl ModelRange {
 #[derive(Clone)]
 pub struct Expression {
     source: String,
-    expr: FlatEx<f64>,
+    /// Boxed: a parsed expression is some 19 kB inline.
+    expr: Box<FlatEx<f64>>,
     /// Where each variable of `expr` comes from.
     vars: Vec<Var>,
 }
@@ -136,7 +137,7 @@ impl Expression {
                 },
             });
         }
-        Ok(Self { source: source.to_string(), expr, vars })
+        Ok(Self { source: source.to_string(), expr: Box::new(expr), vars })
     }
 
     /// The expression as written.
@@ -527,8 +528,12 @@ mod tests {
         let (_, t) = distance_and_angle(&person, &Point::new(0.0, 1.0));
         assert!((t - std::f64::consts::FRAC_PI_2).abs() < 1e-12, "left is positive: {t}");
         let m = ActionModel::from_value(&json!("0.5 - 0.1*abs(theta)")).unwrap();
-        let g =
-            m.group_reliability(&Point::new(1.0, 2.5), &[person, Pose2::new(1.0, 3.5, -1.5707963)]).unwrap();
+        let g = m
+            .group_reliability(
+                &Point::new(1.0, 2.5),
+                &[person, Pose2::new(1.0, 3.5, -std::f64::consts::FRAC_PI_2)],
+            )
+            .unwrap();
         assert!((g - 0.5).abs() < 1e-6, "{g}");
     }
 }
