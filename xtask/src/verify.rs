@@ -425,7 +425,13 @@ pub(crate) fn run(root: &Path, filter: Option<&str>) -> anyhow::Result<bool> {
     let mut summary: Vec<SummaryRow> = rows.iter().map(summary_row).collect();
     summary.extend(crate::hri_verify::summary_rows(&hri_rows));
     summary.extend(exp2_rows.iter().map(|r| {
-        SummaryRow::new(r.fixture.clone(), r.check.clone(), r.ours.clone(), Some(r.dissertation.clone()), r.pass)
+        SummaryRow::new(
+            r.fixture.clone(),
+            r.check.clone(),
+            r.ours.clone(),
+            Some(r.dissertation.clone()),
+            r.pass,
+        )
     }));
     summary.extend(errors.iter().map(|e| SummaryRow::new("(error)", e.clone(), "-", None, false)));
     println!();

@@ -39,8 +39,8 @@ mod action_models;
 pub mod cli;
 mod plugins;
 mod prepared;
-mod saved;
 pub mod refine;
+mod saved;
 mod session;
 
 pub use plugins::Plugins;

@@ -220,15 +220,13 @@ fn distance_transform(mask: &[bool], win: Window, res: f64, parallel: bool) -> V
     dist
 }
 
+/// Grid cells `(x, y)`, row by row.
+type Cells = Vec<(i32, i32)>;
+
 /// The window's boundary cells (blocked, with a free 4-neighbour) and the
 /// map's Voronoi sites (blocked and inside the grid, with a free
 /// 8-neighbour), as grid cells, row by row from the bottom.
-fn boundary_cells(
-    mask: &[bool],
-    win: Window,
-    grid: &OccupancyGrid,
-    parallel: bool,
-) -> (Vec<(i32, i32)>, Vec<(i32, i32)>) {
+fn boundary_cells(mask: &[bool], win: Window, grid: &OccupancyGrid, parallel: bool) -> (Cells, Cells) {
     let mw = win.w + 2;
     let (gw, gh) = (grid.width() as i64, grid.height() as i64);
     let row_cells = |y: usize| {
@@ -255,7 +253,7 @@ fn boundary_cells(
         }
         (four, eight)
     };
-    let per_row: Vec<(Vec<(i32, i32)>, Vec<(i32, i32)>)> = if parallel {
+    let per_row: Vec<(Cells, Cells)> = if parallel {
         use rayon::prelude::*;
         (0..win.h).into_par_iter().map(row_cells).collect()
     } else {

@@ -21,7 +21,16 @@ pub(crate) fn run(cli: &Cli, planner: &crate::Planner) -> Result<i32, CliError> 
             let (planner, limits) = with_search(planner, limit, search)?;
             let scene = Input { path: scene, limits: &limits };
             let prepared = plan::Prepared { queries: queries.as_deref(), graph: graph.as_deref() };
-            plan::run(&planner, &scene, (*method).into(), *json, svg.as_deref(), !*no_shorten, &prepared, *refine)
+            plan::run(
+                &planner,
+                &scene,
+                (*method).into(),
+                *json,
+                svg.as_deref(),
+                !*no_shorten,
+                &prepared,
+                *refine,
+            )
         }
         Command::Graph { scene, method, json, svg, save, limit, search } => {
             let (planner, limits) = with_search(planner, limit, search)?;

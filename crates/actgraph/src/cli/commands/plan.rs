@@ -44,7 +44,9 @@ pub(crate) fn run(
             ));
         }
         if refine {
-            return Err(CliError::BadInput("--refine: not with --queries (refine one plan at a time)".into()));
+            return Err(CliError::BadInput(
+                "--refine: not with --queries (refine one plan at a time)".into(),
+            ));
         }
         return super::prepared::batch(&session, method, queries, prepared.graph);
     }
