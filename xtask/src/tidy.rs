@@ -1051,6 +1051,7 @@ serde = "1"
             ),
             target_manifest("crates/actgraph-cli", "actgraph-cli", &["actgraph".to_string()], &[]),
             target_manifest("examples/plugin-open-door", "open-door", &["actgraph".to_string()], &[]),
+            target_manifest("bindings/python", "actgraph-python", &["actgraph".to_string()], &[]),
             target_manifest(
                 "xtask",
                 "xtask",
@@ -1078,7 +1079,7 @@ serde = "1"
     fn the_real_table_allows_the_target_graph() {
         let outcome = check(&real_rules(), &empty_root(), &target_tree());
         assert_eq!(outcome.problems, Vec::<String>::new());
-        assert_eq!(outcome.crates, 21);
+        assert_eq!(outcome.crates, 22);
     }
 
     #[test]
@@ -1099,7 +1100,7 @@ serde = "1"
         one(
             edit("crates/actgraph-builder", &["actgraph-planner"], &[]),
             "crates/actgraph-builder/Cargo.toml: [dependencies] actgraph-planner: actgraph-builder may depend on \
-             geometry, scene, knowledge (docs/architecture.md, Layer rules)",
+             geometry, scene, knowledge, hri (docs/architecture.md, Layer rules)",
         );
         one(
             edit("crates/actgraph-hri", &["actgraph-knowledge"], &[]),
@@ -1136,7 +1137,7 @@ serde = "1"
         let on_disk = |top: &str| std::fs::read_dir(root.join(top)).map(|d| d.count()).unwrap_or(0);
         assert_eq!(
             paths.len(),
-            on_disk("crates") + on_disk("plugins") + on_disk("examples") + 1,
+            on_disk("crates") + on_disk("plugins") + on_disk("examples") + on_disk("bindings") + 1,
             "{paths:#?}"
         );
         assert!(
