@@ -109,3 +109,28 @@ fn an_associated_action_without_execution_position_is_a_warning_with_the_reason(
     let ok = json_without_timing(&stdout_of(&["plan", "fixtures/scenes/astron-exp3-3.4.json", "--json"], 0));
     assert_eq!(ok["warnings"], serde_json::json!([]));
 }
+
+#[test]
+fn plan_svg_marks_the_model_candidates_and_the_chosen_one() {
+    // Exp. 2: the hand-over's execution positions come from its action model's field
+    let dir = TempDir::new("exp2-svg");
+    let svg = dir.join("plan.svg");
+    let out = stdout_of(&["plan", "fixtures/scenes/exp2-handover-p4.json", "--svg", s(&svg)], 0);
+    assert!(out.contains("reliability 0."), "{out}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let groups: Vec<usize> = text
+        .match_indices("class=\"candidates\" data-count=\"")
+        .map(|(i, m)| {
+            let rest = &text[i + m.len()..];
+            rest[..rest.find('"').unwrap()].parse().unwrap()
+        })
+        .collect();
+    assert!(!groups.is_empty() && groups.iter().sum::<usize>() > 1, "candidates per panel: {groups:?}");
+    // one chosen candidate is ringed (the plan hands over once), and the legend shows the ring
+    assert_eq!(text.matches("stroke=\"#000000\" stroke-width=\"2.5\"").count(), 2);
+    assert!(text.contains("chosen candidate"));
+    // a plan without action models draws none
+    let plain = dir.join("plain.svg");
+    stdout_of(&["plan", "fixtures/scenes/astron-exp3-3.3.json", "--svg", s(&plain)], 0);
+    assert!(!std::fs::read_to_string(&plain).unwrap().contains("class=\"candidates\""));
+}

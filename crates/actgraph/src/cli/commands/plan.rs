@@ -58,12 +58,14 @@ pub(crate) fn run(
         (&planned.built, &planned.strategies, planned.best, planned.plan_time);
 
     if let Some(svg_path) = svg {
-        let fig = actgraph_render::plan_svg(
+        let chosen = best.map(|b| &strategies[b - 1]);
+        let fig = actgraph_render::plan_svg_with_candidates(
             scene,
             &built.world,
             &built.graph,
             strategies,
             best,
+            &model_candidates(&built.graph, chosen),
             &Default::default(),
         );
         write_figure(svg_path, fig.as_bytes())?;
@@ -226,6 +228,42 @@ fn refinement_text(r: &crate::refine::PlanRefinement) -> String {
         );
     }
     o
+}
+
+/// The execution positions the action models put into the graph (every
+/// action edge with a reliability, once per layer and position), each with
+/// its reliability; the ones the best strategy acts from are `chosen`.
+fn model_candidates(
+    g: &actgraph_builder::ActionGraph,
+    best: Option<&Strategy>,
+) -> Vec<actgraph_render::Candidate> {
+    let near = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs() < 1e-6 && (a[1] - b[1]).abs() < 1e-6;
+    let mut out: Vec<actgraph_render::Candidate> = Vec::new();
+    for e in &g.edges {
+        let (Some(r), Some(node)) = (&e.reliability, g.nodes.get(e.from as usize)) else { continue };
+        let position = [node.position.x, node.position.y];
+        let chosen = best.is_some_and(|s| {
+            s.steps.iter().any(|st| {
+                st.kind == actgraph_planner::StepKind::Action
+                    && st.layer == node.layer
+                    && st.action == e.action
+                    && st.at.is_some_and(|at| near(at, position))
+            })
+        });
+        match out.iter_mut().find(|c| c.layer == node.layer && near(c.position, position)) {
+            Some(c) => {
+                c.reliability = c.reliability.max(r.value);
+                c.chosen |= chosen;
+            }
+            None => out.push(actgraph_render::Candidate {
+                layer: node.layer,
+                position,
+                reliability: r.value,
+                chosen,
+            }),
+        }
+    }
+    out
 }
 
 fn describe_changes(s: &Strategy) -> String {
