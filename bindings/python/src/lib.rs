@@ -309,6 +309,19 @@ impl PyPlanner {
         Ok(plan)
     }
 
+    /// Prepares the scene's map once (its movement graph; `docs/cli.md`,
+    /// "Prepared maps"): each `PreparedMap.plan(start, goal, changes)` then
+    /// links its start and goal, patches its changes and searches. A scene
+    /// with knowledge prepares only with `method="geometric"`.
+    #[pyo3(signature = (scene, method = "full"))]
+    fn prepare(&self, py: Python<'_>, scene: &PyScene, method: &str) -> PyResult<PyPreparedMap> {
+        let method = method_of(method)?;
+        let s = scene.scene.clone();
+        let out = py.detach(|| -> Result<_, actgraph::Error> { self.planner.session(s)?.prepare(method) });
+        let map = self.check_plugins(out.map_err(|e| facade_error(py, &e)))?;
+        Ok(PyPreparedMap { map, method })
+    }
+
     /// Builds the action graph only.
     #[pyo3(signature = (scene, method = "full"))]
     fn graph(&self, py: Python<'_>, scene: &PyScene, method: &str) -> PyResult<Py<PyGraph>> {
@@ -360,6 +373,75 @@ impl PyPlanner {
     }
 }
 
+/// A map prepared once by `Planner.prepare`: answers many start/goal
+/// queries, each with its own object changes, on the same movement graph.
+#[pyclass(module = "actgraph", name = "PreparedMap", frozen)]
+pub(crate) struct PyPreparedMap {
+    map: actgraph::PreparedMap,
+    method: Method,
+}
+
+#[pymethods]
+impl PyPreparedMap {
+    /// Plans one query: `start` is `[x, y]` or `[x, y, yaw]`, `goal`
+    /// `[x, y]`, `changes` a list of dicts as in `plan --queries`
+    /// (`{"add": {"id", "label", "pose", "shape"}}`, `{"remove": "id"}`,
+    /// `{"move": {"id", "pose"}}`). Returns a `Plan` whose `to_json()` is
+    /// that query's line of `plan --queries`; with `check=True` no path
+    /// raises `NoPlanError`. A bad query raises `SceneError`.
+    #[pyo3(signature = (start, goal, changes = None, check = false))]
+    fn plan(
+        &self,
+        py: Python<'_>,
+        start: &Bound<'_, PyAny>,
+        goal: &Bound<'_, PyAny>,
+        changes: Option<&Bound<'_, PyAny>>,
+        check: bool,
+    ) -> PyResult<PyPlan> {
+        let query = PyDict::new(py);
+        query.set_item("start", start)?;
+        query.set_item("goal", goal)?;
+        if let Some(c) = changes {
+            query.set_item("changes", c)?;
+        }
+        let text: String = py.import("json")?.call_method1("dumps", (query,))?.extract()?;
+        let scene = self.map.scene();
+        let source = scene.source.clone();
+        let method = self.method;
+        let out = py.detach(|| -> Result<_, actgraph::Error> {
+            let (start, goal, changes) =
+                actgraph::cli::json::parse_query(&text, scene).map_err(|(field, m)| {
+                    SceneError::new(
+                        &source,
+                        if field.is_empty() { "query".into() } else { format!("query.{field}") },
+                        m,
+                    )
+                })?;
+            let planned = self.map.plan(start, goal, &changes)?;
+            let line = actgraph::cli::json::query_report(scene, method, &planned);
+            Ok((planned, line))
+        });
+        let (planned, line) = out.map_err(|e| facade_error(py, &e))?;
+        let reason = planned.best.is_none().then(|| "no strategy reaches the goal".to_string());
+        let plan = PyPlan::new(py, &planned, line.trim_end().to_string(), reason.clone())?;
+        if check && let Some(reason) = reason {
+            let obj = Py::new(py, plan)?;
+            return Err(no_plan_error(py, format!("{}: no path: {reason}", source.display()), obj));
+        }
+        Ok(plan)
+    }
+
+    /// Seconds the preparation (the movement graph's build) took.
+    #[getter]
+    fn prepare_time(&self) -> f64 {
+        self.map.prepare_time().as_secs_f64()
+    }
+
+    fn __repr__(&self) -> String {
+        format!("PreparedMap(scene={:?}, method={:?})", self.map.scene().name, self.method.name())
+    }
+}
+
 /// The methods `Planner.plan` and `Planner.graph` accept.
 #[pyfunction]
 fn methods() -> Vec<&'static str> {
@@ -371,6 +453,7 @@ fn methods() -> Vec<&'static str> {
 fn _actgraph(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyScene>()?;
     m.add_class::<PyPlanner>()?;
+    m.add_class::<PyPreparedMap>()?;
     m.add_class::<PyPlan>()?;
     m.add_class::<PyStrategy>()?;
     m.add_class::<PyStep>()?;

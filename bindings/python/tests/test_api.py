@@ -245,3 +245,32 @@ def test_python_plugin_veto_and_exception():
         actgraph.Planner(plugins={"py_speech": object()})
     with pytest.raises(ValueError, match="plugins"):
         actgraph.Planner(plugins={"speech": Doubler()})  # a built-in name
+
+
+def test_prepared_map_answers_queries_like_plan_queries(tmp_path):
+    scene = actgraph.Scene.load(str(SCENES / "small-house.json"))
+    planner = actgraph.Planner()
+    prepared = planner.prepare(scene)
+    assert prepared.prepare_time > 0.0
+    visitor = {"add": {"id": "visitor", "label": "person", "pose": [3.0, 1.5], "shape": {"circle": 0.3}}}
+    queries = [
+        {"start": [0.0, 0.0, 0.0], "goal": [6.0, 2.5]},
+        {"start": [0.0, 0.0, 0.0], "goal": [6.0, 2.5], "changes": [visitor]},
+    ]
+    plans = [prepared.plan(q["start"], q["goal"], q.get("changes")) for q in queries]
+    for p in plans:
+        assert p.best is not None and p.best.path.shape[1] == 2
+    # the query without changes is the scene's own plan
+    fresh = planner.plan(scene)
+    assert plans[0].best.cost == pytest.approx(fresh.best.cost, abs=1e-9)
+    # each plan's JSON is its line of `plan --queries`
+    lines = tmp_path / "queries.jsonl"
+    lines.write_text("".join(json.dumps(q) + "\n" for q in queries))
+    run = cli("plan", str(SCENES / "small-house.json"), "--queries", str(lines))
+    assert run.returncode == 0, run.stderr
+    for ours, theirs in zip(plans, run.stdout.splitlines()):
+        assert without_timing(ours.to_json()) == without_timing(theirs)
+    # a bad query is a SceneError naming the query's field
+    with pytest.raises(actgraph.SceneError) as e:
+        prepared.plan([0.0, 0.0], [6.0])
+    assert e.value.field == "query.goal"

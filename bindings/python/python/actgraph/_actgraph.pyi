@@ -1,7 +1,7 @@
 """Type stubs of actgraph's native module (``actgraph._actgraph``)."""
 
 from os import PathLike
-from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -184,9 +184,27 @@ class Planner:
         """The registered action names."""
     def plan(self, scene: Scene, method: str = "full", check: bool = False) -> Plan:
         """Builds and plans; ``check=True`` raises ``NoPlanError`` when no strategy reaches the goal."""
+    def prepare(self, scene: Scene, method: str = "full") -> PreparedMap:
+        """Prepares the scene's map once; ``PreparedMap.plan`` then answers queries on it."""
     def graph(self, scene: Scene, method: str = "full") -> Graph:
         """Builds the action graph only."""
     def field(self, scene: Scene) -> Field:
         """The potential field of a scene with people."""
     def approach(self, scene: Scene, seed: Optional[int] = None) -> Approach:
         """The approaching-people loop in simulation."""
+
+
+class PreparedMap:
+    """A map prepared once by ``Planner.prepare``: many start/goal queries, each with its own object changes."""
+
+    @property
+    def prepare_time(self) -> float:
+        """Seconds the preparation (the movement graph's build) took."""
+    def plan(
+        self,
+        start: Sequence[float],
+        goal: Sequence[float],
+        changes: Optional[List[Dict[str, Any]]] = None,
+        check: bool = False,
+    ) -> Plan:
+        """Plans one query (``start`` ``[x, y]`` or ``[x, y, yaw]``, ``goal`` ``[x, y]``, ``changes`` as in ``plan --queries``); ``to_json()`` is its line of ``plan --queries``."""

@@ -52,6 +52,36 @@ pub fn plan_report_with(
     pretty(&report)
 }
 
+/// One line of `plan --queries`: the compact JSON report of a query
+/// planned on a prepared map, ending in a newline.
+pub fn query_report(scene: &actgraph_scene::Scene, method: Method, planned: &Planned) -> String {
+    let reason = planned.best.is_none().then(|| "no strategy reaches the goal".to_string());
+    let report = PlanReport {
+        scene: &scene.name,
+        method: method.name(),
+        graph: GraphCounts::of(&planned.built.graph),
+        strategies: &planned.strategies,
+        best: planned.best,
+        warnings: &planned.warnings,
+        timing_ms: Timing { build: ms(planned.built.build_time), plan: Some(ms(planned.plan_time)) },
+        reason,
+        refinement: None,
+    };
+    let mut line = serde_json::to_string(&report).expect("reports serialise");
+    line.push('\n');
+    line
+}
+
+/// One query of `plan --queries` from its JSON text (`{"start": [x, y] or
+/// [x, y, yaw], "goal": [x, y], "changes": [...]}`, `docs/cli.md`): the
+/// start, the goal and the changes, or the field and what is wrong with it.
+pub fn parse_query(
+    text: &str,
+    scene: &actgraph_scene::Scene,
+) -> Result<(actgraph_geometry::Pose2, actgraph_geometry::Point, Vec<crate::Change>), (String, String)> {
+    super::commands::prepared::parse_query(text, 1, scene).map(|q| (q.start, q.goal, q.changes))
+}
+
 /// The `graph --json` report of a built graph.
 pub fn graph_report(session: &Session<'_>, built: &Built, method: Method) -> String {
     let mut report = GraphReport::new(

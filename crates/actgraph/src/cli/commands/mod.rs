@@ -8,7 +8,7 @@ mod fit_model;
 mod graph;
 pub(crate) mod plan;
 mod plugins;
-mod prepared;
+pub(crate) mod prepared;
 
 use crate::cli::args::{Cli, Command, SearchArgs};
 use crate::cli::context::Input;

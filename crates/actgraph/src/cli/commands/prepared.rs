@@ -4,7 +4,6 @@
 
 use super::common::write_file;
 use crate::cli::exit::CliError;
-use crate::cli::report::{GraphCounts, PlanReport, Timing, ms};
 use crate::{Change, Error, PreparedMap, Session};
 use actgraph_builder::Method;
 use actgraph_geometry::{Point, Pose2, Shape};
@@ -37,11 +36,11 @@ pub(crate) fn save(session: &Session<'_>, method: Method, file: &Path) -> Result
 }
 
 /// One query of a `--queries` file.
-struct Query {
+pub(crate) struct Query {
     line: usize,
-    start: Pose2,
-    goal: Point,
-    changes: Vec<Change>,
+    pub(crate) start: Pose2,
+    pub(crate) goal: Point,
+    pub(crate) changes: Vec<Change>,
 }
 
 /// `plan SCENE --queries FILE`: every line is read and checked first, then
@@ -72,23 +71,10 @@ pub(crate) fn batch(
     for q in &list {
         let planned =
             prepared.plan(q.start, q.goal, &q.changes).map_err(|e| query_error(e, queries, q.line))?;
-        let reason = planned.best.is_none().then(|| "no strategy reaches the goal".to_string());
-        if reason.is_some() {
+        if planned.best.is_none() {
             no_path.push(q.line.to_string());
         }
-        let report = PlanReport {
-            scene: &scene.name,
-            method: method.name(),
-            graph: GraphCounts::of(&planned.built.graph),
-            strategies: &planned.strategies,
-            best: planned.best,
-            warnings: &planned.warnings,
-            timing_ms: Timing { build: ms(planned.built.build_time), plan: Some(ms(planned.plan_time)) },
-            reason,
-            refinement: None,
-        };
-        out.push_str(&serde_json::to_string(&report).expect("reports serialise"));
-        out.push('\n');
+        out.push_str(&crate::cli::json::query_report(scene, method, &planned));
     }
     crate::cli::output::emit(&out);
     if !no_path.is_empty() {
@@ -137,7 +123,7 @@ fn bad(field: impl Into<String>, m: impl Into<String>) -> Bad {
     (field.into(), m.into())
 }
 
-fn parse_query(line: &str, n: usize, scene: &actgraph_scene::Scene) -> Result<Query, Bad> {
+pub(crate) fn parse_query(line: &str, n: usize, scene: &actgraph_scene::Scene) -> Result<Query, Bad> {
     let v: Value = serde_json::from_str(line).map_err(|e| bad("", format!("not JSON: {e}")))?;
     let Value::Object(o) = v else { return Err(bad("", "a query is a JSON object")) };
     for k in o.keys() {
