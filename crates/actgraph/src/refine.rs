@@ -82,7 +82,8 @@ pub struct PlanRefinement {
     pub steps: Vec<RefinedStep>,
 }
 
-fn same(a: &[f64; 2], b: &[f64; 2]) -> bool {
+/// Whether two plan positions are the same (within 1 µm).
+pub(crate) fn same(a: &[f64; 2], b: &[f64; 2]) -> bool {
     (a[0] - b[0]).abs() < 1e-6 && (a[1] - b[1]).abs() < 1e-6
 }
 

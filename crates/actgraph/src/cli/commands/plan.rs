@@ -237,7 +237,7 @@ fn model_candidates(
     g: &actgraph_builder::ActionGraph,
     best: Option<&Strategy>,
 ) -> Vec<actgraph_render::Candidate> {
-    let near = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs() < 1e-6 && (a[1] - b[1]).abs() < 1e-6;
+    use crate::refine::same;
     let mut out: Vec<actgraph_render::Candidate> = Vec::new();
     for e in &g.edges {
         let (Some(r), Some(node)) = (&e.reliability, g.nodes.get(e.from as usize)) else { continue };
@@ -247,10 +247,10 @@ fn model_candidates(
                 st.kind == actgraph_planner::StepKind::Action
                     && st.layer == node.layer
                     && st.action == e.action
-                    && st.at.is_some_and(|at| near(at, position))
+                    && st.at.is_some_and(|at| same(&at, &position))
             })
         });
-        match out.iter_mut().find(|c| c.layer == node.layer && near(c.position, position)) {
+        match out.iter_mut().find(|c| c.layer == node.layer && same(&c.position, &position)) {
             Some(c) => {
                 c.reliability = c.reliability.max(r.value);
                 c.chosen |= chosen;
