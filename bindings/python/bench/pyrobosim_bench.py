@@ -106,6 +106,9 @@ def run(world_file: str):
         if not is_path_collision_free(path, robot, step_dist=0.01):
             collisions += 1
     rows.append(("actgraph", ratios, times, fails, collisions, len(todo)))
+    # stop the sensors' non-daemon threads (the roscon world's lidar), or
+    # the interpreter never exits
+    world.shutdown()
     return world.name, rows
 
 

@@ -68,7 +68,11 @@ def plan_pair(world, a, b, clearance):
 
 @pytest.fixture(scope="module", params=WORLDS)
 def world(request):
-    return load(request.param)
+    w = load(request.param)
+    yield w
+    # the roscon world's lidar runs a non-daemon thread: without this the
+    # interpreter never exits after the last test
+    w.shutdown()
 
 
 def test_scene_mapping(world):
