@@ -12,9 +12,9 @@
 //! models in the action graph", says why.
 
 use actgraph_geometry::{ObstacleSet, Pose2};
-use actgraph_hri::action_field::{ActionFieldSettings, action_field, grid_around};
+use actgraph_hri::action_field::{ActionField, ActionFieldSettings, action_field, grid_around};
 use actgraph_knowledge::{ActionModel, Match};
-use actgraph_scene::scene_graph::WorldState;
+use actgraph_scene::scene_graph::{ObjectId, WorldState};
 use serde::{Deserialize, Serialize};
 
 /// How actions with an action model are placed and costed.
@@ -87,24 +87,55 @@ impl ActionModelSettings {
 /// with a `group_radius`, every present object of the target's label within
 /// that distance of the target (centre to centre), in scene order.
 pub fn target_people(state: &WorldState, m: &Match, model: &ActionModel) -> Vec<Pose2> {
-    let Some(target) = state.pose(m.target) else { return Vec::new() };
-    let mut out = vec![target];
+    group_around(state, m.target, model)
+}
+
+/// The poses of `target` and, with the model's `group_radius`, of every
+/// present object of its label within that distance of it (centre to
+/// centre), target first, then in scene order; empty when `target` is not
+/// present in `state`.
+pub fn group_around(state: &WorldState, target: ObjectId, model: &ActionModel) -> Vec<Pose2> {
+    group_members(state, target, model).into_iter().map(|(_, p)| p).collect()
+}
+
+/// [`group_around`] with each member's object id.
+pub fn group_members(state: &WorldState, target: ObjectId, model: &ActionModel) -> Vec<(ObjectId, Pose2)> {
+    let Some(pose) = state.pose(target) else { return Vec::new() };
+    let mut out = vec![(target, pose)];
     if model.group_radius <= 0.0 {
         return out;
     }
     let sm = state.model();
-    let label = sm.label(m.target);
+    let label = sm.label(target);
     for &o in sm.scene_order() {
-        if o == m.target || sm.label(o) != label {
+        if o == target || sm.label(o) != label {
             continue;
         }
         if let Some(p) = state.pose(o)
-            && (p.position() - target.position()).norm() <= model.group_radius
+            && (p.position() - pose.position()).norm() <= model.group_radius
         {
-            out.push(p);
+            out.push((o, p));
         }
     }
     out
+}
+
+/// The field of `model` around `people` over the obstacles `set` (`walls`:
+/// its bounds are a real wall), on a grid covering the model's valid
+/// distance around each person, clipped to the set's extent; `None` when
+/// there are no people or the model is an unresolved registered one.
+pub fn model_field(
+    model: &ActionModel,
+    people: &[Pose2],
+    (set, walls): (&ObstacleSet, bool),
+    settings: &ActionFieldSettings,
+) -> Option<ActionField> {
+    if people.is_empty() || !model.is_resolved() {
+        return None;
+    }
+    let grid = grid_around(people, model.range.d[1], settings.resolution, Some(set.extent()));
+    let r = |d: f64, t: f64| model.reliability(d, t).unwrap_or(0.0);
+    Some(action_field(people, &r, set, walls, &grid, settings))
 }
 
 /// The candidate poses of an action with a model from its field over the
@@ -114,18 +145,12 @@ pub fn target_people(state: &WorldState, m: &Match, model: &ActionModel) -> Vec<
 pub fn field_poses(
     model: &ActionModel,
     people: &[Pose2],
-    (set, walls): (&ObstacleSet, bool),
+    world: (&ObstacleSet, bool),
     clearance: f64,
     settings: &ActionModelSettings,
 ) -> Vec<(Pose2, f64)> {
-    if people.is_empty() || !model.is_resolved() {
-        return Vec::new();
-    }
-    let s = &settings.field;
-    let grid = grid_around(people, model.range.d[1], s.resolution, Some(set.extent()));
-    let r = |d: f64, t: f64| model.reliability(d, t).unwrap_or(0.0);
-    let field = action_field(people, &r, set, walls, &grid, s);
-    let mut c = field.candidates(s, clearance);
+    let Some(field) = model_field(model, people, world, &settings.field) else { return Vec::new() };
+    let mut c = field.candidates(&settings.field, clearance);
     if settings.use_model == ModelUse::Best {
         c.truncate(1);
     }

@@ -18,6 +18,7 @@ fn field(values: &[f32], people: &[PersonMark]) -> String {
         minimum: Some([5.0, 5.0]),
         robot: Some([1.0, 1.0, 0.0]),
         robot_radius: 0.2,
+        candidates: &[],
     })
 }
 

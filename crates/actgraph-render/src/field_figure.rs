@@ -83,6 +83,9 @@ pub struct FieldFigure<'a> {
     pub robot: Option<[f64; 3]>,
     /// The robot's footprint radius, metres.
     pub robot_radius: f64,
+    /// Execution-position candidates of an action model, shaded by
+    /// reliability (their `layer` is ignored); empty: none.
+    pub candidates: &'a [crate::Candidate],
 }
 
 /// The longer side of the map area (px) and the largest scale (px per m).
@@ -191,6 +194,12 @@ pub fn field_svg(f: &FieldFigure<'_>) -> String {
     if f.robot.is_some() {
         entries.push(Entry { swatch: Swatch::Robot, text: "robot".into() });
     }
+    if !f.candidates.is_empty() {
+        entries.push(Entry { swatch: Swatch::Reliability, text: "candidate reliability 0\u{2013}1".into() });
+        if f.candidates.iter().any(|c| c.chosen) {
+            entries.push(Entry { swatch: Swatch::Chosen, text: "chosen candidate".into() });
+        }
+    }
     let top = MARGIN + TITLE_HEIGHT + 12.0;
     let bar_x = MARGIN + mw + GAP;
     let legend_x = bar_x + COLOUR_BAR_WIDTH;
@@ -222,6 +231,7 @@ pub fn field_svg(f: &FieldFigure<'_>) -> String {
         let r = t.len(f.robot_radius).max(4.0);
         marks::draw_robot(&mut svg, t.apply(&Point::new(x, y)), yaw, r);
     }
+    crate::candidates::draw_candidates(&mut svg, f.candidates, None, &t);
     if let Some([x, y]) = f.minimum {
         marks::draw_cross(&mut svg, t.apply(&Point::new(x, y)), 7.0, marks::MINIMUM);
     }
@@ -255,6 +265,7 @@ mod tests {
             minimum: Some([0.0, 0.5]),
             robot: Some([0.5, 1.0, 0.0]),
             robot_radius: 0.2,
+            candidates: &[],
         }
     }
 
@@ -279,6 +290,23 @@ mod tests {
         // People in different colours, neither of them the obstacle grey.
         assert!(svg.contains(marks::PEOPLE[0]) && svg.contains(marks::PEOPLE[1]));
         assert_eq!(svg, field_svg(&figure(&values, &blocked, &people)));
+    }
+
+    #[test]
+    fn candidates_are_drawn_and_explained() {
+        let values = [0.0f32; 12];
+        let none = field_svg(&figure(&values, &[], &[]));
+        assert!(!none.contains("class=\"candidates\"") && !none.contains(">chosen candidate<"));
+        let c = |x: f64, r: f64, chosen: bool| crate::Candidate {
+            layer: 3,
+            position: [x, 0.5],
+            reliability: r,
+            chosen,
+        };
+        let candidates = [c(-0.5, 0.2, false), c(0.5, 0.4, true)];
+        let svg = field_svg(&FieldFigure { candidates: &candidates, ..figure(&values, &[], &[]) });
+        assert!(svg.contains("class=\"candidates\" data-count=\"2\""), "{svg}");
+        assert!(svg.contains(">candidate reliability 0\u{2013}1<") && svg.contains(">chosen candidate<"));
     }
 
     #[test]

@@ -132,6 +132,7 @@ fn the_help_parser_sees_the_flags() {
         "--method",
         "--json",
         "--svg",
+        "--layout",
         "--no-shorten",
         "--queries",
         "--graph",
@@ -148,7 +149,17 @@ fn the_help_parser_sees_the_flags() {
     assert_eq!(plan, Synopsis { flags: want, positionals: 1 });
     assert_eq!(
         values,
-        ["full", "geometric", "association", "namo", "prior-only", "goal-directed", "breadth-first"]
+        [
+            "full",
+            "geometric",
+            "association",
+            "namo",
+            "prior-only",
+            "grid",
+            "row",
+            "goal-directed",
+            "breadth-first"
+        ]
     );
     let (fit, _) = command_help("fit-model");
     assert!(fit.flags.contains("--model") && fit.flags.contains("--params"), "{fit:?}");

@@ -11,6 +11,7 @@ mod cli_docs;
 mod common;
 mod determinism;
 mod export;
+mod figures;
 mod golden;
 mod outcome;
 mod prepared;

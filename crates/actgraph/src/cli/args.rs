@@ -24,9 +24,12 @@ pub(crate) enum Command {
         /// Print the contract's JSON report instead of text.
         #[arg(long)]
         json: bool,
-        /// Draw the layers, action edges and the best strategy as SVG.
+        /// Draw one panel per layer, each with its own strategy, action edges and the best strategy marked, as SVG.
         #[arg(long, value_name = "FILE")]
         svg: Option<PathBuf>,
+        /// How the SVG arranges its panels.
+        #[arg(long, value_enum, value_name = "L", default_value_t = LayoutArg::Grid)]
+        layout: LayoutArg,
         /// Do not shorten movement runs by line of sight.
         #[arg(long)]
         no_shorten: bool,
@@ -79,6 +82,12 @@ pub(crate) enum Command {
         /// Draw the field as a PNG heat map (obstacles, people, minimum).
         #[arg(long, value_name = "FILE")]
         png: Option<PathBuf>,
+        /// Instead of the scene's field: the field of this knowledge action's action model around its target, with its candidate execution positions.
+        #[arg(long, value_name = "LABEL")]
+        action: Option<String>,
+        /// With --action: the target object (default: the one person the goal relations name, or the scene's only person).
+        #[arg(long, value_name = "ID", requires = "action")]
+        target: Option<String>,
         /// Raise (or lower) a resource limit, NAME=VALUE (repeatable; names: max_grid_cells, max_objects, max_map_pixels, max_world_states, max_graph_nodes).
         #[arg(long = "limit", value_name = "NAME=VALUE")]
         limit: Vec<String>,
@@ -156,6 +165,24 @@ pub(crate) enum ExportFormat {
     Mcap,
     /// A PDDL domain and problem of Chapter 3 knowledge.
     Pddl,
+}
+
+/// Panel layouts of `plan --svg` (`--layout`), mirrored from [`actgraph_render::Layout`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum LayoutArg {
+    /// Rows of one to three panels, the figure at most 1200 px wide (default).
+    Grid,
+    /// Every panel in one row at the full scale.
+    Row,
+}
+
+impl From<LayoutArg> for actgraph_render::Layout {
+    fn from(l: LayoutArg) -> Self {
+        match l {
+            LayoutArg::Grid => Self::Grid,
+            LayoutArg::Row => Self::Row,
+        }
+    }
 }
 
 /// Planning methods (`--method`), mirrored from [`actgraph_builder::Method`].

@@ -1,10 +1,8 @@
 //! `actgraph approach`: the approaching-people loop in simulation.
 
-use super::common::write_figure;
 use super::field::setup;
 use crate::cli::context::Input;
 use crate::cli::exit::CliError;
-use actgraph_hri::figure::{approach_png, approach_svg};
 use std::path::Path;
 
 /// The files `approach` writes.
@@ -35,11 +33,12 @@ pub(crate) fn run(
     }
     if svg.is_some() || png.is_some() {
         let po = setup.obstacle_potential();
+        let fig = super::figures::approach_svg(&report, &po, &setup.people, setup.footprint_radius);
         if let Some(f) = svg {
-            write_figure(f, approach_svg(&report, &po, &setup.people).as_bytes())?;
+            super::figures::write(f, &fig, false)?;
         }
         if let Some(f) = png {
-            write_figure(f, &approach_png(&report, &po, &setup.people))?;
+            super::figures::write(f, &fig, true)?;
         }
     }
     if json {

@@ -155,9 +155,17 @@ pub(crate) fn run(
     let FieldRun { report, field, po } = compute(&scene, &setup);
     let r_ave = setup.people.iter().map(|p| p.held).sum::<f64>() / setup.people.len() as f64;
     if let Some(file) = png {
-        let robot = Some([scene.robot.pose.x, scene.robot.pose.y, scene.robot.pose.yaw]);
-        let bytes = actgraph_hri::figure::field_png(&field, &po, &setup.people, robot);
-        super::common::write_figure(file, &bytes)?;
+        let robot = [scene.robot.pose.x, scene.robot.pose.y, scene.robot.pose.yaw];
+        let svg = super::figures::field_svg(
+            &scene.name,
+            &field,
+            &po,
+            &setup.people,
+            robot,
+            setup.footprint_radius,
+            setup.w_s,
+        );
+        super::figures::write(file, &svg, true)?;
     }
     if json {
         crate::cli::output::emit_json(&report);

@@ -39,8 +39,8 @@ pub(crate) fn run(
     let result =
         fit(start.as_ref(), &data, 200).map_err(|e| CliError::BadInput(format!("{}: {e}", csv.display())))?;
     if let Some(file) = png {
-        let bytes = actgraph_hri::figure::fit_png(&data, result.model.as_ref());
-        super::common::write_figure(file, &bytes)?;
+        let svg = super::figures::fit_svg(model, &data, result.model.as_ref(), result.rms);
+        super::figures::write(file, &svg, true)?;
     }
     let report = FitReport {
         model: model.to_string(),

@@ -4,8 +4,10 @@ mod approach;
 pub(crate) mod common;
 mod export;
 pub(crate) mod field;
+mod figures;
 mod fit_model;
 mod graph;
+mod model_field;
 pub(crate) mod plan;
 mod plugins;
 pub(crate) mod prepared;
@@ -17,20 +19,24 @@ use crate::cli::exit::CliError;
 /// Runs the parsed command; returns the exit code on success paths.
 pub(crate) fn run(cli: &Cli, planner: &crate::Planner) -> Result<i32, CliError> {
     match &cli.command {
-        Command::Plan { scene, method, json, svg, no_shorten, queries, graph, refine, limit, search } => {
+        Command::Plan {
+            scene,
+            method,
+            json,
+            svg,
+            layout,
+            no_shorten,
+            queries,
+            graph,
+            refine,
+            limit,
+            search,
+        } => {
             let (planner, limits) = with_search(planner, limit, search)?;
             let scene = Input { path: scene, limits: &limits };
             let prepared = plan::Prepared { queries: queries.as_deref(), graph: graph.as_deref() };
-            plan::run(
-                &planner,
-                &scene,
-                (*method).into(),
-                *json,
-                svg.as_deref(),
-                !*no_shorten,
-                &prepared,
-                *refine,
-            )
+            let svg = svg.as_deref().map(|f| (f, (*layout).into()));
+            plan::run(&planner, &scene, (*method).into(), *json, svg, !*no_shorten, &prepared, *refine)
         }
         Command::Graph { scene, method, json, svg, save, limit, search } => {
             let (planner, limits) = with_search(planner, limit, search)?;
@@ -44,8 +50,15 @@ pub(crate) fn run(cli: &Cli, planner: &crate::Planner) -> Result<i32, CliError> 
             )
         }
         Command::Plugins => plugins::run(planner.plugins()),
-        Command::Field { scene, json, png, limit } => {
-            field::run(planner, &Input { path: scene, limits: limit }, *json, png.as_deref())
+        Command::Field { scene, json, png, action, target, limit } => {
+            let input = Input { path: scene, limits: limit };
+            match action {
+                Some(action) => {
+                    let which = (action.as_str(), target.as_deref());
+                    model_field::run(planner, &input, which, *json, png.as_deref())
+                }
+                None => field::run(planner, &input, *json, png.as_deref()),
+            }
         }
         Command::Approach { scene, json, svg, png, mcap, seed, limit } => {
             let scene = Input { path: scene, limits: limit };

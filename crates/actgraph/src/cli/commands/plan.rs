@@ -22,7 +22,7 @@ pub(crate) fn run(
     input: &Input<'_>,
     method: Method,
     json: bool,
-    svg: Option<&Path>,
+    svg: Option<(&Path, actgraph_render::Layout)>,
     shorten: bool,
     prepared: &Prepared<'_>,
     refine: bool,
@@ -57,8 +57,9 @@ pub(crate) fn run(
     let (built, strategies, best, plan_time) =
         (&planned.built, &planned.strategies, planned.best, planned.plan_time);
 
-    if let Some(svg_path) = svg {
+    if let Some((svg_path, layout)) = svg {
         let chosen = best.map(|b| &strategies[b - 1]);
+        let opts = actgraph_render::FigureOptions { layout, ..Default::default() };
         let fig = actgraph_render::plan_svg_with_candidates(
             scene,
             &built.world,
@@ -66,7 +67,7 @@ pub(crate) fn run(
             strategies,
             best,
             &model_candidates(&built.graph, chosen),
-            &Default::default(),
+            &opts,
         );
         write_figure(svg_path, fig.as_bytes())?;
     }
