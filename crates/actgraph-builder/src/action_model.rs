@@ -12,7 +12,7 @@
 //! models in the action graph", says why.
 
 use actgraph_geometry::{ObstacleSet, Pose2};
-use actgraph_hri::action_field::{ActionField, ActionFieldSettings, action_field, grid_around};
+use actgraph_hri::action_field::{ActionField, ActionFieldSettings, action_field_within, grid_around};
 use actgraph_knowledge::{ActionModel, Match};
 use actgraph_scene::scene_graph::{ObjectId, WorldState};
 use serde::{Deserialize, Serialize};
@@ -135,7 +135,7 @@ pub fn model_field(
     }
     let grid = grid_around(people, model.range.d[1], settings.resolution, Some(set.extent()));
     let r = |d: f64, t: f64| model.reliability(d, t).unwrap_or(0.0);
-    Some(action_field(people, &r, set, walls, &grid, settings))
+    Some(action_field_within(people, &r, model.range.d, set, walls, &grid, settings))
 }
 
 /// The candidate poses of an action with a model from its field over the

@@ -112,28 +112,61 @@ pub fn grid_around(people: &[Pose2], reach: f64, resolution: f64, bounds: Option
 /// of `set` (`walls`: the set's bounds are a real wall).
 pub fn action_field(
     people: &[Pose2],
-    reliability: &dyn Fn(f64, f64) -> f64,
+    reliability: &(dyn Fn(f64, f64) -> f64 + Sync),
     set: &ObstacleSet,
     walls: bool,
     grid: &FieldGrid,
     settings: &ActionFieldSettings,
 ) -> ActionField {
+    action_field_within(people, reliability, [0.0, f64::INFINITY], set, walls, grid, settings)
+}
+
+/// Cells a field has before its rows are spread over the cores.
+const PARALLEL_CELLS: usize = 4096;
+
+/// [`action_field`] for a model that is 0 wherever the distance to the
+/// person is outside `distance` (`[min, max]`, metres): `reliability` is
+/// only called within it. Rows are evaluated on all cores for large grids;
+/// the result does not depend on how many.
+pub fn action_field_within(
+    people: &[Pose2],
+    reliability: &(dyn Fn(f64, f64) -> f64 + Sync),
+    distance: [f64; 2],
+    set: &ObstacleSet,
+    walls: bool,
+    grid: &FieldGrid,
+    settings: &ActionFieldSettings,
+) -> ActionField {
+    use rayon::prelude::*;
     let obstacles = ObstaclePotential::compute(set, walls, grid, &settings.obstacle);
     let n = people.len().max(1) as f64;
     let mut potential = obstacles.potential().to_vec();
     let mut rel = vec![0.0f32; grid.len()];
-    for (k, (p, r)) in potential.iter_mut().zip(rel.iter_mut()).enumerate() {
+    let [near, far] = distance;
+    let cell = |k: usize| -> f32 {
         let x = grid.center_of(k);
-        let mean = people
-            .iter()
-            .map(|q| {
+        let mut sum = 0.0;
+        for q in people {
+            let d = (x - q.position()).norm();
+            if d >= near && d <= far {
                 let (d, t) = person_distance_and_angle(q, &x);
-                reliability(d, t)
-            })
-            .sum::<f64>()
-            / n;
-        *r = mean as f32;
-        *p -= mean as f32;
+                sum += reliability(d, t);
+            }
+        }
+        (sum / n) as f32
+    };
+    let row = |(j, (p_row, r_row)): (usize, (&mut [f32], &mut [f32]))| {
+        for (i, (p, r)) in p_row.iter_mut().zip(r_row.iter_mut()).enumerate() {
+            let mean = cell(j * grid.width + i);
+            *r = mean;
+            *p -= mean;
+        }
+    };
+    let w = grid.width.max(1);
+    if grid.len() >= PARALLEL_CELLS {
+        potential.par_chunks_mut(w).zip(rel.par_chunks_mut(w)).enumerate().for_each(row);
+    } else {
+        potential.chunks_mut(w).zip(rel.chunks_mut(w)).enumerate().for_each(row);
     }
     let centroid = if people.is_empty() {
         grid.center_of(0)
@@ -271,5 +304,22 @@ mod tests {
         // between the two, facing both: each member at 1 m in front
         assert!((c[0].pose.x - 3.0).abs() <= 0.05, "{:?}", c[0]);
         assert!((c[0].reliability - 0.5).abs() < 0.02, "{:?}", c[0]);
+    }
+
+    #[test]
+    fn a_distance_window_skips_only_cells_where_the_model_is_zero() {
+        // two people, 3600 cells (serial) and 14400 cells (rows on the cores)
+        let people = [Pose2::new(2.0, 3.0, 0.0), Pose2::new(4.0, 3.0, 3.0)];
+        let windowed = |d: f64, t: f64| if (0.5..=2.0).contains(&d) { front(d, t) } else { 0.0 };
+        for resolution in [0.1, 0.05] {
+            let s = ActionFieldSettings { resolution, ..Default::default() };
+            let grid = grid_around(&people, 3.0, s.resolution, room().bounds());
+            let all = action_field(&people, &windowed, &room(), true, &grid, &s);
+            let within = action_field_within(&people, &windowed, [0.5, 2.0], &room(), true, &grid, &s);
+            assert_eq!(all.potential, within.potential, "resolution {resolution}");
+            assert_eq!(all.reliability, within.reliability);
+            let skipped = action_field_within(&people, &front, [0.5, 2.0], &room(), true, &grid, &s);
+            assert_eq!(skipped.reliability, all.reliability, "the model is not asked outside the window");
+        }
     }
 }

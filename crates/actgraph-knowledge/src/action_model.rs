@@ -147,16 +147,24 @@ impl Expression {
 
     /// The raw value at `(d, theta)` (not clipped; may be non-finite).
     pub fn eval(&self, d: f64, theta: f64) -> f64 {
-        let vals: Vec<f64> = self
-            .vars
-            .iter()
-            .map(|v| match v {
-                Var::D => d,
-                Var::Theta => theta,
-                Var::Value(x) => *x,
-            })
-            .collect();
-        self.expr.eval(&vals).unwrap_or(f64::NAN)
+        let value = |v: &Var| match v {
+            Var::D => d,
+            Var::Theta => theta,
+            Var::Value(x) => *x,
+        };
+        // a field evaluates this for every cell: no allocation for the
+        // usual handful of variables
+        const ON_STACK: usize = 8;
+        if self.vars.len() <= ON_STACK {
+            let mut vals = [0.0; ON_STACK];
+            for (slot, v) in vals.iter_mut().zip(&self.vars) {
+                *slot = value(v);
+            }
+            self.expr.eval(&vals[..self.vars.len()]).unwrap_or(f64::NAN)
+        } else {
+            let vals: Vec<f64> = self.vars.iter().map(value).collect();
+            self.expr.eval(&vals).unwrap_or(f64::NAN)
+        }
     }
 }
 
@@ -373,7 +381,8 @@ impl ActionModel {
     /// unresolved registered model.
     pub fn reliability(&self, d: f64, theta: f64) -> Option<f64> {
         if !self.range.contains(d, theta) {
-            return self.raw(d, theta).map(|_| 0.0);
+            // not evaluated out there: most of a field's cells are
+            return self.is_resolved().then_some(0.0);
         }
         self.raw(d, theta).map(|v| if v.is_finite() { v.clamp(0.0, 1.0) } else { 0.0 })
     }

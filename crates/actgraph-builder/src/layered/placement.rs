@@ -66,6 +66,7 @@ pub(crate) struct TargetView<'a> {
     pub(crate) neighbours: &'a [u32],
 }
 
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn place(
     input: &BuildInput<'_>,
     config: &Configuration,
@@ -74,6 +75,7 @@ pub(crate) fn place(
     m: &Match,
     view: &TargetView<'_>,
     feasibility: Feasibility,
+    (ci, fields): (usize, &mut FieldCache),
 ) -> Placed {
     let action = input.knowledge.action_of(m);
     let (set, mg, settings) = (&config.set, &config.movement, input.settings);
@@ -94,7 +96,10 @@ pub(crate) fn place(
     let candidates: Vec<ExecutionPose> = match model {
         Some(mo) if ams.places_by_field() => {
             let walls = !input.world.has_virtual_bounds();
-            field_poses(mo, &people, (set, walls), footprint.radius(), ams)
+            fields
+                .get((ci, m.action, &people), || {
+                    field_poses(mo, &people, (set, walls), footprint.radius(), ams)
+                })
                 .into_iter()
                 .map(|(pose, _)| ExecutionPose { pose, via: None })
                 .collect()
@@ -147,6 +152,28 @@ pub(crate) fn place(
 pub(crate) struct PlacementCache {
     placed: std::collections::BTreeMap<(usize, usize, u32, [u64; 3]), Placed>,
     neighbours: std::collections::BTreeMap<(usize, [u64; 2]), Vec<u32>>,
+    fields: FieldCache,
+}
+
+/// The candidates of an action model's field by (configuration, action,
+/// the people's poses): every member of a group is a target with the
+/// same group, so the group's field is evaluated once per configuration.
+#[derive(Debug, Default)]
+pub(crate) struct FieldCache(std::collections::BTreeMap<(usize, usize, Vec<[u64; 3]>), Vec<(Pose2, f64)>>);
+
+impl FieldCache {
+    fn get(
+        &mut self,
+        key: (usize, usize, &[Pose2]),
+        make: impl FnOnce() -> Vec<(Pose2, f64)>,
+    ) -> Vec<(Pose2, f64)> {
+        let (ci, action, people) = key;
+        let mut poses: Vec<[u64; 3]> =
+            people.iter().map(|p| [p.x.to_bits(), p.y.to_bits(), p.yaw.to_bits()]).collect();
+        // the field is a mean over the group: its order does not matter
+        poses.sort_unstable();
+        self.0.entry((ci, action, poses)).or_insert_with(make).clone()
+    }
 }
 
 impl PlacementCache {
@@ -165,6 +192,7 @@ impl PlacementCache {
     ) -> &Placed {
         let key = (ci, m.action, m.target.0, [pose.x.to_bits(), pose.y.to_bits(), pose.yaw.to_bits()]);
         let neighbours = &mut self.neighbours;
+        let field_cache = &mut self.fields;
         self.placed.entry(key).or_insert_with(|| {
             let aims = input.knowledge.action_of(m).placement == Placement::TowardReachable;
             let neighbours: &[u32] = if aims {
@@ -175,7 +203,17 @@ impl PlacementCache {
             } else {
                 &[]
             };
-            place(input, config, plugin, state, m, &TargetView { pose, shape, neighbours }, feasibility)
+            let fields = (ci, field_cache);
+            place(
+                input,
+                config,
+                plugin,
+                state,
+                m,
+                &TargetView { pose, shape, neighbours },
+                feasibility,
+                fields,
+            )
         })
     }
 }
