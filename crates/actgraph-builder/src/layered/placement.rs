@@ -159,7 +159,10 @@ pub(crate) struct PlacementCache {
 /// the people's poses): every member of a group is a target with the
 /// same group, so the group's field is evaluated once per configuration.
 #[derive(Debug, Default)]
-pub(crate) struct FieldCache(std::collections::BTreeMap<(usize, usize, Vec<[u64; 3]>), Vec<(Pose2, f64)>>);
+pub(crate) struct FieldCache(std::collections::BTreeMap<FieldKey, Vec<(Pose2, f64)>>);
+
+/// Configuration, action and the people's poses (bits, sorted).
+type FieldKey = (usize, usize, Vec<[u64; 3]>);
 
 impl FieldCache {
     fn get(
