@@ -91,6 +91,10 @@ impl AffordanceKnowledge {
             if a.influenced.trim().is_empty() {
                 return Err(o.error(f("influenced"), "must be 'target' or an object label"));
             }
+            if let Some(v) = &a.action_model {
+                crate::ActionModel::from_value(v)
+                    .map_err(|(sub, m)| o.error(f(&format!("action_model{sub}")), m))?;
+            }
         }
         for (i, aff) in self.affordances.iter().flatten().enumerate() {
             let f = |name: &str| format!("affordances[{i}].{name}");
@@ -242,5 +246,40 @@ mod tests {
         let a = k.effective_affordances();
         assert_eq!(a[0].requires, ["grasp"]);
         assert_eq!(a[0].object_set.label, "chair");
+    }
+
+    #[test]
+    fn chapter_2_records_carry_a_checked_action_model() {
+        let record = |model: serde_json::Value| {
+            serde_json::json!({"actions": [{"label": "speech1", "target": "person", "appropriate_distance": 0.3,
+                "effect": "removed", "cost": 0.3, "action_model": model}]})
+        };
+        let good = serde_json::json!({"expression": "0.5*exp(0-(d-1)^2)", "range": {"d": [0.3, 3.0], "theta": [-3.0, 3.0]}});
+        let k = inline(record(good)).unwrap();
+        let lowered = k.lower();
+        let m = lowered.actions[0].action_model.as_ref().expect("the model is kept");
+        assert!((m.reliability(1.0, 0.0).unwrap() - 0.5).abs() < 1e-12);
+        assert_eq!(m.reliability(5.0, 0.0), Some(0.0), "0 outside its range");
+        for (model, field) in [
+            (
+                serde_json::json!({"expression": "1/(d-1)", "range": {"d": [0.3, 3.0], "theta": [-1.0, 1.0]}}),
+                "knowledge.actions[0].action_model",
+            ),
+            (
+                serde_json::json!({"expression": "q*d", "range": {"d": [0.3, 3.0], "theta": [-1.0, 1.0]}}),
+                "knowledge.actions[0].action_model",
+            ),
+            (
+                serde_json::json!({"expression": "2*d", "range": {"d": [0.3, 3.0], "theta": [-1.0, 1.0]}}),
+                "knowledge.actions[0].action_model",
+            ),
+        ] {
+            let e = inline(record(model.clone())).unwrap_err();
+            assert!(e.field.starts_with(field), "{model}: {} {}", e.field, e.message);
+        }
+        let without = inline(serde_json::json!({"actions": [{"label": "speech1", "target": "person",
+            "appropriate_distance": 0.3, "cost": 0.3}]}))
+        .unwrap();
+        assert!(without.lower().actions[0].action_model.is_none());
     }
 }

@@ -16,6 +16,7 @@
 //! action and position in Chapter 2; expansion up to a bound with execution
 //! nodes shared by position in Chapter 3).
 
+use crate::action_model::ActionModel;
 use crate::affordance::{Affordance, label_matches};
 use crate::error::KnowledgeError;
 use crate::load::AffordanceKnowledge;
@@ -423,7 +424,8 @@ impl AffordanceKnowledge {
                 placement: Placement::TowardReachable,
                 cost: r.cost,
                 keep_out: None,
-                action_model: None,
+                // checked when the knowledge was read (`validate`)
+                action_model: r.action_model.as_ref().and_then(|v| ActionModel::from_value(v).ok()),
                 field: format!("actions[{i}]"),
             })
             .collect();

@@ -50,6 +50,13 @@ pub struct ActionKnowledge {
     pub effect: Effect,
     /// Cost in metre-equivalents.
     pub cost: f64,
+    /// The action model (Fig. 4.12) as written: an expression in `d` and
+    /// `theta` or a registered model with its parameters, with its valid
+    /// `range` ([`crate::ActionModel::from_value`]); checked when the
+    /// knowledge loads. With it the action's execution positions come from
+    /// the model's field around its target (`docs/hri.md`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub action_model: Option<serde_json::Value>,
 }
 
 fn default_influenced() -> String {

@@ -134,3 +134,65 @@ fn plan_svg_marks_the_model_candidates_and_the_chosen_one() {
     stdout_of(&["plan", "fixtures/scenes/astron-exp3-3.3.json", "--svg", s(&plain)], 0);
     assert!(!std::fs::read_to_string(&plain).unwrap().contains("class=\"candidates\""));
 }
+
+#[test]
+fn a_chapter_2_record_with_an_action_model_stands_where_the_model_is_reliable() {
+    // Chapter 2's speech1 ("let me through") with the image model's shape:
+    // its positions come from the field around the person, not from d^a.
+    let dir = TempDir::new("ch2-model");
+    let root = crate::common::root();
+    let mut knowledge: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(root.join("fixtures/knowledge/astron.json")).unwrap())
+            .unwrap();
+    let model = serde_json::json!({"expression": "0.46*d*exp(1-d)*(1-0.0036*abs(theta)*180/pi)",
+        "range": {"d": [0.3, 3.0], "theta": [-3.0, 3.0]}});
+    let speech1 =
+        knowledge["actions"].as_array_mut().unwrap().iter_mut().find(|a| a["label"] == "speech1").unwrap();
+    speech1["action_model"] = model;
+    let mut scene: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(root.join("fixtures/scenes/astron-env1-robot4.json")).unwrap(),
+    )
+    .unwrap();
+    scene["knowledge"] = knowledge;
+    let file = dir.write("scene.json", scene.to_string());
+    let speech1_step = |out: &str| -> Option<serde_json::Value> {
+        let v: serde_json::Value = serde_json::from_str(out).unwrap();
+        v["strategies"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .flat_map(|s| s["steps"].as_array().unwrap().clone())
+            .find(|s| s["action"] == "speech1")
+    };
+    let with =
+        speech1_step(&stdout_of(&["plan", file.to_str().unwrap(), "--json"], 0)).expect("a speech1 strategy");
+    let without = speech1_step(&stdout_of(&["plan", "fixtures/scenes/astron-env1-robot4.json", "--json"], 0))
+        .expect("a speech1 strategy");
+    assert!(without.get("reliability").is_none_or(|r| r.is_null()), "{without}");
+    let r = with["reliability"].as_f64().expect("the step reports its reliability");
+    // the model peaks at 0.46 (1 m in front); the field's best is close to it
+    assert!(r > 0.3 && r <= 0.46, "{with}");
+    assert_ne!(with["at"], without["at"], "the model moved the execution position");
+    let penalty = with["reliability_cost"].as_f64().unwrap();
+    assert!((penalty - 2.0 * (1.0 - r)).abs() < 1e-3, "lambda (1 - r) with lambda 2: {with}");
+}
+
+#[test]
+fn both_world_state_searches_place_exp2s_hand_over_alike() {
+    // the goal-directed search and the breadth-first builder share the
+    // model's candidates (PlacementCache): the same best plan
+    for scene in ["fixtures/scenes/exp2-handover-p4.json", "fixtures/scenes/exp2-handover-p5.json"] {
+        let best = |search: &str| {
+            let v: serde_json::Value =
+                serde_json::from_str(&stdout_of(&["plan", scene, "--json", "--search", search], 0)).unwrap();
+            let b = v["best"].as_u64().expect("a best strategy") as usize;
+            let s = v["strategies"][b - 1].clone();
+            let step = s["steps"].as_array().unwrap().iter().find(|x| x["action"] == "handover").cloned();
+            (s["cost"].as_f64().unwrap(), step.map(|x| (x["at"].clone(), x["reliability"].clone())))
+        };
+        let (lazy, bfs) = (best("goal-directed"), best("breadth-first"));
+        assert!((lazy.0 - bfs.0).abs() < 1e-6, "{scene}: {lazy:?} vs {bfs:?}");
+        assert_eq!(lazy.1, bfs.1, "{scene}");
+        assert!(lazy.1.is_some(), "{scene}: no hand-over");
+    }
+}
