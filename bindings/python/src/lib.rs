@@ -173,6 +173,7 @@ const SETTINGS: &[&str] = &[
     "shorten",
     "relax_rounds",
     "any_angle",
+    "taut",
     "corner_margin",
     "sample_spacing",
     "link_k",
@@ -187,6 +188,7 @@ fn apply_settings(planner: &mut actgraph::Planner, settings: &Bound<'_, PyDict>)
             "shorten" => planner.planning.shorten = v.extract()?,
             "relax_rounds" => planner.planning.relax_rounds = v.extract()?,
             "any_angle" => planner.planning.any_angle = v.extract()?,
+            "taut" => planner.planning.taut = v.extract()?,
             "corner_margin" => planner.movement.corner_margin = finite(&key, v.extract()?)?,
             "sample_spacing" => {
                 let s = finite(&key, v.extract()?)?;
@@ -245,7 +247,7 @@ impl PyPlanner {
     /// A planner with the built-in plugins, `plugins` (a dict from action
     /// name to a Python action plugin, see `docs/python.md`) and
     /// `settings` (a dict; keys: shorten, relax_rounds, any_angle,
-    /// corner_margin, sample_spacing, link_k, max_world_states,
+    /// taut, corner_margin, sample_spacing, link_k, max_world_states,
     /// max_graph_nodes).
     #[new]
     #[pyo3(signature = (plugins = None, settings = None))]

@@ -22,8 +22,12 @@ pub struct MovementSettings {
     pub prune_length: f64,
     /// On maps, dead ends shorter than this many cells are pruned too.
     pub map_prune_cells: f64,
-    /// Add nodes around obstacle corners and discs at the footprint radius
-    /// plus this margin (metres); a negative value disables them.
+    /// Extra distance (metres) of the nodes around obstacle corners and
+    /// discs beyond the footprint radius (and the numerical
+    /// [`crate::movement::CORNER_EPSILON`]); 0 (the default) puts them where
+    /// the exact shortest path passes. A negative value disables them.
+    /// (Until 2026-12 the default was 0.02; a value given in a settings
+    /// file keeps its meaning.)
     pub corner_margin: f64,
     /// Spacing of the nodes around discs, metres.
     pub corner_spacing: f64,
@@ -68,7 +72,7 @@ impl Default for MovementSettings {
             max_chain_segment: 1.0,
             prune_length: 0.25,
             map_prune_cells: 10.0,
-            corner_margin: 0.02,
+            corner_margin: 0.0,
             corner_spacing: 0.35,
             corner_arc_step: std::f64::consts::PI / 8.0,
             link_k: 10,

@@ -1,7 +1,8 @@
 //! Planning over the layered action graph: one Dijkstra search from the
 //! start gives the cheapest way into every layer's goal (the strategies);
 //! the best strategy is the cheapest feasible one. Movement runs inside a
-//! layer can be shortened by line-of-sight checks (string pulling).
+//! layer can be shortened by line-of-sight checks (string pulling) and then
+//! pulled taut against the obstacles, off the graph's nodes.
 //!
 //! Depends on geometry, scene and builder; must not depend on hri,
 //! rendering or the command line.
@@ -11,6 +12,7 @@ mod exit_bound;
 pub mod search;
 pub mod shorten;
 pub mod strategy;
+pub mod taut;
 
 pub use search::{SearchGraph, ShortestPaths};
 pub use strategy::{PlanSettings, Step, StepKind, Strategy, best_strategy, plan_strategies};

@@ -3,6 +3,7 @@
 use crate::any_angle::{Link, any_angle_search};
 use crate::search::SearchGraph;
 use crate::shorten::{NodeBuckets, ShortenContext, shorten_run};
+use crate::taut::pull_taut;
 use actgraph_builder::{ActionGraph, EdgeKind, MOVEMENT, NodeId};
 use actgraph_geometry::{Footprint, ObstacleSet, Point};
 use serde::Serialize;
@@ -18,11 +19,15 @@ pub struct PlanSettings {
     /// Search any-angle (Lazy Theta*, see [`crate::any_angle`]) instead of
     /// along graph edges only.
     pub any_angle: bool,
+    /// Pull shortened runs taut against the obstacles, bending off the
+    /// graph's nodes where the shortest path does (see [`crate::taut`]);
+    /// only with `shorten`.
+    pub taut: bool,
 }
 
 impl Default for PlanSettings {
     fn default() -> Self {
-        Self { shorten: true, relax_rounds: 4, any_angle: true }
+        Self { shorten: true, relax_rounds: 4, any_angle: true, taut: true }
     }
 }
 
@@ -161,16 +166,21 @@ pub fn plan_strategies(
                 run.clear();
                 return;
             }
-            let kept = if settings.shorten {
+            let pos = |n: &NodeId| g.nodes[*n as usize].position;
+            let kept: Vec<Point> = if settings.shorten {
                 let buckets = buckets[layer as usize].get_or_init(|| NodeBuckets::new(g, layer));
-                let ctx =
-                    ShortenContext { graph: g, obstacles: layer_sets[layer as usize], footprint, buckets };
-                shorten_run(run, &ctx, settings.relax_rounds)
+                let obstacles = layer_sets[layer as usize];
+                let ctx = ShortenContext { graph: g, obstacles, footprint, buckets };
+                let mut kept: Vec<Point> = shorten_run(run, &ctx, settings.relax_rounds).iter().map(pos).collect();
+                if settings.taut {
+                    pull_taut(&mut kept, obstacles, footprint);
+                }
+                kept
             } else {
-                run.clone()
+                run.iter().map(pos).collect()
             };
             for w in kept.windows(2) {
-                let (a, b) = (g.nodes[w[0] as usize].position, g.nodes[w[1] as usize].position);
+                let (a, b) = (w[0], w[1]);
                 steps.push(Step {
                     kind: StepKind::Movement,
                     action: MOVEMENT.into(),

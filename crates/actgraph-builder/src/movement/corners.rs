@@ -1,7 +1,9 @@
 //! Nodes close around obstacles: around each disc and at each convex
-//! polygon corner, at the footprint radius plus a small margin. Nodes lie
-//! on the polygon circumscribing the grown disc or corner arc, so the
-//! straight chord between two neighbouring nodes never dips below the offset.
+//! polygon corner, at the footprint radius plus [`CORNER_EPSILON`] (plus
+//! the optional `corner_margin`), where the exact shortest path of a disc
+//! passes. Nodes lie on the polygon circumscribing the grown disc or corner
+//! arc, so the straight chord between two neighbouring nodes never dips
+//! below the offset.
 //!
 //! The GVD runs through the middle of free space, so a path through GVD
 //! nodes alone keeps away from obstacles and is longer than needed (the
@@ -12,13 +14,20 @@
 use super::MovementSettings;
 use actgraph_geometry::{ObstacleSet, PlacedShape, Point, Vector};
 
+/// How much farther than the footprint radius the corner nodes' chords
+/// pass the obstacles, metres: a numerical margin only, so that a chord
+/// between neighbouring nodes, whose closest approach is the offset
+/// computed in floating point, still passes the sweep test (which counts
+/// touching at exactly r as free). The exact shortest path passes at r.
+pub const CORNER_EPSILON: f64 = 1e-6;
+
 /// Candidate nodes around the obstacles of `set` whose clearance is at
 /// least `radius` (the others are dropped), with their clearances.
 pub fn corner_nodes(set: &ObstacleSet, radius: f64, settings: &MovementSettings) -> Vec<(Point, f64)> {
     if settings.corner_margin < 0.0 {
         return Vec::new();
     }
-    let offset = radius + settings.corner_margin;
+    let offset = radius + CORNER_EPSILON + settings.corner_margin;
     let mut cands = Vec::new();
     for o in set.obstacles() {
         match &o.shape {

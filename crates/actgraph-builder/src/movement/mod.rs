@@ -9,7 +9,7 @@ mod patch;
 mod simplify;
 
 pub use crate::settings::MovementSettings;
-pub use corners::corner_nodes;
+pub use corners::{CORNER_EPSILON, corner_nodes};
 pub use gvd::{Gvd, GvdStats, generalized_voronoi};
 pub use link::link_candidates;
 pub use patch::{patch_movement_graph, patch_movement_graph_change, patch_window};
