@@ -18,14 +18,15 @@
 //!    onto them in the next passes; round a grown disc or rounded corner
 //!    repeated cuts give a polygon circumscribing the arc.
 //!
-//! Every new segment passes the sweep test (a sub-segment of a swept-free
-//! segment is swept free), every new bend the footprint test, and every
-//! step shortens the run, so the result is as safe as the input and never
-//! longer. The work per pass is linear in the bends, each bend costs a few
+//! Every new segment passes the sweep test for the footprint grown by
+//! [`MARGIN`] (a sub-segment of a swept-free segment is swept free), every
+//! new bend the footprint test, and every step shortens the run, so the
+//! result is as safe as the input, stays so when the report rounds it to
+//! micrometres, and is never longer. The work per pass is linear in the bends, each bend costs a few
 //! sweep tests when it is already tight and a bisection when it moves, and
 //! the passes are bounded, so the cost grows with the path, not the map.
 
-use actgraph_geometry::{Footprint, ObstacleSet, Point};
+use actgraph_geometry::{Footprint, ObstacleSet, Point, Shape, Vector};
 
 /// A cut (split) must save at least this fraction of the run's length.
 /// It bounds the bends of an arc: round a grown disc the cuts stop at
@@ -39,23 +40,59 @@ pub const RESOLUTION: f64 = 1e-5;
 /// Passes over the bends at most.
 pub const MAX_PASSES: usize = 24;
 
+/// How much the footprint is grown for the new segments and bends
+/// (metres): more than the micrometre rounding of a reported step moves it
+/// (`strategy::round6`, at most 0.71 µm), so the steps as reported still
+/// sweep free. Graph edges and nodes keep `CORNER_EPSILON` (1 µm) the same way.
+pub const MARGIN: f64 = 1e-6;
+
+/// `footprint` grown by `by`: a disc by its radius, another shape by
+/// moving the edges of its convex hull outwards (the swept test uses the
+/// hull), which contains every point within `by` of the hull.
+fn grown(footprint: &Footprint, by: f64) -> Footprint {
+    let shape = match footprint.shape() {
+        Shape::Circle(r) => Shape::Circle(r + by),
+        _ => {
+            let hull = footprint.local_hull();
+            let n = hull.len();
+            let outward = |a: &Point, b: &Point| {
+                let e = (*b - *a).normalize();
+                Vector::new(e.y, -e.x)
+            };
+            Shape::Polygon(
+                (0..n)
+                    .map(|i| {
+                        let (p, v, q) = (&hull[(i + n - 1) % n], &hull[i], &hull[(i + 1) % n]);
+                        let (n1, n2) = (outward(p, v), outward(v, q));
+                        // the corner of the two moved edges (hull corners turn < 180°)
+                        let o = v + (n1 + n2) * (by / (1.0 + n1.dot(&n2)));
+                        [o.x, o.y]
+                    })
+                    .collect(),
+            )
+        }
+    };
+    Footprint::new(shape).unwrap_or_else(|_| footprint.clone())
+}
+
 /// What the pulling may touch.
 struct Free<'a> {
     obstacles: &'a ObstacleSet,
-    footprint: &'a Footprint,
+    /// The footprint grown by [`MARGIN`].
+    footprint: Footprint,
 }
 
 impl Free<'_> {
     /// The footprint sweeps `a -> b` without touching anything.
     fn segment(&self, a: &Point, b: &Point) -> bool {
-        self.obstacles.sweep_free(a, b, self.footprint)
+        self.obstacles.sweep_free(a, b, &self.footprint)
     }
 
     /// The footprint may stand (and turn) at `p`: for a disc the sweep of
     /// a segment ending there says it already; other footprints turn in
     /// their circumscribed disc at a bend, as at a graph node.
     fn bend(&self, p: &Point) -> bool {
-        self.footprint.is_circle() || self.obstacles.footprint_collision(p, self.footprint).is_none()
+        self.footprint.is_circle() || self.obstacles.footprint_collision(p, &self.footprint).is_none()
     }
 }
 
@@ -144,7 +181,8 @@ fn visit(a: &Point, p: &Point, b: &Point, res: f64, min_gain: f64, split: bool, 
 
 /// Pulls `path` taut (first and last point kept): slides, drops and splits
 /// its bends while that shortens it, every new segment swept free for
-/// `footprint` in `obstacles`. The input's segments must be swept free.
+/// `footprint` grown by [`MARGIN`] in `obstacles`. The input's segments
+/// must be swept free.
 pub fn pull_taut(path: &mut Vec<Point>, obstacles: &ObstacleSet, footprint: &Footprint) {
     if path.len() < 3 {
         return;
@@ -153,7 +191,7 @@ pub fn pull_taut(path: &mut Vec<Point>, obstacles: &ObstacleSet, footprint: &Foo
     if !(total > 0.0 && total.is_finite()) {
         return;
     }
-    let free = Free { obstacles, footprint };
+    let free = Free { obstacles, footprint: grown(footprint, MARGIN) };
     let (res, min_gain) = (RESOLUTION * total, MIN_GAIN * total);
     // splits stop at this many points (a guard: arcs end at far fewer)
     let cap = 4 * path.len() + 64;
@@ -279,6 +317,19 @@ mod tests {
         let got = length(&path);
         assert!(got >= exact - 1e-9 && got <= exact * (1.0 + 1e-3), "{got} vs exact {exact}");
         assert!(path.len() <= 40, "{} points", path.len());
+    }
+
+    /// A grown box contains every point within the margin of the box.
+    #[test]
+    fn grown_box_keeps_the_margin() {
+        let fp = Footprint::new(Shape::Box([0.6, 0.4])).unwrap();
+        let g = grown(&fp, 0.01);
+        let hull = g.local_hull();
+        assert_eq!(hull.len(), 4);
+        for p in hull {
+            assert!((p.x.abs() - 0.31).abs() < 1e-12 && (p.y.abs() - 0.21).abs() < 1e-12, "{p:?}");
+        }
+        assert!((grown(&Footprint::circle(0.2).unwrap(), 0.01).radius() - 0.21).abs() < 1e-15);
     }
 
     /// A straight line of sight drops every bend; a run of two points and

@@ -1,5 +1,5 @@
 //! The planner's movement-only cost against the exact shortest path of the
-//! disc robot (`reference.rs`, a lower bound): within 5 % on the fixture
+//! disc robot (`reference.rs`, a lower bound): within 1 % on the fixture
 //! scenes and on 24 seeded random rooms, never below the reference, and
 //! infeasible exactly when the reference has no path. The reference itself
 //! is checked against a closed-form case and the Python peer's values.
@@ -11,8 +11,10 @@ use actgraph_geometry::distance::{distance_point_ring, point_in_polygon, segment
 use actgraph_geometry::{PlacedShape, Point, Pose2, Shape};
 use actgraph_scene::Scene;
 
-/// Allowed excess of the planner over the reference.
-const MAX_EXCESS: f64 = 0.05;
+/// Allowed excess of the planner over the reference (issue 11: 1 %; it
+/// was 5 % before the planner pulled paths taut, measured 2026-12-20: at
+/// most +0.01 % on the fixtures and +0.03 % on the random rooms).
+const MAX_EXCESS: f64 = 0.01;
 
 /// The reference of a scene with bounds: every object except carried or
 /// supported ones, and every plain polygon, grown by the footprint radius.
@@ -90,9 +92,9 @@ fn reference_agrees_with_the_peer() {
     }
 }
 
-/// The planner is within 5 % of the reference on the fixture scenes.
+/// The planner is within 1 % of the reference on the fixture scenes.
 #[test]
-fn planner_within_five_percent_on_fixtures() {
+fn planner_within_one_percent_on_fixtures() {
     for name in ["room-L5-n5.json", "room-L10-n20.json", "default.json"] {
         let scene = fixture(name);
         let (c, r) = compare(&scene).unwrap_or_else(|e| panic!("{e}"));
@@ -209,10 +211,10 @@ fn random_room(rng: &mut Rng) -> Option<RoomSpec> {
     Some(room)
 }
 
-/// The planner is within 5 % of the reference on 24 seeded random rooms
+/// The planner is within 1 % of the reference on 24 seeded random rooms
 /// with up to 10 obstacles; prints the worst excess.
 #[test]
-fn planner_within_five_percent_on_random_rooms() {
+fn planner_within_one_percent_on_random_rooms() {
     let mut rng = Rng(20_240_601);
     let (mut rooms, mut attempts, mut infeasible) = (0, 0, 0);
     let mut worst = (f64::NEG_INFINITY, String::new());

@@ -5,8 +5,9 @@
 //! * every node's clearance is at least the footprint's circumscribed radius;
 //! * every edge passes `ObstacleSet::sweep_free` and costs its length;
 //! * a found path starts at the start, ends at the goal, sums its step
-//!   costs, is no shorter than the straight line, and every step is a
-//!   graph edge or a segment that sweeps free;
+//!   costs, is no shorter than the straight line, every step sweeps free
+//!   as reported (micrometres; its ends need not be graph nodes: the
+//!   planner pulls paths taut off them) and the footprint fits at every bend;
 //! * **connectivity**: two free points that a conservative flood fill of
 //!   free configuration space connects are connected by the planner, and
 //!   points the planner connects are connected by a permissive flood fill.
@@ -68,30 +69,30 @@ pub(crate) fn check_plan(scene: &Scene) -> Result<Option<f64>, TestCaseError> {
     );
     let set = planned.built.world.initial();
     let g = &planned.built.graph;
-    let node_at = |p: [f64; 2]| -> Option<Point> {
+    // a graph node where the report rounds one, else the reported point
+    let exact = |p: [f64; 2]| -> Point {
         let q = Point::new(p[0], p[1]);
-        g.nodes.iter().map(|n| n.position).find(|n| (n - q).norm() < 2e-6)
+        g.nodes.iter().map(|n| n.position).find(|n| (n - q).norm() < 2e-6).unwrap_or(q)
     };
+    let fp = &scene.robot.footprint;
     let mut at = start;
     let mut sum = 0.0;
     for step in &s.steps {
         prop_assert_eq!(&step.action, "movement");
-        let (from, to) = (step.from.expect("movement from"), step.to.expect("movement to"));
-        let (Some(a), Some(b)) = (node_at(from), node_at(to)) else {
-            return Err(TestCaseError::fail(format!("step {from:?}-{to:?} does not join graph nodes")));
-        };
-        prop_assert!((a - at).norm() < 1e-9, "steps do not chain at {:?}", at);
+        let (a, b) = (exact(step.from.expect("movement from")), exact(step.to.expect("movement to")));
+        prop_assert!((a - at).norm() < 2e-6, "steps do not chain at {:?}", at);
+        prop_assert!(set.sweep_free(&a, &b, fp), "step {:?}-{:?} does not sweep free", a, b);
         prop_assert!(
-            set.sweep_free(&a, &b, &scene.robot.footprint),
-            "step {:?}-{:?} does not sweep free",
-            a,
-            b
+            set.footprint_collision(&b, fp).is_none(),
+            "the footprint does not fit at the bend {:?}: {:?}",
+            b,
+            set.footprint_collision(&b, fp)
         );
         prop_assert!((step.cost - (b - a).norm()).abs() < 2e-6);
         sum += step.cost;
         at = b;
     }
-    prop_assert!((at - goal).norm() < 1e-9, "the path ends at {:?}, not the goal {:?}", at, goal);
+    prop_assert!((at - goal).norm() < 2e-6, "the path ends at {:?}, not the goal {:?}", at, goal);
     prop_assert!((sum - cost).abs() < 1e-5, "steps sum to {} but the cost is {}", sum, cost);
     Ok(Some(cost))
 }

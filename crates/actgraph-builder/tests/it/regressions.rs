@@ -41,9 +41,10 @@ fn issue_disc_ring_chords_collide() {
     }
 }
 
-/// End to end: the way around one disc is within 3 % of the closed form (ring nodes
-/// `corner_spacing` apart; it was 90 % above before the fix)
-/// (tangents plus the arc of the grown disc).
+/// End to end: the way around one disc is within 0.2 % of the closed form
+/// (tangents plus the arc of the grown disc): it was 90 % above before the
+/// ring fix, within 3 % over ring nodes `corner_spacing` apart, and the
+/// planner now pulls the path taut round the arc.
 #[test]
 fn issue_disc_ring_chords_collide_path_around_a_disc() {
     for (disc, r, d) in [(0.3, 0.25, 1.5), (0.25, 0.2, 1.0), (0.45, 0.28, 2.0)] {
@@ -59,7 +60,8 @@ fn issue_disc_ring_chords_collide_path_around_a_disc() {
         let cost = check_plan(&room.scene()).unwrap().expect("a way around");
         let rr: f64 = disc + r;
         let exact = 2.0 * (d * d - rr * rr).sqrt() + rr * (std::f64::consts::PI - 2.0 * (rr / d).acos());
-        assert!(cost <= 1.03 * exact, "disc {disc}, robot {r}: {cost} vs the exact {exact}");
+        // 3 % over graph nodes alone; pulled taut the path follows the arc
+        assert!(cost <= 1.002 * exact, "disc {disc}, robot {r}: {cost} vs the exact {exact}");
     }
 }
 
@@ -95,8 +97,9 @@ fn issue_gvd_vertex_inside_obstacle() {
 /// instead of the arc of the grown corner, `(2 tan(t/2) - t) (r + margin)`
 /// longer for a turn `t` (12 cm for a right angle at r = 0.25 m). On this
 /// random room the path wraps two corners of a small table and ends 6.6 %
-/// above the exact shortest path (the brief allows 5 %); the planner's path
-/// is the best over its nodes, so the node set is what is missing.
+/// above the exact shortest path (the brief allowed 5 %, issue 11 asks 1 %,
+/// checked by `compare`); the planner's path was the best over its nodes,
+/// so the node set was what was missing.
 #[test]
 fn issue_polygon_corner_nodes_too_coarse() {
     let json = r#"{"name": "corner-wrap", "bounds": {"min": [0.0, 0.0], "max": [4.9867, 4.9867]},
