@@ -27,17 +27,17 @@ import actgraph.pyrobosim as ap  # noqa: E402
 PLANNER = actgraph.Planner()
 WORLDS = ["test_world.yaml", "pddlstream_simple_world.yaml", "roscon_2024_workshop_world.yaml"]
 #: a path may be this much longer than the exact shortest path in
-#: pyrobosim's own configuration space (clearance="pyrobosim"). Issue 11
-#: asks for 1 %; measured today: median +0.10..0.77 %, worst +2.86 %
-#: (roscon), from the same shortening gap as below, so this checks today's
-#: bound (docs/python.md, "Accuracy").
-LENGTH_TOLERANCE = 0.03
-#: the same for the exact disc rule (clearance="disc"). Issue 11 asks for
-#: 1 %; today's worst pair is +2.02 % (test_world, counter0_left -> kitchen:
-#: the shortening keeps one bend where the shortest path touches two
-#: corners), and that movement-graph fix is not done yet, so this checks
-#: today's bound and prints the distribution (docs/python.md, "Accuracy").
-DISC_LENGTH_TOLERANCE = 0.025
+#: pyrobosim's own configuration space (clearance="pyrobosim"), issue 11's
+#: bound. Measured 2026-12-20: median +0.01..0.05 %, worst +0.13 %
+#: (test_world, my_desk_desktop -> my_desk_desktop_2); it was +2.86 % before
+#: corner nodes sat at r and the planner pulled paths taut (docs/python.md,
+#: "Accuracy").
+LENGTH_TOLERANCE = 0.01
+#: the same for the exact disc rule (clearance="disc"). Measured
+#: 2026-12-20: median +0.01..0.03 %, worst +0.08 % (roscon); it was +2.18 %
+#: where the shortening kept one bend between two corners (test_world,
+#: counter0_left -> trash_top).
+DISC_LENGTH_TOLERANCE = 0.01
 #: numerical slack of the clearance checks (m)
 CLEARANCE_SLACK = 1e-6
 
