@@ -171,7 +171,8 @@ pub fn plan_strategies(
                 let buckets = buckets[layer as usize].get_or_init(|| NodeBuckets::new(g, layer));
                 let obstacles = layer_sets[layer as usize];
                 let ctx = ShortenContext { graph: g, obstacles, footprint, buckets };
-                let mut kept: Vec<Point> = shorten_run(run, &ctx, settings.relax_rounds).iter().map(pos).collect();
+                let mut kept: Vec<Point> =
+                    shorten_run(run, &ctx, settings.relax_rounds).iter().map(pos).collect();
                 if settings.taut {
                     pull_taut(&mut kept, obstacles, footprint);
                 }

@@ -285,7 +285,13 @@ mod tests {
         let before = length(&path);
         pull_taut(&mut path, &s, &fp);
         assert_swept(&path, &s, &fp);
-        let corners = [Point::new(1.0, 1.0), Point::new(3.0, 5.0), Point::new(4.0, 5.0), Point::new(7.0, 4.0), Point::new(9.0, 1.0)];
+        let corners = [
+            Point::new(1.0, 1.0),
+            Point::new(3.0, 5.0),
+            Point::new(4.0, 5.0),
+            Point::new(7.0, 4.0),
+            Point::new(9.0, 1.0),
+        ];
         let exact = length(&corners);
         let got = length(&path);
         assert!(got < before - 1.0, "{got} from {before}");
@@ -338,7 +344,8 @@ mod tests {
     fn drops_bends_without_need_and_keeps_tight_ones() {
         let s = set(vec![]);
         let fp = Footprint::circle(0.2).unwrap();
-        let mut path = vec![Point::new(1.0, 1.0), Point::new(3.0, 4.0), Point::new(5.0, 2.0), Point::new(8.0, 8.0)];
+        let mut path =
+            vec![Point::new(1.0, 1.0), Point::new(3.0, 4.0), Point::new(5.0, 2.0), Point::new(8.0, 8.0)];
         pull_taut(&mut path, &s, &fp);
         assert_eq!(path, vec![Point::new(1.0, 1.0), Point::new(8.0, 8.0)]);
         let mut two = vec![Point::new(1.0, 1.0), Point::new(2.0, 1.0)];
@@ -350,7 +357,8 @@ mod tests {
         let r = 1e-3;
         let fp = Footprint::circle(r).unwrap();
         let rp = r * (1.0 + 1e-6);
-        let mut tight = vec![Point::new(2.0, 5.0 - rp), Point::new(5.0 + rp, 5.0 - rp), Point::new(5.0 + rp, 8.0)];
+        let mut tight =
+            vec![Point::new(2.0, 5.0 - rp), Point::new(5.0 + rp, 5.0 - rp), Point::new(5.0 + rp, 8.0)];
         assert_swept(&tight, &b, &fp);
         let before = length(&tight);
         pull_taut(&mut tight, &b, &fp);
