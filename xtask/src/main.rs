@@ -11,6 +11,10 @@
 //! * `cargo xtask refine [--filter TEXT]`: the Clarabel action-position
 //!   refinement on the execution positions of the fixtures' best plans
 //!   (the batch view of `actgraph plan --refine`).
+//! * `cargo xtask pyrobosim [--worlds W ...]`: pyrobosim's planners (A\*,
+//!   PRM, RRT\*) and actgraph on the same nav-pose pairs of pyrobosim's
+//!   example worlds, in the venv `.ci/run` uses (created when missing,
+//!   the package rebuilt), with progress; prints the table.
 //! * `cargo xtask tidy`: checks every `Cargo.toml`'s dependencies on our
 //!   crates against the layer rules of `docs/architecture.md`; exits 1 on
 //!   an edge against them.
@@ -21,6 +25,7 @@ mod fuzz_regressions;
 mod hri_verify;
 mod mutate;
 mod peer;
+mod pyrobosim;
 mod refine;
 mod summary;
 mod tidy;
@@ -52,6 +57,8 @@ enum Command {
         #[arg(long)]
         filter: Option<String>,
     },
+    /// pyrobosim's planners and actgraph side by side on pyrobosim's example worlds (venv as in .ci/run).
+    Pyrobosim(pyrobosim::PyrobosimArgs),
     /// Mutation fuzzing of the release binary: mutated fixture scenes through plan, graph, field, approach.
     Mutate(mutate::MutateArgs),
     /// Check every Cargo.toml's dependencies on our crates against docs/architecture.md's layer rules.
@@ -76,6 +83,7 @@ fn main() -> std::process::ExitCode {
         Command::Peer(args) => peer::run(&workspace_root(), &args),
         Command::Refine { filter } => refine::run(&workspace_root(), filter.as_deref()),
         Command::Mutate(args) => mutate::run(&workspace_root(), &args),
+        Command::Pyrobosim(args) => pyrobosim::run(&workspace_root(), &args),
         Command::Tidy => tidy::run(&workspace_root()),
     };
     match result {

@@ -1,6 +1,10 @@
 """pyrobosim's own planners and actgraph side by side on pyrobosim's example worlds.
 
-    python bindings/python/bench/pyrobosim_bench.py [--worlds W ...] [--markdown]
+    python bindings/python/bench/pyrobosim_bench.py [--worlds W ...] [--quiet]
+
+(``cargo xtask pyrobosim`` sets up the venv, installs the package and runs
+this.) Progress goes to stderr, one line per world and planner, the
+Markdown table to stdout.
 
 For every pair of nav poses (poses closer than a robot diameter count once)
 of each world in fixtures/pyrobosim/, each planner plans start -> goal; the
@@ -59,7 +63,12 @@ def pyrobosim_planners(world):
     return out
 
 
-def run(world_file: str):
+def progress(quiet: bool, text: str) -> None:
+    if not quiet:
+        print(text, file=sys.stderr, flush=True)
+
+
+def run(world_file: str, quiet: bool = False):
     from pyrobosim.core import WorldYamlLoader
     from pyrobosim.utils.path import Path as PyPath
     from pyrobosim.utils.pose import Pose
@@ -73,10 +82,12 @@ def run(world_file: str):
     todo = pairs(world)
     exact = {p: ap.exact_shortest_path(cspace, poses[p[0]], poses[p[1]]) for p in todo}
     todo = [p for p in todo if exact[p] is not None]
+    progress(quiet, f"{world.name}: {len(todo)} connected pairs")
     rows = []
     planners = pyrobosim_planners(world)
     for name, planner in planners.items():
         robot.set_path_planner(planner)
+        t_start = time.perf_counter()
         ratios, times, fails, collisions = [], [], 0, 0
         for a, b in todo:
             s, g = poses[a], poses[b]
@@ -90,8 +101,10 @@ def run(world_file: str):
             if not is_path_collision_free(path, robot, step_dist=0.01):
                 collisions += 1
         rows.append((name, ratios, times, fails, collisions, len(todo)))
+        progress(quiet, f"  {name}: {len(todo)} pairs in {time.perf_counter() - t_start:.0f} s")
     robot.set_path_planner(rrt)
     ag = actgraph.Planner()
+    t_start = time.perf_counter()
     ratios, times, fails, collisions = [], [], 0, 0
     for a, b in todo:
         t0 = time.perf_counter()
@@ -106,6 +119,7 @@ def run(world_file: str):
         if not is_path_collision_free(path, robot, step_dist=0.01):
             collisions += 1
     rows.append(("actgraph", ratios, times, fails, collisions, len(todo)))
+    progress(quiet, f"  actgraph: {len(todo)} pairs in {time.perf_counter() - t_start:.0f} s")
     # stop the sensors' non-daemon threads (the roscon world's lidar), or
     # the interpreter never exits
     world.shutdown()
@@ -114,12 +128,14 @@ def run(world_file: str):
 
 def main() -> int:
     ap_ = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap_.add_argument("--worlds", nargs="*", default=WORLDS)
+    ap_.add_argument("--worlds", nargs="*", default=WORLDS,
+                     help="world files in fixtures/pyrobosim/ (default: all three)")
+    ap_.add_argument("--quiet", action="store_true", help="no progress on stderr")
     args = ap_.parse_args()
     print("| world | planner | pairs | length / exact, median | worst | time per query, median (ms) | failed | rejected by pyrobosim |")
     print("|---|---|---|---|---|---|---|---|")
     for w in args.worlds:
-        name, rows = run(w)
+        name, rows = run(w, args.quiet)
         for planner, ratios, times, fails, collisions, n in rows:
             med = f"{statistics.median(ratios):.4f}" if ratios else "-"
             worst = f"{max(ratios):.4f}" if ratios else "-"
