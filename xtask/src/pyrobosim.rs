@@ -21,7 +21,8 @@ use std::time::Instant;
 
 /// What the bench needs besides the package, as `.ci/run` installs it
 /// (keep the two in step).
-pub(crate) const PACKAGES: &[&str] = &["pytest>=7", "shapely>=2.0.1", "extremitypathfinder>=2.7", "pyrobosim==5.0.1"];
+pub(crate) const PACKAGES: &[&str] =
+    &["pytest>=7", "shapely>=2.0.1", "extremitypathfinder>=2.7", "pyrobosim==5.0.1"];
 
 /// The bench script, relative to the workspace root.
 pub(crate) const SCRIPT: &str = "bindings/python/bench/pyrobosim_bench.py";
@@ -85,13 +86,18 @@ pub(crate) fn run(root: &Path, args: &PyrobosimArgs) -> anyhow::Result<bool> {
     if args.no_install {
         eprintln!("== package: keeping the installed one (--no-install)");
     } else {
-        eprintln!("== package: building bindings/python in the dev profile and installing it (minutes on a cold target/)");
+        eprintln!(
+            "== package: building bindings/python in the dev profile and installing it (minutes on a cold target/)"
+        );
         let mut cmd = pip(&venv);
         cmd.args(["--force-reinstall", "--no-deps"]).arg(root.join("bindings/python"));
         cmd.env("MATURIN_PEP517_ARGS", "--profile dev").current_dir(root);
         run_shown(cmd, "pip install ./bindings/python")?;
     }
-    eprintln!("== bench ({:.0} s so far): {SCRIPT}, progress per world and planner", t0.elapsed().as_secs_f64());
+    eprintln!(
+        "== bench ({:.0} s so far): {SCRIPT}, progress per world and planner",
+        t0.elapsed().as_secs_f64()
+    );
     run_shown(bench_command(root, &venv, &args.worlds), SCRIPT)?;
     eprintln!("== done in {:.0} s", t0.elapsed().as_secs_f64());
     Ok(true)
