@@ -5,7 +5,9 @@
 //! * Nodes are `Point` features: `properties.id` (the node's index in the
 //!   [`ActionGraph`], so ids are stable across runs: the build is
 //!   deterministic), `frame` (`map`, REP 105) and `metadata` (`layer`,
-//!   `kind`, and `start` / `goal` on those nodes).
+//!   `kind`, and `start` / `goal` on those nodes). With the best strategy's
+//!   sight lines ([`route_graph_with`]) its bends that are no graph node
+//!   follow, ids from the graph's node count on, `kind` = `bend`.
 //! * Edges are `LineString` features in the direction of travel:
 //!   `properties.id`, `startid`, `endid`, `cost` and `metadata`. A movement
 //!   edge of the action graph is undirected and becomes two edges, ids
@@ -159,20 +161,41 @@ fn node_at(g: &ActionGraph, layer: u32, at: [f64; 2]) -> Option<u32> {
         .next()
 }
 
-/// The straight movement steps of `strategy` as pairs of graph nodes:
-/// after the any-angle search and the shortening they join nodes that the
-/// graph's edges do not (each swept collision-free by the planner).
-fn sight_lines(g: &ActionGraph, strategy: &Strategy) -> Vec<(u32, u32, f64, u32)> {
-    strategy
-        .steps
-        .iter()
-        .filter(|st| st.kind == StepKind::Movement)
-        .filter_map(|st| {
-            let (a, b) = (node_at(g, st.layer, st.from?)?, node_at(g, st.layer, st.to?)?);
-            let length = (g.nodes[b as usize].position - g.nodes[a as usize].position).norm();
-            (a != b).then_some((a, b, length, st.layer))
-        })
-        .collect()
+/// A plan's bend that is no graph node: its position and layer.
+type Bend = ([f64; 2], u32);
+
+/// A sight line: export node ids from and to, length, layer.
+type SightLine = (usize, usize, f64, u32);
+
+/// The straight movement steps of `strategy` as sight lines between export
+/// nodes (ids: a graph node's index, or after the graph's nodes a bend of
+/// the plan that is no graph node: the planner pulls runs taut off the
+/// nodes), with those bends (position, layer). After the any-angle search,
+/// the shortening and the pulling they join points that the graph's edges
+/// do not (each swept collision-free by the planner).
+fn sight_lines(g: &ActionGraph, strategy: &Strategy) -> (Vec<Bend>, Vec<SightLine>) {
+    let mut bends: Vec<Bend> = Vec::new();
+    let mut end = |at: [f64; 2], layer: u32| -> (usize, [f64; 2]) {
+        if let Some(n) = node_at(g, layer, at) {
+            let p = g.nodes[n as usize].position;
+            return (n as usize, [p.x, p.y]);
+        }
+        let k = bends.iter().position(|b| *b == (at, layer)).unwrap_or_else(|| {
+            bends.push((at, layer));
+            bends.len() - 1
+        });
+        (g.nodes.len() + k, at)
+    };
+    let mut lines = Vec::new();
+    for st in strategy.steps.iter().filter(|st| st.kind == StepKind::Movement) {
+        let (Some(from), Some(to)) = (st.from, st.to) else { continue };
+        let ((a, pa), (b, pb)) = (end(from, st.layer), end(to, st.layer));
+        let length = ((pb[0] - pa[0]).powi(2) + (pb[1] - pa[1]).powi(2)).sqrt();
+        if a != b {
+            lines.push((a, b, length, st.layer));
+        }
+    }
+    (bends, lines)
 }
 
 /// [`route_graph`] with the best strategy's straight movement steps added
@@ -194,9 +217,20 @@ pub fn route_graph_with(g: &ActionGraph, name: &str, best: Option<&Strategy>) ->
         }
         features.push(point_feature(i, [n.position.x, n.position.y], m));
     }
+    let (bends, lines) = best.map(|s| sight_lines(g, s)).unwrap_or_default();
+    for (k, (p, layer)) in bends.iter().enumerate() {
+        let mut m = Map::new();
+        m.insert("layer".into(), json!(layer));
+        m.insert("kind".into(), json!("bend"));
+        features.push(point_feature(g.nodes.len() + k, *p, m));
+    }
     let at = |i: u32| {
         let p = g.nodes[i as usize].position;
         (i as usize, [p.x, p.y])
+    };
+    let at_export = |i: usize| match i.checked_sub(g.nodes.len()) {
+        Some(k) => (i, bends[k].0),
+        None => at(i as u32),
     };
     for (e, edge) in g.edges.iter().enumerate() {
         let (from, to) = (g.nodes[edge.from as usize].layer, g.nodes[edge.to as usize].layer);
@@ -234,7 +268,6 @@ pub fn route_graph_with(g: &ActionGraph, name: &str, best: Option<&Strategy>) ->
             operation,
         }));
     }
-    let lines = best.map(|s| sight_lines(g, s)).unwrap_or_default();
     for (k, (a, b, length, layer)) in lines.into_iter().enumerate() {
         let mut m = Map::new();
         m.insert("kind".into(), json!("sight_line"));
@@ -242,8 +275,8 @@ pub fn route_graph_with(g: &ActionGraph, name: &str, best: Option<&Strategy>) ->
         for (d, (x, y)) in [(a, b), (b, a)].into_iter().enumerate() {
             features.push(edge_feature(EdgeOut {
                 id: 2 * g.edges.len() + 2 * k + d,
-                from: at(x),
-                to: at(y),
+                from: at_export(x),
+                to: at_export(y),
                 cost: length,
                 overridable: true,
                 metadata: m.clone(),
@@ -445,5 +478,47 @@ mod tests {
         assert_eq!(edges[1]["properties"]["operations"]["push"]["metadata"]["layer_to"], 1);
         let infeasible = Strategy { feasible: false, cost: None, steps: vec![], ..s };
         assert!(matches!(route_of_strategy(&g, &infeasible, [0.0, 0.0], "t"), Err(ExportError::NoRoute(_))));
+    }
+
+    /// A plan bending off the graph's nodes (pulled taut): its bend is an
+    /// extra node after the graph's, and the sight lines run through it.
+    #[test]
+    fn sight_lines_through_a_bend_off_the_nodes_add_a_bend_node() {
+        let g = two_layers();
+        let movement = |from: [f64; 2], to: [f64; 2]| Step {
+            kind: StepKind::Movement,
+            action: "movement".into(),
+            from: Some(from),
+            to: Some(to),
+            at: None,
+            target: None,
+            cost: ((to[0] - from[0]).powi(2) + (to[1] - from[1]).powi(2)).sqrt(),
+            layer: 1,
+            reliability: None,
+            reliability_cost: None,
+        };
+        let s = Strategy {
+            id: 2,
+            feasible: true,
+            cost: Some(2.0),
+            state_changes: vec![],
+            steps: vec![movement([1.5, 0.0], [2.25, 0.5]), movement([2.25, 0.5], [3.0, 0.0])],
+            layer: 1,
+            collision_free: true,
+        };
+        let f = features(&route_graph_with(&g, "t", Some(&s)));
+        let points: Vec<&Value> = f.iter().filter(|x| x["geometry"]["type"] == "Point").collect();
+        assert_eq!(points.len(), 5, "the graph's four nodes and the bend");
+        assert_eq!(points[4]["properties"]["id"], 4);
+        assert_eq!(points[4]["properties"]["metadata"]["kind"], "bend");
+        assert_eq!(points[4]["geometry"]["coordinates"], json!([2.25, 0.5]));
+        let lines: Vec<(u64, u64)> = f
+            .iter()
+            .filter(|x| x["properties"]["metadata"]["kind"] == "sight_line")
+            .map(|e| {
+                (e["properties"]["startid"].as_u64().unwrap(), e["properties"]["endid"].as_u64().unwrap())
+            })
+            .collect();
+        assert_eq!(lines, [(2, 4), (4, 2), (4, 3), (3, 4)]);
     }
 }

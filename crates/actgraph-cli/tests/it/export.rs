@@ -217,11 +217,9 @@ fn nav2_route_graphs_load_and_agree_with_plan() {
             })
             .collect();
         assert_eq!(ops, actions, "{scene}: the route's operations are the best strategy's actions");
-        // the whole graph: the cheapest route is no cheaper than plan's best and at most 12 % dearer
-        // (the plan is any-angle and pulled taut off the graph's nodes; along edges only
-        // household-hands-full is the farthest, 10.54 m vs 9.54 m, measured 2026-12-20)
+        // the whole graph: the cheapest route is no cheaper than plan's best and at most 10 % dearer
         let d = g.cheapest().unwrap_or_else(|| panic!("{scene}: no route from the start to a goal node"));
-        assert!(d >= best - 1e-4 && d <= 1.12 * best, "{scene}: Dijkstra {d:.4} vs plan's best {best:.4}");
+        assert!(d >= best - 1e-4 && d <= 1.10 * best, "{scene}: Dijkstra {d:.4} vs plan's best {best:.4}");
     }
     assert!(planned >= 10, "only {planned} scenes were planned");
 }
