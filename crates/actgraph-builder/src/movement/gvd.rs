@@ -66,23 +66,38 @@ pub fn generalized_voronoi(set: &ObstacleSet, radius: f64, settings: &MovementSe
     let sep2 = separation * separation;
     let extent = set.extent();
 
-    // lazily computed validity: None = not yet, Some(c) with c < 0 = invalid
-    let mut clearance: Vec<f64> = vec![f64::NAN; vor.vertices.len()];
-    let valid = |v: usize, clearance: &mut Vec<f64>| -> bool {
-        if clearance[v].is_nan() {
-            let p = vor.vertices[v];
-            let rho = vor.radii[v];
-            clearance[v] = if rho < radius || !extent.contains(&p) {
-                -1.0
-            } else if rho - slack >= radius && set.clearance(&p, radius) >= radius {
-                rho - slack
-            } else {
-                let c = set.clearance(&p, rho + 1e-9);
-                if c >= radius { c } else { -1.0 }
-            };
-        }
-        clearance[v] >= 0.0
+    // the vertices of the edges between far-apart samples, the only ones
+    // whose validity matters, then their clearances (on both cores for
+    // large diagrams; a pure function of the vertex, so the same on any
+    // number of threads): c < 0 = invalid
+    let far = |e: &actgraph_geometry::delaunay::VoronoiEdge| {
+        let (sa, sb) = (sites[e.sites[0] as usize], sites[e.sites[1] as usize]);
+        (sa - sb).norm_squared() > sep2
     };
+    let mut needed = vec![false; vor.vertices.len()];
+    for e in vor.edges.iter().filter(|e| far(e)) {
+        needed[e.a as usize] = true;
+        needed[e.b as usize] = true;
+    }
+    let needed: Vec<u32> = (0..vor.vertices.len() as u32).filter(|&v| needed[v as usize]).collect();
+    let valid_clearance = |&v: &u32| -> f64 {
+        let p = vor.vertices[v as usize];
+        let rho = vor.radii[v as usize];
+        if rho < radius || !extent.contains(&p) {
+            -1.0
+        } else if rho - slack >= radius && set.clearance(&p, radius) >= radius {
+            rho - slack
+        } else {
+            let c = set.clearance(&p, rho + 1e-9);
+            if c >= radius { c } else { -1.0 }
+        }
+    };
+    let mut clearance: Vec<f64> = vec![-1.0; vor.vertices.len()];
+    let parallel = needed.len() >= super::PARALLEL_VERTICES;
+    for (&v, c) in needed.iter().zip(super::map_in_order(&needed, parallel, valid_clearance)) {
+        clearance[v as usize] = c;
+    }
+    let valid = |v: usize| clearance[v] >= 0.0;
 
     // merge coincident vertices (co-circular samples give repeated centres)
     let mut rep: Vec<u32> = vec![u32::MAX; vor.vertices.len()];
@@ -92,13 +107,9 @@ pub fn generalized_voronoi(set: &ObstacleSet, radius: f64, settings: &MovementSe
     let mut edges = Vec::new();
     let key = |p: &Point| ((p.x * 1e7).round() as i64, (p.y * 1e7).round() as i64);
 
-    for e in &vor.edges {
-        let (sa, sb) = (sites[e.sites[0] as usize], sites[e.sites[1] as usize]);
-        if (sa - sb).norm_squared() <= sep2 {
-            continue;
-        }
+    for e in vor.edges.iter().filter(|e| far(e)) {
         let (a, b) = (e.a as usize, e.b as usize);
-        if !valid(a, &mut clearance) || !valid(b, &mut clearance) {
+        if !valid(a) || !valid(b) {
             continue;
         }
         let mut id = |v: usize| -> u32 {

@@ -118,26 +118,54 @@ pub fn free_by_clearance(ca: f64, cb: f64, len: f64, radius: f64) -> bool {
     0.5 * (ca + cb - len) >= radius
 }
 
+/// Sweep tests (Delaunay shortcut candidates, the vertices of the chains
+/// that Douglas-Peucker simplifies) from which they run on both cores. A
+/// sweep test on a map costs about a microsecond; below a few hundred the
+/// hand-over to the second thread costs more than it saves, so rooms and
+/// the small fixture maps stay on one thread.
+pub(crate) const PARALLEL_SWEEPS: usize = 1024;
+
+/// GVD vertices whose clearance is needed from which those clearance
+/// queries run on both cores (a query costs a tenth of a sweep test).
+pub(crate) const PARALLEL_VERTICES: usize = 8192;
+
+/// `keep(item)` for every item, on both cores (rayon) when `parallel` and
+/// the pool has more than one thread; the answers in the items' order, so
+/// the caller's result is the same on any number of threads.
+fn map_in_order<T: Sync, R: Send>(
+    items: &[T],
+    parallel: bool,
+    keep: impl Fn(&T) -> R + Sync + Send,
+) -> Vec<R> {
+    if parallel && rayon::current_num_threads() > 1 {
+        #[cfg(test)]
+        tests::PARALLEL_RUNS.with(|c| c.set(c.get() + 1));
+        use rayon::prelude::*;
+        items.par_iter().map(keep).collect()
+    } else {
+        items.iter().map(keep).collect()
+    }
+}
+
 fn add_shortcuts(g: &mut MovementGraph, set: &ObstacleSet, footprint: &Footprint) {
     let existing: BTreeSet<(u32, u32)> = g.edges.iter().map(|e| (e.0, e.1)).collect();
     let tri = triangulate(&g.points);
+    let candidates: Vec<[u32; 2]> =
+        tri.edges.into_iter().filter(|[a, b]| !existing.contains(&(*a, *b))).collect();
+    let (points, clearance) = (&g.points, &g.clearance);
+    let free = map_in_order(&candidates, candidates.len() >= PARALLEL_SWEEPS, |&[a, b]| {
+        let (pa, pb) = (points[a as usize], points[b as usize]);
+        let (ca, cb) = (clearance[a as usize], clearance[b as usize]);
+        free_by_clearance(ca, cb, (pb - pa).norm(), footprint.radius()) || set.sweep_free(&pa, &pb, footprint)
+    });
     let mut added = 0;
-    let mut tested = 0;
-    for [a, b] in tri.edges {
-        if existing.contains(&(a, b)) {
-            continue;
-        }
-        tested += 1;
-        let (pa, pb) = (g.points[a as usize], g.points[b as usize]);
-        let (ca, cb) = (g.clearance[a as usize], g.clearance[b as usize]);
-        if free_by_clearance(ca, cb, (pb - pa).norm(), footprint.radius())
-            || set.sweep_free(&pa, &pb, footprint)
-        {
+    for (&[a, b], free) in candidates.iter().zip(free) {
+        if free {
             g.edges.push((a, b, MoveEdgeKind::Shortcut));
             added += 1;
         }
     }
-    g.stats.delaunay_candidates = tested;
+    g.stats.delaunay_candidates = candidates.len();
     g.stats.shortcut_edges = added;
 }
 
@@ -184,6 +212,76 @@ mod tests {
         for &(a, b, _) in &g.edges {
             assert!(set.sweep_free(&g.points[a as usize], &g.points[b as usize], &fp));
         }
+    }
+
+    thread_local! {
+        /// How many times [`map_in_order`] took the parallel branch on this thread.
+        pub(super) static PARALLEL_RUNS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+    }
+
+    /// A 40 x 30 m map at 0.05 m (480 000 cells, a ServiceSim office's
+    /// third): walls, rooms with doors, scattered clutter and an unknown corner.
+    fn office_map() -> ObstacleSet {
+        use actgraph_geometry::{CellState, GridClearance, OccupancyGrid, Pose2};
+        let (w, h) = (800usize, 600usize);
+        let mut cells = vec![CellState::Free; w * h];
+        for iy in 0..h {
+            for ix in 0..w {
+                let wall = ix < 2 || iy < 2 || ix >= w - 2 || iy >= h - 2;
+                let partition = (ix % 80 == 0 && iy % 60 > 12) || (iy % 120 == 0 && ix % 80 > 14);
+                let clutter = (ix * 7919 + iy * 104_729) % 1009 < 3;
+                cells[iy * w + ix] = if ix > 700 && iy > 500 {
+                    CellState::Unknown
+                } else if wall || partition || clutter {
+                    CellState::Occupied
+                } else {
+                    CellState::Free
+                };
+            }
+        }
+        let grid = OccupancyGrid::new(w, h, 0.05, Pose2::new(-3.0, -2.0, 0.0), cells).unwrap();
+        ObstacleSet::new(Vec::new(), None, Some(std::sync::Arc::new(GridClearance::new(grid))), 1.0)
+    }
+
+    #[test]
+    fn a_map_graph_is_the_same_on_one_thread_and_on_two() {
+        let fp = Footprint::circle(0.22).unwrap();
+        let settings = MovementSettings::default();
+        let set = office_map();
+        // the graph and how often the parallel branch ran, on a pool of `threads`
+        let on = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| {
+                PARALLEL_RUNS.with(|c| c.set(0));
+                let g = build_movement_graph(&set, &fp, &settings);
+                (g, PARALLEL_RUNS.with(|c| c.get()))
+            })
+        };
+        let ((one, runs1), (two, runs2)) = (on(1), on(2));
+        // the map is large enough for all three parallel parts: GVD vertex
+        // clearances, Douglas-Peucker chains, Delaunay shortcuts
+        assert_eq!((runs1, runs2), (0, 3), "parallel runs on one thread and on two");
+        assert!(one.stats.delaunay_candidates >= PARALLEL_SWEEPS, "{:?}", one.stats);
+        assert!(one.points.len() > 1000, "{} nodes", one.points.len());
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let xy =
+            |g: &MovementGraph| g.points.iter().map(|p| (p.x.to_bits(), p.y.to_bits())).collect::<Vec<_>>();
+        assert_eq!(xy(&one), xy(&two), "node positions");
+        assert_eq!(bits(&one.clearance), bits(&two.clearance), "node clearances");
+        assert_eq!(one.kinds, two.kinds, "node kinds");
+        assert_eq!(one.edges, two.edges, "edges");
+        assert_eq!(one.stats, two.stats, "counts");
+    }
+
+    #[test]
+    fn small_graphs_stay_on_one_thread() {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        let runs = pool.install(|| {
+            PARALLEL_RUNS.with(|c| c.set(0));
+            build_movement_graph(&corridor(), &Footprint::circle(0.2).unwrap(), &MovementSettings::default());
+            PARALLEL_RUNS.with(|c| c.get())
+        });
+        assert_eq!(runs, 0);
     }
 
     #[test]

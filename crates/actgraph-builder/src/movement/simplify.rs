@@ -93,22 +93,9 @@ pub fn simplify(
     let adj = adjacency(n, &g.edges, &alive);
     let key: Vec<bool> = adj.iter().map(|a| a.len() != 2).collect();
     let mut edge_done = vec![false; g.edges.len()];
-    let mut out_index = vec![u32::MAX; n];
-    let mut out = Simplified::default();
-    let mut node = |v: u32, out: &mut Simplified| -> u32 {
-        if out_index[v as usize] == u32::MAX {
-            out.points.push(g.points[v as usize]);
-            out.clearance.push(g.clearance[v as usize]);
-            out_index[v as usize] = (out.points.len() - 1) as u32;
-        }
-        out_index[v as usize]
-    };
 
-    let walk = |start: u32,
-                first_edge: u32,
-                out: &mut Simplified,
-                edge_done: &mut Vec<bool>,
-                node: &mut dyn FnMut(u32, &mut Simplified) -> u32| {
+    // the chains between junctions (and leaves), walked in index order
+    let walk = |start: u32, first_edge: u32, edge_done: &mut Vec<bool>| -> Vec<u32> {
         let mut chain = vec![start];
         let (mut v, mut e) = (start, first_edge);
         loop {
@@ -127,26 +114,16 @@ pub fn simplify(
                 None => break,
             }
         }
-        let pts: Vec<Point> = chain.iter().map(|&v| g.points[v as usize]).collect();
-        let clr: Vec<f64> = chain.iter().map(|&v| g.clearance[v as usize]).collect();
-        let mut keep = Vec::new();
-        let chain_ref = Chain { pts: &pts, clearance: &clr };
-        douglas_peucker(&chain_ref, 0, pts.len() - 1, set, footprint, settings, &mut keep);
-        for (i, j) in keep {
-            let (a, b) = (node(chain[i], out), node(chain[j], out));
-            if a != b {
-                out.edges.push([a.min(b), a.max(b)]);
-            }
-        }
+        chain
     };
-
+    let mut chains = Vec::new();
     for v in 0..n as u32 {
         if !key[v as usize] {
             continue;
         }
         for &e in &adj[v as usize] {
             if !edge_done[e as usize] {
-                walk(v, e, &mut out, &mut edge_done, &mut node);
+                chains.push(walk(v, e, &mut edge_done));
             }
         }
     }
@@ -154,7 +131,38 @@ pub fn simplify(
     for v in 0..n as u32 {
         for &e in &adj[v as usize] {
             if !edge_done[e as usize] {
-                walk(v, e, &mut out, &mut edge_done, &mut node);
+                chains.push(walk(v, e, &mut edge_done));
+            }
+        }
+    }
+
+    // each chain's Douglas-Peucker pieces (their sweep tests on both cores
+    // for large graphs), then the nodes and edges in chain order, so the
+    // result does not depend on the number of threads
+    let parallel = chains.iter().map(Vec::len).sum::<usize>() >= super::PARALLEL_SWEEPS;
+    let pieces = super::map_in_order(&chains, parallel, |chain| {
+        let pts: Vec<Point> = chain.iter().map(|&v| g.points[v as usize]).collect();
+        let clr: Vec<f64> = chain.iter().map(|&v| g.clearance[v as usize]).collect();
+        let mut keep = Vec::new();
+        let chain_ref = Chain { pts: &pts, clearance: &clr };
+        douglas_peucker(&chain_ref, 0, pts.len() - 1, set, footprint, settings, &mut keep);
+        keep
+    });
+    let mut out_index = vec![u32::MAX; n];
+    let mut out = Simplified::default();
+    let mut node = |v: u32, out: &mut Simplified| -> u32 {
+        if out_index[v as usize] == u32::MAX {
+            out.points.push(g.points[v as usize]);
+            out.clearance.push(g.clearance[v as usize]);
+            out_index[v as usize] = (out.points.len() - 1) as u32;
+        }
+        out_index[v as usize]
+    };
+    for (chain, keep) in chains.iter().zip(pieces) {
+        for (i, j) in keep {
+            let (a, b) = (node(chain[i], &mut out), node(chain[j], &mut out));
+            if a != b {
+                out.edges.push([a.min(b), a.max(b)]);
             }
         }
     }
