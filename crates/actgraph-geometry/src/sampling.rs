@@ -32,8 +32,10 @@ pub fn boundary_sites(set: &ObstacleSet, spacing: f64) -> Vec<Point> {
         // map sites beyond the bounds wall are never nearer than the wall
         // (a windowed set cuts a large map down to the window)
         let keep = set.extent().inflated(2.0 * g.grid().resolution());
-        out.extend(g.boundary_cell_centers().filter(|p| keep.contains(p)));
-        out.extend(g.grid().edge_sites().into_iter().filter(|p| keep.contains(p)));
+        // (both read only the rows and columns near `keep`: a local patch's
+        // windowed set samples its window, not the whole map)
+        out.extend(g.boundary_cell_centers_within(&keep));
+        out.extend(g.grid().edge_sites_within(&keep));
     }
     out
 }

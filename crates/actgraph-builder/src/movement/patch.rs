@@ -16,6 +16,15 @@
 //! clearance measured again and are dropped below the footprint radius,
 //! and the prior edges whose swept box reaches a new obstacle are swept
 //! again; the window then covers both the freed and the occupied boxes.
+//!
+//! The work follows the window, not the map: the local graph samples only
+//! the window's map cells (`GridClearance::boundary_cell_centers_within`),
+//! a local node is merged only against the prior nodes near the window, a
+//! local edge is checked only against the prior edges between those, and
+//! the stitching triangulates only the nodes near the window (checked to
+//! give the whole set's Delaunay edges at the new nodes, see
+//! `new_node_delaunay_edges`). What stays linear in the graph is copying
+//! its arrays and one pass over its nodes and edges with a box test.
 
 use super::{MoveEdgeKind, MovementGraph, build_movement_graph, free_by_clearance};
 use crate::settings::MovementSettings;
@@ -81,18 +90,32 @@ pub fn patch_movement_graph_change(
     let mut g =
         if occupied.is_empty() { prior.clone() } else { without_blocked(prior, set, occupied, footprint) };
     let n0 = g.points.len() as u32;
+    let m0 = g.edges.len();
+    // the prior nodes a local node (inside the window) can merge into, by index
+    let reach = window.inflated(MERGE);
+    let near: Vec<u32> = (0..n0).filter(|&j| reach.contains(&g.points[j as usize])).collect();
     // local node -> merged index
     let mut map: Vec<u32> = Vec::with_capacity(local.points.len());
     for (i, p) in local.points.iter().enumerate() {
-        let near = (0..n0).find(|&j| (g.points[j as usize] - p).norm() < MERGE);
-        map.push(near.unwrap_or_else(|| {
+        let merged = near.iter().copied().find(|&j| (g.points[j as usize] - p).norm() < MERGE);
+        map.push(merged.unwrap_or_else(|| {
             g.points.push(*p);
             g.clearance.push(local.clearance[i]);
             g.kinds.push(local.kinds[i]);
             g.points.len() as u32 - 1
         }));
     }
-    let mut existing: BTreeSet<(u32, u32)> = g.edges.iter().map(|e| (e.0, e.1)).collect();
+    // the prior edges a local edge can repeat: both ends merged, so both near
+    // (the prior edges are sorted by their first end)
+    let mut existing: BTreeSet<(u32, u32)> = BTreeSet::new();
+    for &a in &near {
+        let from = g.edges.partition_point(|e| e.0 < a);
+        for e in g.edges[from..].iter().take_while(|e| e.0 == a) {
+            if near.binary_search(&e.1).is_ok() {
+                existing.insert((e.0, e.1));
+            }
+        }
+    }
     for &(la, lb, kind) in &local.edges {
         let (a, b) = (map[la as usize], map[lb as usize]);
         let key = (a.min(b), a.max(b));
@@ -108,11 +131,10 @@ pub fn patch_movement_graph_change(
         g.edges.push((key.0, key.1, kind));
     }
     // stitch the new nodes to their Delaunay neighbours
-    let tri = triangulate(&g.points);
     let r = footprint.radius();
     let mut stitched = 0;
-    for [a, b] in tri.edges {
-        if (a < n0 && b < n0) || existing.contains(&(a, b)) {
+    for [a, b] in new_node_delaunay_edges(&g.points, n0, &window) {
+        if existing.contains(&(a, b)) {
             continue;
         }
         let (pa, pb) = (g.points[a as usize], g.points[b as usize]);
@@ -123,7 +145,11 @@ pub fn patch_movement_graph_change(
             stitched += 1;
         }
     }
-    g.edges.sort_unstable_by_key(|e| (e.0, e.1));
+    // the prior edges are sorted and the added ones new: merge them in
+    let mut added = g.edges.split_off(m0);
+    added.sort_unstable_by_key(|e| (e.0, e.1));
+    let prior_edges = std::mem::take(&mut g.edges);
+    g.edges = merge_sorted(prior_edges, added);
     g.stats.reused_nodes = n0 as usize;
     g.stats.gvd_nodes += local.stats.gvd_nodes;
     g.stats.corner_nodes += local.stats.corner_nodes;
@@ -131,6 +157,116 @@ pub fn patch_movement_graph_change(
     g.stats.delaunay_candidates += local.stats.delaunay_candidates;
     g.stats.shortcut_edges += local.stats.shortcut_edges + stitched;
     Some(g)
+}
+
+/// Two edge lists sorted by their ends, with no edge in both, as one.
+fn merge_sorted(
+    a: Vec<(u32, u32, MoveEdgeKind)>,
+    b: Vec<(u32, u32, MoveEdgeKind)>,
+) -> Vec<(u32, u32, MoveEdgeKind)> {
+    let mut out = Vec::with_capacity(a.len() + b.len());
+    let (mut i, mut j) = (0, 0);
+    while i < a.len() && j < b.len() {
+        if (a[i].0, a[i].1) <= (b[j].0, b[j].1) {
+            out.push(a[i]);
+            i += 1;
+        } else {
+            out.push(b[j]);
+            j += 1;
+        }
+    }
+    out.extend_from_slice(&a[i..]);
+    out.extend_from_slice(&b[j..]);
+    out
+}
+
+/// The edges `[a, b]` (`a < b`, sorted) of the Delaunay triangulation of
+/// all `points` that end at a new node (index `>= n0`; the new nodes lie
+/// in `window`), found from the triangulation of the points near the
+/// window only. A triangle of that smaller triangulation is one of the
+/// whole set's when its circumcircle holds none of the points left out,
+/// which is sure when the circle lies inside the area whose points were
+/// all taken. So the new nodes' triangles are checked for that (and for a
+/// closed fan: a new node on the small triangulation's hull may have
+/// neighbours outside), and the area doubles until they pass; at worst it
+/// is the whole set, triangulated as it is. The work is proportional to
+/// the points near the window, not to the graph.
+fn new_node_delaunay_edges(points: &[Point], n0: u32, window: &Aabb) -> Vec<[u32; 2]> {
+    let n = points.len() as u32;
+    if n0 == n {
+        return Vec::new();
+    }
+    let all = Aabb::from_points(points.iter()).expect("new nodes");
+    let mut margin = 2.0 * window.width().max(window.height()).max(1.0);
+    loop {
+        let area = window.inflated(margin);
+        let whole = area.contains(&all.min) && area.contains(&all.max);
+        let subset: Vec<u32> = if whole {
+            (0..n).collect()
+        } else {
+            (0..n).filter(|&i| i >= n0 || area.contains(&points[i as usize])).collect()
+        };
+        let pts: Vec<Point> = subset.iter().map(|&i| points[i as usize]).collect();
+        let tri = triangulate(&pts);
+        let first_new = subset.partition_point(|&i| i < n0) as u32;
+        if !whole && !stars_are_delaunay(&pts, &tri, first_new, &area) {
+            margin *= 2.0;
+            continue;
+        }
+        let mut out: Vec<[u32; 2]> = tri
+            .edges
+            .iter()
+            .filter(|[a, b]| *a >= first_new || *b >= first_new)
+            .map(|&[a, b]| {
+                let (ga, gb) = (subset[a as usize], subset[b as usize]);
+                [ga.min(gb), ga.max(gb)]
+            })
+            .collect();
+        out.sort_unstable();
+        return out;
+    }
+}
+
+/// Whether every triangle at a point `>= first_new` of `tri` has its
+/// circumcircle inside `area`, and every edge at such a point has a
+/// triangle on both sides (the point is not on the hull).
+fn stars_are_delaunay(
+    pts: &[Point],
+    tri: &actgraph_geometry::delaunay::Triangulation,
+    first_new: u32,
+    area: &Aabb,
+) -> bool {
+    let mut sides: std::collections::HashMap<[u32; 2], u8> = std::collections::HashMap::new();
+    for t in &tri.triangles {
+        if !t.iter().any(|&v| v >= first_new) {
+            continue;
+        }
+        let [a, b, c] = t.map(|v| pts[v as usize]);
+        let (bx, by) = (b.x - a.x, b.y - a.y);
+        let (cx, cy) = (c.x - a.x, c.y - a.y);
+        let d = 2.0 * (bx * cy - by * cx);
+        if d == 0.0 {
+            return false;
+        }
+        let (b2, c2) = (bx * bx + by * by, cx * cx + cy * cy);
+        let (ux, uy) = ((cy * b2 - by * c2) / d, (bx * c2 - cx * b2) / d);
+        let (centre, radius) = (Point::new(a.x + ux, a.y + uy), ux.hypot(uy) * (1.0 + 1e-9) + 1e-9);
+        let disc = Aabb::new(
+            Point::new(centre.x - radius, centre.y - radius),
+            Point::new(centre.x + radius, centre.y + radius),
+        );
+        if !(area.contains(&disc.min) && area.contains(&disc.max)) {
+            return false;
+        }
+        for k in 0..3 {
+            let (u, v) = (t[k], t[(k + 1) % 3]);
+            if u >= first_new || v >= first_new {
+                *sides.entry([u.min(v), u.max(v)]).or_insert(0) += 1;
+            }
+        }
+    }
+    // every edge at a new point (in the triangulation's edge list) has two triangles
+    tri.edges.iter().filter(|[a, b]| *a >= first_new || *b >= first_new).all(|e| sides.get(e) == Some(&2))
 }
 
 /// `prior` without the nodes and edges that the obstacles in the
@@ -282,6 +418,160 @@ mod tests {
                 .iter()
                 .any(|&(a, b, _)| (full.points[a as usize].x < 2.0) != (full.points[b as usize].x < 2.0))
         );
+    }
+
+    /// The new nodes' Delaunay edges from the triangulation near the
+    /// window are those of the whole set's triangulation.
+    #[test]
+    fn the_local_stitching_triangulation_agrees_with_the_whole_one() {
+        let mut k = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            k = k.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            (k >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..20 {
+            // prior nodes scattered over 40 x 30 m (some cases sparse), new ones in a window
+            let n0 = if case % 4 == 0 { 40 } else { 2000 };
+            let mut pts: Vec<Point> = (0..n0).map(|_| Point::new(40.0 * next(), 30.0 * next())).collect();
+            let (wx, wy) = (3.0 + 30.0 * next(), 3.0 + 20.0 * next());
+            let window = Aabb::new(Point::new(wx, wy), Point::new(wx + 2.0, wy + 1.5));
+            for _ in 0..25 {
+                pts.push(Point::new(wx + 2.0 * next(), wy + 1.5 * next()));
+            }
+            let n0 = n0 as u32;
+            let whole: Vec<[u32; 2]> =
+                triangulate(&pts).edges.into_iter().filter(|[a, b]| *a >= n0 || *b >= n0).collect();
+            assert!(!whole.is_empty());
+            assert_eq!(new_node_delaunay_edges(&pts, n0, &window), whole, "case {case}");
+        }
+        assert!(
+            new_node_delaunay_edges(
+                &[Point::new(0.0, 0.0)],
+                1,
+                &Aabb::new(Point::new(0.0, 0.0), Point::new(1.0, 1.0))
+            )
+            .is_empty()
+        );
+    }
+
+    /// The patch as it was before its work was made local (linear merge
+    /// scan, every prior edge in the set, the whole set triangulated): the
+    /// local version must give exactly this graph.
+    fn reference_patch(
+        prior: &MovementGraph,
+        set: &ObstacleSet,
+        freed: &[Aabb],
+        occupied: &[Aabb],
+        footprint: &Footprint,
+        settings: &MovementSettings,
+    ) -> Option<MovementGraph> {
+        let changed: Vec<Aabb> = freed.iter().chain(occupied).copied().collect();
+        let window = patch_window(set, &changed, footprint, settings)?;
+        let e = set.extent();
+        if window.width() * window.height() > settings.patch_max_fraction * e.width() * e.height() {
+            return None;
+        }
+        let local = build_movement_graph(&set.windowed(&window), footprint, settings);
+        let mut g = if occupied.is_empty() {
+            prior.clone()
+        } else {
+            without_blocked(prior, set, occupied, footprint)
+        };
+        let n0 = g.points.len() as u32;
+        let mut map = Vec::new();
+        for (i, p) in local.points.iter().enumerate() {
+            let near = (0..n0).find(|&j| (g.points[j as usize] - p).norm() < MERGE);
+            map.push(near.unwrap_or_else(|| {
+                g.points.push(*p);
+                g.clearance.push(local.clearance[i]);
+                g.kinds.push(local.kinds[i]);
+                g.points.len() as u32 - 1
+            }));
+        }
+        let mut existing: BTreeSet<(u32, u32)> = g.edges.iter().map(|e| (e.0, e.1)).collect();
+        for &(la, lb, kind) in &local.edges {
+            let (a, b) = (map[la as usize], map[lb as usize]);
+            let key = (a.min(b), a.max(b));
+            if a == b || existing.contains(&key) {
+                continue;
+            }
+            let moved = a < n0 || b < n0;
+            if moved && !set.sweep_free(&g.points[a as usize], &g.points[b as usize], footprint) {
+                continue;
+            }
+            existing.insert(key);
+            g.edges.push((key.0, key.1, kind));
+        }
+        let r = footprint.radius();
+        for [a, b] in triangulate(&g.points).edges {
+            if (a < n0 && b < n0) || existing.contains(&(a, b)) {
+                continue;
+            }
+            let (pa, pb) = (g.points[a as usize], g.points[b as usize]);
+            let (ca, cb) = (g.clearance[a as usize], g.clearance[b as usize]);
+            if free_by_clearance(ca, cb, (pb - pa).norm(), r) || set.sweep_free(&pa, &pb, footprint) {
+                existing.insert((a, b));
+                g.edges.push((a, b, MoveEdgeKind::Shortcut));
+            }
+        }
+        g.edges.sort_unstable_by_key(|e| (e.0, e.1));
+        Some(g)
+    }
+
+    /// A 24 x 18 m map at 0.05 m: rooms with doors and scattered clutter.
+    fn map() -> ObstacleSet {
+        use actgraph_geometry::{CellState, GridClearance, OccupancyGrid, Pose2};
+        let (w, h) = (480usize, 360usize);
+        let mut cells = vec![CellState::Free; w * h];
+        for iy in 0..h {
+            for ix in 0..w {
+                let wall = ix < 2 || iy < 2 || ix >= w - 2 || iy >= h - 2;
+                let partition = (ix % 120 == 0 && iy % 90 > 16) || (iy == 180 && ix % 120 > 18);
+                let clutter = (ix * 7919 + iy * 104_729) % 1009 < 2;
+                cells[iy * w + ix] =
+                    if wall || partition || clutter { CellState::Occupied } else { CellState::Free };
+            }
+        }
+        let grid = OccupancyGrid::new(w, h, 0.05, Pose2::new(-2.0, -1.0, 0.0), cells).unwrap();
+        ObstacleSet::new(Vec::new(), None, Some(std::sync::Arc::new(GridClearance::new(grid))), 1.0)
+    }
+
+    #[test]
+    fn the_local_patch_is_the_patch_of_before() {
+        let fp = Footprint::circle(0.22).unwrap();
+        let settings = MovementSettings::default();
+        let base = map();
+        let prior = build_movement_graph(&base, &fp, &settings);
+        let e = base.extent();
+        let mut patched = 0;
+        for k in 0..12 {
+            let (u, v) =
+                (0.05 + 0.9 * ((k * 37 % 12) as f64 / 12.0), 0.05 + 0.9 * ((k * 5 % 12) as f64 / 12.0));
+            let c = Point::new(e.min.x + u * e.width(), e.min.y + v * e.height());
+            let person = Obstacle::new(
+                "person",
+                ObstacleKind::Object,
+                PlacedShape::Circle { center: c, radius: 0.25 },
+            );
+            let occupied = [person.aabb];
+            let set = base.with_extra(vec![person]);
+            let got = patch_movement_graph_change(&prior, &set, &[], &occupied, &fp, &settings);
+            let want = reference_patch(&prior, &set, &[], &occupied, &fp, &settings);
+            let (Some(got), Some(want)) = (got, want) else { panic!("person {k}: a local change") };
+            assert_eq!(got.points, want.points, "person {k}: nodes");
+            assert_eq!(got.clearance, want.clearance, "person {k}: clearances");
+            assert_eq!(got.edges, want.edges, "person {k}: edges");
+            assert!(got.points.len() > prior.points.len() / 2);
+            patched += 1;
+        }
+        assert_eq!(patched, 12);
+    }
+
+    #[test]
+    fn merging_keeps_the_order() {
+        let e = |a, b| (a, b, MoveEdgeKind::Gvd);
+        let merged = merge_sorted(vec![e(0, 1), e(0, 5), e(3, 4)], vec![e(0, 2), e(1, 9), e(7, 8)]);
+        assert_eq!(merged, vec![e(0, 1), e(0, 2), e(0, 5), e(1, 9), e(3, 4), e(7, 8)]);
     }
 
     #[test]

@@ -297,6 +297,24 @@ impl GridClearance {
         self.sites.iter().map(|&(ix, iy)| self.grid.cell_center(i64::from(ix), i64::from(iy)))
     }
 
+    /// [`Self::boundary_cell_centers`] that lie in `area`, in the same
+    /// order: the sites are sorted by row and column, so only the rows and
+    /// columns that can hold a centre in `area` are read (a binary search
+    /// per row), and the work is proportional to `area`, not to the map.
+    pub fn boundary_cell_centers_within<'a>(&'a self, area: &'a Aabb) -> impl Iterator<Item = Point> + 'a {
+        let (x0, x1, y0, y1) = self.grid.cell_range(area);
+        let sites = &self.sites;
+        // no rows when the range is empty (an area off the grid in x)
+        let rows = y0..=if x0 > x1 { y0 - 1 } else { y1 };
+        rows.flat_map(move |iy| {
+            let lo = sites.partition_point(|&(x, y)| (i64::from(y), i64::from(x)) < (iy, x0));
+            let hi = sites.partition_point(|&(x, y)| (i64::from(y), i64::from(x)) <= (iy, x1));
+            sites[lo..hi].iter()
+        })
+        .map(|&(ix, iy)| self.grid.cell_center(i64::from(ix), i64::from(iy)))
+        .filter(move |p| area.contains(p))
+    }
+
     /// Whether the grid-frame segment `ab` keeps a distance of at least `r`
     /// from every boundary square (exact; endpoints assumed outside blocked cells).
     fn segment_clear_of_boundary(&self, a: &Point, b: &Point, r: f64) -> bool {
@@ -560,6 +578,39 @@ mod tests {
         let two = distance_transform(&mask, win, 0.05, true);
         assert_eq!(one, two);
         assert_eq!(boundary_cells(&mask, win, &g, false), boundary_cells(&mask, win, &g, true));
+    }
+
+    #[test]
+    fn sites_within_an_area_are_the_filtered_sites_in_order() {
+        for yaw in [0.0, 0.4] {
+            let mut g = scattered(83, 41);
+            g = OccupancyGrid::new(
+                g.width(),
+                g.height(),
+                0.05,
+                Pose2::new(-0.3, 0.7, yaw),
+                g.cells().to_vec(),
+            )
+            .unwrap();
+            let c = GridClearance::new(g.clone());
+            let all: Vec<Point> = c.boundary_cell_centers().collect();
+            assert!(all.len() > 100);
+            for (k, area) in [
+                Aabb::new(Point::new(0.1, 0.8), Point::new(1.3, 1.9)),
+                Aabb::new(Point::new(-5.0, -5.0), Point::new(9.0, 9.0)),
+                Aabb::new(Point::new(1.0, 1.0), Point::new(1.01, 1.01)),
+                Aabb::new(Point::new(20.0, 20.0), Point::new(21.0, 21.0)),
+            ]
+            .iter()
+            .enumerate()
+            {
+                let expected: Vec<Point> = all.iter().copied().filter(|p| area.contains(p)).collect();
+                let got: Vec<Point> = c.boundary_cell_centers_within(area).collect();
+                assert_eq!(got, expected, "area {k}, yaw {yaw}");
+                let edge: Vec<Point> = g.edge_sites().into_iter().filter(|p| area.contains(p)).collect();
+                assert_eq!(g.edge_sites_within(area), edge, "edge sites, area {k}, yaw {yaw}");
+            }
+        }
     }
 
     #[test]

@@ -155,6 +155,57 @@ impl OccupancyGrid {
         out
     }
 
+    /// The cells `(x0, x1, y0, y1)` (inclusive, may reach outside the grid)
+    /// whose squares can hold a map-frame point of `area`: the grid-frame
+    /// box of its corners. Empty (`x0 > x1`) when `area` is not finite.
+    pub(crate) fn cell_range(&self, area: &Aabb) -> (i64, i64, i64, i64) {
+        let corners =
+            [area.min, Point::new(area.max.x, area.min.y), area.max, Point::new(area.min.x, area.max.y)]
+                .map(|c| self.to_grid_frame(&c));
+        let Some(b) = Aabb::from_points(corners.iter()) else { return (0, -1, 0, -1) };
+        if !(b.min.x.is_finite() && b.min.y.is_finite() && b.max.x.is_finite() && b.max.y.is_finite()) {
+            return (0, -1, 0, -1);
+        }
+        // a cell reaches one past the grid on each side (the edge sites'
+        // virtual cells); clamping keeps a huge area from looping long
+        let (w, h) = (self.width as f64, self.height as f64);
+        let cell = |v: f64, n: f64| (v / self.resolution).floor().clamp(-2.0, n + 1.0) as i64;
+        (cell(b.min.x, w), cell(b.max.x, w), cell(b.min.y, h), cell(b.max.y, h))
+    }
+
+    /// [`Self::edge_sites`] that lie in `area`, in the same order; only the
+    /// edge cells beside `area` are read.
+    pub fn edge_sites_within(&self, area: &Aabb) -> Vec<Point> {
+        let mut out = Vec::new();
+        let (x0, x1, y0, y1) = self.cell_range(area);
+        if x0 > x1 || y0 > y1 {
+            return out;
+        }
+        let (w, h) = (self.width as i64, self.height as i64);
+        let mut keep = |p: Point| {
+            if area.contains(&p) {
+                out.push(p);
+            }
+        };
+        for ix in x0.max(0)..=x1.min(w - 1) {
+            if y0 <= -1 && !self.is_blocked(ix, 0) {
+                keep(self.cell_center(ix, -1));
+            }
+            if y1 >= h && !self.is_blocked(ix, h - 1) {
+                keep(self.cell_center(ix, h));
+            }
+        }
+        for iy in y0.max(0)..=y1.min(h - 1) {
+            if x0 <= -1 && !self.is_blocked(0, iy) {
+                keep(self.cell_center(-1, iy));
+            }
+            if x1 >= w && !self.is_blocked(w - 1, iy) {
+                keep(self.cell_center(w, iy));
+            }
+        }
+        out
+    }
+
     /// Map-frame centres of the virtual cells just outside the grid next to
     /// a free edge cell: the map's outer edge as Voronoi sites.
     pub fn edge_sites(&self) -> Vec<Point> {
