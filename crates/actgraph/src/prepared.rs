@@ -22,6 +22,48 @@
 //!   `patch_max_fraction` of the map. Such a plan is valid (every edge
 //!   swept free) but its graph is not the fresh build's of the changed
 //!   scene, so its cost may differ a little (`docs/performance.md`).
+//!
+//! What a query costs:
+//!
+//! * **without changes** nothing of the map is computed again: the start
+//!   and goal are linked to the prepared graph (their nearest nodes, the
+//!   sweep tests of those links) and the graph is searched. The graph the
+//!   query returns ([`Built::graph`], owned by its [`Planned`]) is the
+//!   prepared one with the two nodes and their links appended, so its node
+//!   and edge arrays are copied: `Built::graph` is a plain, owned
+//!   [`ActionGraph`] that the reports, figures and the Python package read,
+//!   and sharing its arrays would change that type. The copy is a memory
+//!   copy plus one small string per edge (its `movement` label), about a
+//!   tenth of what linking and searching the ServiceSim office's graph
+//!   costs; the one-shot plan ([`crate::Session::plan`]) moves the graph
+//!   instead of copying it. The query's obstacle set is a copy of the
+//!   prepared one whose map (the grid and its exact distance transform) is
+//!   shared behind an `Arc`;
+//! * **with changes** the prepared graph is patched in a window around the
+//!   changed objects: the sampling, Voronoi diagram, clearance and sweep
+//!   tests and the Delaunay stitching all run on the window (and the nodes
+//!   near it), so their work follows the size of the change, not of the map
+//!   (`movement/patch.rs`); copying the graph's arrays stays linear, at
+//!   memory speed.
+//!
+//! **The HRI obstacle potential is not prepared, because no query reads
+//! it.** The issue asks to prepare "the static part of the HRI obstacle
+//! potential" with the graph. That potential (`actgraph_hri::ObstaclePotential`,
+//! eq. 4.5) is evaluated in two places only: by the `field` and `approach`
+//! commands (`HriSetup::obstacle_potential`, on the HRI grid of a scene with
+//! people), and by the builder when it places the execution positions of
+//! actions that have an action model (`actgraph_hri::action_field`, on a
+//! grid around the target people). A prepared map answers movement-only
+//! graphs (a scene without knowledge, or `--method geometric`, which
+//! places no actions), so none of its queries places an action or
+//! evaluates a field, and a potential prepared here would be computed and
+//! never read. The part of it that depends on the map alone, the map's
+//! exact distance transform (`GridClearance`), is already built once with
+//! the prepared map and shared by every query's obstacle set. Should
+//! prepared maps one day answer knowledge scenes with action models, the
+//! potential of the prepared obstacles over each action's field grid is
+//! what to cache, keyed by that grid, with the changed objects' terms
+//! applied on top.
 
 use crate::session::{Built, Error, Planned, plan_built};
 use actgraph_builder::movement::patch_movement_graph_change;
@@ -169,6 +211,25 @@ impl PreparedMap {
         changes: &[Change],
         check: bool,
     ) -> Result<Built, Error> {
+        self.graph_from(None, start, goal, changes, check)
+    }
+
+    /// The one-shot plan's graph ([`crate::Session::build`]): the map is
+    /// consumed, so its prepared graph is moved into the query's, not copied.
+    pub(crate) fn into_graph(mut self, start: Pose2, goal: Option<Point>) -> Result<Built, Error> {
+        let base = std::mem::take(&mut self.base);
+        self.graph_from(Some(base), start, goal, &[], false)
+    }
+
+    /// [`Self::graph`], with the prepared graph given (moved in) or copied.
+    fn graph_from(
+        &self,
+        base: Option<ActionGraph>,
+        start: Pose2,
+        goal: Option<Point>,
+        changes: &[Change],
+        check: bool,
+    ) -> Result<Built, Error> {
         let t0 = Instant::now();
         let fp = &self.scene.robot.footprint;
         let changed = if changes.is_empty() { None } else { Some(self.apply(changes)?) };
@@ -178,7 +239,7 @@ impl PreparedMap {
         }
         let patched;
         let (mg, mut graph) = match &changed {
-            None => (&self.movement, self.base.clone()),
+            None => (&self.movement, base.unwrap_or_else(|| self.base.clone())),
             Some((set, freed, occupied)) => {
                 patched =
                     patch_movement_graph_change(&self.movement, set, freed, occupied, fp, &self.settings)

@@ -217,8 +217,7 @@ impl Session<'_> {
         let t0 = Instant::now();
         let knowledge = self.knowledge.as_ref().filter(|_| method != Method::Geometric);
         let Some(knowledge) = knowledge else {
-            let mut built =
-                self.prepare_movement().graph(scene.robot.pose, scene.task.goal.position, &[], false)?;
+            let mut built = self.prepare_movement().into_graph(scene.robot.pose, scene.task.goal.position)?;
             built.build_time = t0.elapsed();
             return Ok(built);
         };

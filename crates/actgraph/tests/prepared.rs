@@ -137,9 +137,14 @@ fn swept_free(planned: &Planned, set: &ObstacleSet, scene: &Scene) {
         for st in &s.steps {
             if let (Some(a), Some(b)) = (st.from, st.to) {
                 let (a, b) = (Point::new(a[0], a[1]), Point::new(b[0], b[1]));
-                // the report rounds to micrometres: check with the footprint 1e-6 smaller
-                let fp =
-                    actgraph::geometry::Footprint::circle(scene.robot.footprint.radius() - 2e-6).unwrap();
+                // the report rounds to micrometres: check a disc with the radius 2e-6
+                // smaller (another footprint, such as a box through a door, as it is)
+                let own = &scene.robot.footprint;
+                let fp = if own.is_circle() {
+                    actgraph::geometry::Footprint::circle(own.radius() - 2e-6).unwrap()
+                } else {
+                    own.clone()
+                };
                 assert!(set.sweep_free(&a, &b, &fp), "step {a:?} -> {b:?} collides");
             }
         }
@@ -232,4 +237,77 @@ fn a_person_in_the_small_house_corridor_is_avoided_about_as_well_as_by_a_fresh_b
         (after.strategies[0].cost.expect("feasible"), fresh.strategies[0].cost.expect("feasible"));
     assert!(c_patch >= cost - 1e-9, "a person in the way cannot shorten the path");
     assert!(c_patch <= c_fresh * 1.05, "patched {c_patch} vs fresh {c_fresh}");
+}
+
+/// The scene with `changes` applied to its objects, as a fresh session plans it.
+fn fresh_with(scene: &Scene, f: impl FnOnce(&mut Vec<actgraph::scene::Object>)) -> Planned {
+    let mut s = scene.clone();
+    f(&mut s.objects);
+    planner().session(s).expect("session").plan(Method::Geometric).expect("plans")
+}
+
+#[test]
+fn a_removed_or_moved_chair_is_planned_within_5_percent_of_a_fresh_build() {
+    let m = map("narrow-door.yaml");
+    let scene = m.prepared.scene();
+    let goal = scene.task.goal.position.expect("goal");
+    let cost = |p: &Planned| p.strategies[0].cost.expect("feasible");
+    // removed: the patched graph keeps every prior node and edge, so the plan is as good
+    let removed =
+        m.prepared.plan(scene.robot.pose, goal, &[Change::Remove { id: "chair1".into() }]).expect("plans");
+    assert!(removed.built.obstacles[0].obstacles().all(|o| o.name != "chair1"));
+    swept_free(&removed, &removed.built.obstacles[0], scene);
+    let fresh = fresh_with(scene, |o| o.retain(|o| o.id != "chair1"));
+    assert!(cost(&removed) <= cost(&fresh) * 1.05, "removed: {} vs fresh {}", cost(&removed), cost(&fresh));
+    // moved onto the straight way to the door
+    let to = Pose2::new(2.2, 1.2, 0.0);
+    let moved = m
+        .prepared
+        .plan(scene.robot.pose, goal, &[Change::Move { id: "chair1".into(), pose: to }])
+        .expect("plans");
+    swept_free(&moved, &moved.built.obstacles[0], scene);
+    let fresh = fresh_with(scene, |o| o.iter_mut().filter(|o| o.id == "chair1").for_each(|o| o.pose = to));
+    assert!(cost(&moved) <= cost(&fresh) * 1.05, "moved: {} vs fresh {}", cost(&moved), cost(&fresh));
+    // the patched graph grew from the prepared one (not rebuilt)
+    let stats = moved.built.graph.layers[0].movement;
+    assert!(stats.reused_nodes > 0, "{stats:?}");
+}
+
+#[test]
+fn a_query_after_a_changed_one_is_the_fresh_plan_again() {
+    let m = map("small-house.json");
+    let scene = m.prepared.scene();
+    let goal = scene.task.goal.position.expect("goal");
+    let first = m.prepared.plan(scene.robot.pose, goal, &[]).expect("plans");
+    let p = first.strategies[0].steps[0].to.expect("a movement step");
+    let person = Change::Add {
+        id: "visitor".into(),
+        label: "person".into(),
+        pose: Pose2::new(p[0], p[1], 0.0),
+        shape: Shape::Circle(0.2),
+    };
+    // the person may stand on the start or goal (refused); either way the map is untouched
+    let _ = m.prepared.plan(scene.robot.pose, goal, &[person]);
+    let again = m.prepared.plan(scene.robot.pose, goal, &[]).expect("plans");
+    identical(&first, &again, "after a changed query");
+    let fresh = planner().session(scene.clone()).expect("session").plan(Method::Geometric).expect("plans");
+    identical(&fresh, &again, "fresh");
+}
+
+/// A query without changes copies the prepared graph and appends its own
+/// start and goal: the prepared nodes and edges come first, unchanged.
+#[test]
+fn a_query_without_changes_is_the_prepared_graph_with_its_start_and_goal_appended() {
+    let m = map("turtlebot3-world.json");
+    let scene = m.prepared.scene();
+    let goal = scene.task.goal.position.expect("goal");
+    let planned = m.prepared.plan(scene.robot.pose, goal, &[]).expect("plans");
+    let g = &planned.built.graph;
+    let mg = m.prepared.movement_graph();
+    assert_eq!(g.nodes.len(), mg.points.len() + 2);
+    assert!(g.nodes.iter().zip(&mg.points).all(|(n, p)| n.position == *p));
+    assert_eq!(g.start as usize, mg.points.len());
+    assert!(g.edges[..mg.edges.len()].iter().zip(&mg.edges).all(|(e, m)| (e.from, e.to) == (m.0, m.1)));
+    assert!(g.edges[mg.edges.len()..].iter().all(|e| e.kind == actgraph::builder::EdgeKind::Link));
+    assert_eq!(g.layers[0].movement, mg.stats);
 }

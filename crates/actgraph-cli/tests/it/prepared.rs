@@ -134,3 +134,18 @@ fn a_person_change_is_planned_around_and_bad_query_lines_exit_2_naming_the_line(
     assert_eq!(run.code, Some(2), "{run:#?}");
     assert!(run.stderr.contains("movement-only"), "{}", run.stderr);
 }
+
+#[test]
+fn a_changed_query_leaves_the_next_ones_as_fresh_and_costs_no_less() {
+    let dir = TempDir::new("changed-between");
+    let plain = "{\"start\": [0, 0, 0], \"goal\": [6.0, 2.5]}";
+    let person = "{\"start\": [0, 0, 0], \"goal\": [6.0, 2.5], \"changes\": [{\"add\": {\"id\": \"visitor\", \"label\": \"person\", \"pose\": [3.0, 1.5], \"shape\": {\"circle\": 0.3}}}]}";
+    let q = dir.write("q.jsonl", format!("{plain}\n{person}\n{plain}\n"));
+    let out = stdout_of(&["plan", HOUSE, "--queries", s(&q)], 0);
+    let lines: Vec<Value> = out.lines().map(|l| without_timing(json(l))).collect();
+    assert_eq!(lines.len(), 3, "{out}");
+    assert_eq!(lines[0], lines[2], "the change of line 2 does not stay in the prepared map");
+    let cost = |v: &Value| v["strategies"][0]["cost"].as_f64().expect("a feasible plan");
+    assert!(cost(&lines[1]) >= cost(&lines[0]) - 1e-9, "a person in the way cannot shorten the path");
+    assert_ne!(lines[1]["graph"], lines[0]["graph"], "the changed query has its own (patched) graph");
+}
