@@ -7,7 +7,9 @@
 //! * `cargo xtask peer [--scenes DIR]`: runs the Python peer and actgraph
 //!   side by side on the same scenes (both as cold processes), checks
 //!   feasibility and cost against the peer and the exact reference, and
-//!   prints the tables.
+//!   prints the tables. `cargo xtask peer --grid-astar`: scipy inflation +
+//!   the C++ grid A* pyastar2d against our build + plan on the real ROS
+//!   maps' queries, one shot and reused.
 //! * `cargo xtask refine [--filter TEXT]`: the Clarabel action-position
 //!   refinement on the execution positions of the fixtures' best plans
 //!   (the batch view of `actgraph plan --refine`).

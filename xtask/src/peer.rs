@@ -44,9 +44,15 @@
 //! when it is missing. Our binary is built first with `cargo build
 //! --release -p actgraph-cli`.
 //!
+//! `--grid-astar` runs the other side by side instead: scipy inflation and
+//! the C++ grid A* pyastar2d against our build + plan on the real ROS maps'
+//! start/goal queries, one shot and reused (`peer/grid_astar.rs`).
+//!
 //! Timings need optimised code: a debug build of the xtask (what the
 //! `cargo xtask` alias runs) starts the release build of itself and
 //! hands the job to it.
+
+mod grid_astar;
 
 use actgraph_builder::{Method, MovementSettings};
 use actgraph_hri::field::{Field, evaluate_parallel};
@@ -96,6 +102,15 @@ pub(crate) struct PeerArgs {
     /// visibility test and go without it.
     #[arg(long, default_value_t = 20)]
     pub(crate) reference_timeout: u64,
+    /// Instead of the Python peer: scipy inflation + pyastar2d (C++ grid
+    /// A*) against our build + plan on the real ROS maps' queries
+    /// (`grid_astar.rs`; `--repeat`, `--json` and `--venv` apply, the venv
+    /// default being `target/grid-astar-venv`).
+    #[arg(long)]
+    pub(crate) grid_astar: bool,
+    /// The query file of `--grid-astar`. Default: `xtask/grid-astar/queries.json`.
+    #[arg(long, requires = "grid_astar")]
+    pub(crate) queries: Option<PathBuf>,
 }
 
 /// Both sides of the field comparison on one scene.
@@ -218,6 +233,9 @@ const TIMING: &str = "both sides as cold processes, each reporting its in-proces
     (build: parsed scene to finished graph); minimum over the runs";
 
 pub(crate) fn run(root: &Path, args: &PeerArgs) -> anyhow::Result<bool> {
+    if args.grid_astar {
+        return grid_astar::run(root, args);
+    }
     if cfg!(debug_assertions) {
         return rerun_release(root);
     }
