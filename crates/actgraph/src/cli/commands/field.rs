@@ -9,12 +9,20 @@ use serde::Serialize;
 use std::path::Path;
 use std::time::Instant;
 
+/// A field grid in the `--json` reports (`field`, `field --action`).
 #[derive(Serialize)]
-struct GridOut {
-    min: [f64; 2],
-    resolution: f64,
-    width: usize,
-    height: usize,
+pub(crate) struct GridOut {
+    pub(crate) min: [f64; 2],
+    pub(crate) resolution: f64,
+    pub(crate) width: usize,
+    pub(crate) height: usize,
+}
+
+impl GridOut {
+    /// The report of `g`.
+    pub(crate) fn of(g: &actgraph_hri::field::FieldGrid) -> Self {
+        Self { min: g.min, resolution: g.resolution, width: g.width, height: g.height }
+    }
 }
 
 #[derive(Serialize)]
@@ -71,7 +79,8 @@ pub(crate) fn setup(
     Ok((scene, setup))
 }
 
-fn r(v: f64, digits: i32) -> f64 {
+/// `v` rounded to `digits` decimals (the reports' precision).
+pub(crate) fn r(v: f64, digits: i32) -> f64 {
     let s = 10f64.powi(digits);
     (v * s).round() / s
 }
@@ -122,12 +131,7 @@ pub(crate) fn compute(scene: &actgraph_scene::Scene, setup: &HriSetup) -> FieldR
         .collect();
     let report = FieldReport {
         scene: scene.name.clone(),
-        grid: GridOut {
-            min: setup.grid.min,
-            resolution: setup.grid.resolution,
-            width: setup.grid.width,
-            height: setup.grid.height,
-        },
+        grid: GridOut::of(&setup.grid),
         minimum: MinimumOut { position: [r(m.x, 6), r(m.y, 6)], value: r(f64::from(field.min_value()), 6) },
         people,
         timing_ms: TimingOut {

@@ -3,6 +3,7 @@
 //! with the candidate execution positions the action graph would get, as
 //! text, JSON and a PNG heat map of the expected reliability.
 
+use super::field::{GridOut, r};
 use crate::cli::context::{Input, load};
 use crate::cli::exit::CliError;
 use actgraph_builder::action_model::{group_members, model_field};
@@ -33,14 +34,6 @@ struct ModelFieldRun {
 }
 
 #[derive(Serialize)]
-struct GridOut {
-    min: [f64; 2],
-    resolution: f64,
-    width: usize,
-    height: usize,
-}
-
-#[derive(Serialize)]
 struct CandidateOut {
     position: [f64; 2],
     yaw: f64,
@@ -66,11 +59,6 @@ struct Report {
     best: Option<CandidateOut>,
     candidates: Vec<CandidateOut>,
     timing_ms: f64,
-}
-
-fn r(v: f64, digits: i32) -> f64 {
-    let s = 10f64.powi(digits);
-    (v * s).round() / s
 }
 
 fn bad(input: &Input<'_>, flag: &str, message: String) -> CliError {
@@ -255,7 +243,7 @@ pub(crate) fn run(
             .map(|(id, p)| PersonOut { id: id.clone(), pose: [r(p.x, 4), r(p.y, 4), r(p.yaw, 4)] })
             .collect(),
         model: knowledge_model,
-        grid: GridOut { min: g.min, resolution: g.resolution, width: g.width, height: g.height },
+        grid: GridOut::of(g),
         best: run.candidates.first().map(candidate_out),
         candidates: run.candidates.iter().map(candidate_out).collect(),
         timing_ms: r(run.field_ms, 3),
