@@ -245,7 +245,13 @@ pub(crate) fn run(root: &Path, args: &PeerArgs) -> anyhow::Result<bool> {
         bail!("the Python peer is not there: {} has no baseline.py", peer.display());
     }
     let venv = args.venv.clone().unwrap_or_else(|| root.join("target/peer-venv"));
-    let python = ensure_venv(&peer, &venv)?;
+    let needs = VenvNeeds {
+        label: "peer",
+        requirements: peer.join("requirements.txt"),
+        imports: "import numpy, scipy, shapely, networkx",
+        packages: "numpy, scipy, shapely and networkx",
+    };
+    let python = ensure_venv(&needs, &venv)?;
     let ours = our_binary(root)?;
     let scenes = scene_list(root, &peer, args.scenes.as_deref())?;
     if scenes.is_empty() {
@@ -391,28 +397,40 @@ fn load_average() -> Option<[f64; 3]> {
     Some([it.next()??, it.next()??, it.next()??])
 }
 
-/// Whether the peer's imports work with `python`.
-fn imports_ok(python: &Path) -> bool {
-    Command::new(python)
-        .args(["-c", "import numpy, scipy, shapely, networkx"])
-        .output()
-        .is_ok_and(|o| o.status.success())
+/// What a Python virtual environment is for: the name in its messages,
+/// its `requirements.txt`, the import line that proves it works, and the
+/// packages named in the error.
+pub(crate) struct VenvNeeds<'a> {
+    /// `peer`, `grid`: the prefix of every line printed.
+    pub(crate) label: &'a str,
+    /// The requirements file pip installs.
+    pub(crate) requirements: PathBuf,
+    /// The import statement checked with `python -c`.
+    pub(crate) imports: &'a str,
+    /// The packages in words, for messages.
+    pub(crate) packages: &'a str,
 }
 
-/// Finds the peer's virtual environment, or creates it; returns its python.
-fn ensure_venv(peer: &Path, venv: &Path) -> anyhow::Result<PathBuf> {
+/// Whether `imports` works with `python`.
+fn imports_ok(python: &Path, imports: &str) -> bool {
+    Command::new(python).args(["-c", imports]).output().is_ok_and(|o| o.status.success())
+}
+
+/// Finds the virtual environment `venv`, or creates it and installs
+/// `needs.requirements` (printing each step and pip's own progress);
+/// returns its python.
+pub(crate) fn ensure_venv(needs: &VenvNeeds<'_>, venv: &Path) -> anyhow::Result<PathBuf> {
+    let (label, req) = (needs.label, &needs.requirements);
     let python = venv.join("bin/python");
-    if python.exists() && imports_ok(&python) {
-        println!("peer: using the virtual environment {}", venv.display());
+    if python.exists() && imports_ok(&python, needs.imports) {
+        println!("{label}: using the virtual environment {}", venv.display());
         return Ok(python);
     }
     if !python.exists() {
-        println!("peer: creating a virtual environment: python3 -m venv {}", venv.display());
-        let status = Command::new("python3")
-            .args(["-m", "venv"])
-            .arg(venv)
-            .status()
-            .context("cannot run python3: the peer needs Python 3 with the venv module")?;
+        println!("{label}: [1/2] creating a virtual environment: python3 -m venv {}", venv.display());
+        let status = Command::new("python3").args(["-m", "venv"]).arg(venv).status().with_context(|| {
+            format!("cannot run python3: the {label} side needs Python 3 with the venv module")
+        })?;
         if !status.success() {
             bail!(
                 "`python3 -m venv {}` failed ({status}); install Python's venv module (Debian: python3-venv)",
@@ -420,28 +438,28 @@ fn ensure_venv(peer: &Path, venv: &Path) -> anyhow::Result<PathBuf> {
             );
         }
     }
-    let req = peer.join("requirements.txt");
-    println!("peer: installing its requirements: {} -m pip install -r {}", python.display(), req.display());
+    println!(
+        "{label}: [2/2] installing its requirements ({}): {} -m pip install -r {}",
+        needs.packages,
+        python.display(),
+        req.display()
+    );
     let status = Command::new(&python)
-        .args(["-m", "pip", "install", "-r"])
-        .arg(&req)
+        .args(["-m", "pip", "install", "--disable-pip-version-check", "--progress-bar", "on", "-r"])
+        .arg(req)
         .status()
         .context("cannot run pip in the virtual environment")?;
-    if !status.success() {
+    if !status.success() || !imports_ok(&python, needs.imports) {
         bail!(
-            "pip could not install the peer's requirements ({status}; see pip's output above). \
-             Install them by hand with `{} -m pip install -r {}`, or pass --venv with an environment \
-             that has numpy, scipy, shapely and networkx",
+            "pip could not install {} ({status}; see pip's output above); install it by hand with \
+             `{} -m pip install -r {}`, or pass --venv with an environment that has {}",
+            req.display(),
             python.display(),
-            req.display()
+            req.display(),
+            needs.packages
         );
     }
-    if !imports_ok(&python) {
-        bail!(
-            "{} still cannot import numpy, scipy, shapely and networkx after pip install",
-            python.display()
-        );
-    }
+    println!("{label}: the virtual environment is ready");
     Ok(python)
 }
 

@@ -173,7 +173,13 @@ pub(crate) fn run(root: &Path, args: &super::PeerArgs) -> anyhow::Result<bool> {
     }
     let script = root.join("xtask/grid-astar");
     let venv = args.venv.clone().unwrap_or_else(|| root.join("target/grid-astar-venv"));
-    let python = ensure_venv(&script, &venv)?;
+    let needs = super::VenvNeeds {
+        label: "grid",
+        requirements: script.join("requirements.txt"),
+        imports: "import numpy, scipy, pyastar2d, PIL, yaml",
+        packages: "numpy, scipy, pyastar2d, pillow and pyyaml",
+    };
+    let python = super::ensure_venv(&needs, &venv)?;
     let load_before = load_average();
     if let Some(l) = load_before {
         println!("load average before: {:.2} {:.2} {:.2}", l[0], l[1], l[2]);
@@ -228,61 +234,6 @@ pub(crate) fn run(root: &Path, args: &super::PeerArgs) -> anyhow::Result<bool> {
         println!("wrote {}", file.display());
     }
     Ok(!rows.is_empty() && passed == rows.len())
-}
-
-/// Finds the grid side's virtual environment, or creates it under
-/// `target/` (as `.ci/run` does for its own), printing each step and
-/// pip's own progress; returns its python.
-fn ensure_venv(script: &Path, venv: &Path) -> anyhow::Result<PathBuf> {
-    let python = venv.join("bin/python");
-    let imports_ok = |python: &Path| {
-        Command::new(python)
-            .args(["-c", "import numpy, scipy, pyastar2d, PIL, yaml"])
-            .output()
-            .is_ok_and(|o| o.status.success())
-    };
-    if python.exists() && imports_ok(&python) {
-        println!("grid: using the virtual environment {}", venv.display());
-        return Ok(python);
-    }
-    if !python.exists() {
-        println!("grid: [1/2] creating a virtual environment: python3 -m venv {}", venv.display());
-        let status = Command::new("python3")
-            .args(["-m", "venv"])
-            .arg(venv)
-            .status()
-            .context("cannot run python3: the grid side needs Python 3 with the venv module")?;
-        if !status.success() {
-            bail!(
-                "`python3 -m venv {}` failed ({status}); install Python's venv module (Debian: python3-venv)",
-                venv.display()
-            );
-        }
-    }
-    let req = script.join("requirements.txt");
-    println!(
-        "grid: [2/2] installing its requirements (numpy, scipy, pyastar2d, pillow, pyyaml; about a minute): \
-         {} -m pip install -r {}",
-        python.display(),
-        req.display()
-    );
-    let status = Command::new(&python)
-        .args(["-m", "pip", "install", "--disable-pip-version-check", "--progress-bar", "on", "-r"])
-        .arg(&req)
-        .status()
-        .context("cannot run pip in the virtual environment")?;
-    if !status.success() || !imports_ok(&python) {
-        bail!(
-            "pip could not install {} ({status}; see pip's output above); install it by hand with \
-             `{} -m pip install -r {}`, or pass --venv with an environment that has numpy, scipy, \
-             pyastar2d, pillow and pyyaml",
-            req.display(),
-            python.display(),
-            req.display()
-        );
-    }
-    println!("grid: the virtual environment is ready");
-    Ok(python)
 }
 
 /// Runs the grid script on every map.
