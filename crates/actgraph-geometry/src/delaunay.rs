@@ -1,10 +1,12 @@
 //! Delaunay triangulations and their Voronoi duals.
 //!
-//! Both are computed with `delaunator` (robust predicates). spade was the
-//! first choice of the design card; on the inputs here (thousands of
-//! regularly sampled wall points, rings of nodes) its bulk load measured
-//! 2-4x slower and was the largest part of graph building, so it is not
-//! used (see `docs/dependencies.md`).
+//! Both are computed with `delaunator` (robust predicates), in the patched
+//! copy of `vendor/delaunator` (the same triangulation, without the hull
+//! walk that made a map free to its edges slow). spade was the first
+//! choice of the design card; on the inputs here (thousands of regularly
+//! sampled wall points, rings of nodes) its bulk load measured 2-4x slower
+//! and was the largest part of graph building, so it is not used (see
+//! `docs/dependencies.md`).
 
 use crate::Point;
 
@@ -119,6 +121,41 @@ mod tests {
         let t = triangulate(&pts);
         assert_eq!(t.triangles.len(), 2);
         assert_eq!(t.edges.len(), 5);
+    }
+
+    /// Sites like a map free to its edges: a lattice of cells inside and
+    /// long straight rows of edge sites around it, the hull that made
+    /// delaunator's hull walk slow (`vendor/delaunator`). The triangulation
+    /// is Delaunay (no site strictly inside a circumcircle), and in debug
+    /// builds the patched hull lookup asserts on every hull flip that it
+    /// found the entry the upstream walk finds.
+    #[test]
+    fn a_map_free_to_its_edges_triangulates_delaunay() {
+        let (w, h) = (60i32, 45i32);
+        let mut pts = Vec::new();
+        for iy in 0..h {
+            for ix in 0..w {
+                // scattered blocked cells, and walls with gaps
+                let k = (ix * 7919 + iy * 104_729) % 97;
+                if k < 9 || (ix == 20 && iy % 15 != 7) {
+                    pts.push(Point::new(0.05 * (f64::from(ix) + 0.5), 0.05 * (f64::from(iy) + 0.5)));
+                }
+            }
+        }
+        for ix in 0..w {
+            pts.push(Point::new(0.05 * (f64::from(ix) + 0.5), -0.025));
+            pts.push(Point::new(0.05 * (f64::from(ix) + 0.5), 0.05 * f64::from(h) + 0.025));
+        }
+        for iy in 0..h {
+            pts.push(Point::new(-0.025, 0.05 * (f64::from(iy) + 0.5)));
+            pts.push(Point::new(0.05 * f64::from(w) + 0.025, 0.05 * (f64::from(iy) + 0.5)));
+        }
+        let v = voronoi(&pts);
+        assert!(v.vertices.len() > pts.len());
+        for (c, r) in v.vertices.iter().zip(&v.radii) {
+            let inside = pts.iter().filter(|p| (*p - c).norm() < r - 1e-9 * (1.0 + r)).count();
+            assert_eq!(inside, 0, "a site inside the circle at {c:?}");
+        }
     }
 
     #[test]
