@@ -71,7 +71,10 @@ pub struct ObstacleSet {
     enabled: Vec<bool>,
     bounds: Option<Aabb>,
     grid: Option<Arc<GridClearance>>,
-    broad: UniformGrid,
+    /// Shared by the copies of a set (`without` only disables obstacles, so
+    /// it keeps the same boxes): copying a set, as every prepared-map query
+    /// does, does not copy the buckets.
+    broad: Arc<UniformGrid>,
     extent: Aabb,
 }
 
@@ -103,7 +106,7 @@ impl ObstacleSet {
         };
         let boxes: Vec<Aabb> = obstacles.iter().map(|o| o.aabb).collect();
         let cell = (extent.width().max(extent.height()) / 64.0).max(0.5);
-        let broad = UniformGrid::new(&extent, cell, &boxes);
+        let broad = Arc::new(UniformGrid::new(&extent, cell, &boxes));
         let enabled = vec![true; obstacles.len()];
         Self { obstacles, enabled, bounds, grid, broad, extent }
     }
@@ -134,7 +137,7 @@ impl ObstacleSet {
         obstacles.extend(extra);
         let boxes: Vec<Aabb> = obstacles.iter().map(|o| o.aabb).collect();
         let cell = (self.extent.width().max(self.extent.height()) / 64.0).max(0.5);
-        let broad = UniformGrid::new(&self.extent, cell, &boxes);
+        let broad = Arc::new(UniformGrid::new(&self.extent, cell, &boxes));
         Self { obstacles, enabled, bounds: self.bounds, grid: self.grid.clone(), broad, extent: self.extent }
     }
 
