@@ -226,6 +226,28 @@ impl ObstacleSet {
         best
     }
 
+    /// [`Self::clearance`] against the enabled obstacles alone, without the
+    /// bounds and the map: the same value for a point known to be at least
+    /// `cap` from both, at the cost of the obstacles near it only. A patch
+    /// re-measures a prior node's recorded clearance (a lower bound in a
+    /// set with the same bounds and map) this way, without scanning the
+    /// map's cells around it.
+    pub fn obstacle_clearance(&self, p: &Point, cap: f64) -> f64 {
+        let mut best = cap;
+        if best <= 0.0 {
+            return 0.0;
+        }
+        let region = Aabb::new(Point::new(p.x - best, p.y - best), Point::new(p.x + best, p.y + best));
+        self.broad.visit(&region, |i| {
+            let o = &self.obstacles[i as usize];
+            if self.enabled[i as usize] && o.aabb.distance_to_point(p) < best {
+                best = best.min(o.shape.distance_to_point(p));
+            }
+            best > 0.0
+        });
+        best
+    }
+
     /// What the disc of radius `r` at `p` touches or overlaps, if anything.
     pub fn disc_collision(&self, p: &Point, r: f64) -> Option<Collision> {
         if self.bounds_clearance(p) < r {
@@ -353,6 +375,18 @@ mod tests {
         assert_eq!(s.clearance(&Point::new(0.0, 3.0), 10.0), 0.0);
         assert!((s.clearance(&Point::new(1.0, 1.5), 10.0) - 0.25).abs() < 1e-12);
         assert_eq!(s.clearance(&Point::new(5.0, 3.0), 10.0), 0.0);
+    }
+
+    #[test]
+    fn obstacle_clearance_is_the_clearance_away_from_walls() {
+        let s = room();
+        for p in [Point::new(-1.0, 1.2), Point::new(0.5, 2.2), Point::new(1.2, 4.0), Point::new(0.0, 3.0)] {
+            let cap = s.clearance(&p, 10.0);
+            assert_eq!(s.obstacle_clearance(&p, cap), s.clearance(&p, cap), "at {p:?}");
+        }
+        // near a wall the obstacles alone are farther than the wall
+        let p = Point::new(-1.9, 0.1);
+        assert!(s.obstacle_clearance(&p, 10.0) > s.clearance(&p, 10.0));
     }
 
     #[test]

@@ -291,7 +291,10 @@ fn without_blocked(
     for (i, p) in prior.points.iter().enumerate() {
         let mut c = prior.clearance[i];
         if near(p, c) {
-            c = set.clearance(p, c);
+            // `c` bounds the prior clearance from below, and the bounds and the
+            // map are the same here: only the obstacles can bring it lower
+            // (what `set.clearance(p, c)` gives, without scanning map cells)
+            c = set.obstacle_clearance(p, c);
             if c < r {
                 keep.push(None);
                 continue;
@@ -555,6 +558,16 @@ mod tests {
             );
             let occupied = [person.aabb];
             let set = base.with_extra(vec![person]);
+            // the re-measured clearances (obstacles only) are the full ones
+            for (p, &c) in prior.points.iter().zip(&prior.clearance) {
+                if occupied[0].distance_to_point(p) < c {
+                    assert_eq!(
+                        set.obstacle_clearance(p, c),
+                        set.clearance(p, c),
+                        "person {k}, node at {p:?}"
+                    );
+                }
+            }
             let got = patch_movement_graph_change(&prior, &set, &[], &occupied, &fp, &settings);
             let want = reference_patch(&prior, &set, &[], &occupied, &fp, &settings);
             let (Some(got), Some(want)) = (got, want) else { panic!("person {k}: a local change") };
