@@ -71,7 +71,10 @@ pub struct ObstacleSet {
     enabled: Vec<bool>,
     bounds: Option<Aabb>,
     grid: Option<Arc<GridClearance>>,
-    broad: UniformGrid,
+    /// Shared by the copies of a set (`without` only disables obstacles, so
+    /// it keeps the same boxes): copying a set, as every prepared-map query
+    /// does, does not copy the buckets.
+    broad: Arc<UniformGrid>,
     extent: Aabb,
 }
 
@@ -103,7 +106,7 @@ impl ObstacleSet {
         };
         let boxes: Vec<Aabb> = obstacles.iter().map(|o| o.aabb).collect();
         let cell = (extent.width().max(extent.height()) / 64.0).max(0.5);
-        let broad = UniformGrid::new(&extent, cell, &boxes);
+        let broad = Arc::new(UniformGrid::new(&extent, cell, &boxes));
         let enabled = vec![true; obstacles.len()];
         Self { obstacles, enabled, bounds, grid, broad, extent }
     }
@@ -134,7 +137,7 @@ impl ObstacleSet {
         obstacles.extend(extra);
         let boxes: Vec<Aabb> = obstacles.iter().map(|o| o.aabb).collect();
         let cell = (self.extent.width().max(self.extent.height()) / 64.0).max(0.5);
-        let broad = UniformGrid::new(&self.extent, cell, &boxes);
+        let broad = Arc::new(UniformGrid::new(&self.extent, cell, &boxes));
         Self { obstacles, enabled, bounds: self.bounds, grid: self.grid.clone(), broad, extent: self.extent }
     }
 
@@ -211,6 +214,28 @@ impl ObstacleSet {
             if best <= 0.0 {
                 return 0.0;
             }
+        }
+        let region = Aabb::new(Point::new(p.x - best, p.y - best), Point::new(p.x + best, p.y + best));
+        self.broad.visit(&region, |i| {
+            let o = &self.obstacles[i as usize];
+            if self.enabled[i as usize] && o.aabb.distance_to_point(p) < best {
+                best = best.min(o.shape.distance_to_point(p));
+            }
+            best > 0.0
+        });
+        best
+    }
+
+    /// [`Self::clearance`] against the enabled obstacles alone, without the
+    /// bounds and the map: the same value for a point known to be at least
+    /// `cap` from both, at the cost of the obstacles near it only. A patch
+    /// re-measures a prior node's recorded clearance (a lower bound in a
+    /// set with the same bounds and map) this way, without scanning the
+    /// map's cells around it.
+    pub fn obstacle_clearance(&self, p: &Point, cap: f64) -> f64 {
+        let mut best = cap;
+        if best <= 0.0 {
+            return 0.0;
         }
         let region = Aabb::new(Point::new(p.x - best, p.y - best), Point::new(p.x + best, p.y + best));
         self.broad.visit(&region, |i| {
@@ -350,6 +375,18 @@ mod tests {
         assert_eq!(s.clearance(&Point::new(0.0, 3.0), 10.0), 0.0);
         assert!((s.clearance(&Point::new(1.0, 1.5), 10.0) - 0.25).abs() < 1e-12);
         assert_eq!(s.clearance(&Point::new(5.0, 3.0), 10.0), 0.0);
+    }
+
+    #[test]
+    fn obstacle_clearance_is_the_clearance_away_from_walls() {
+        let s = room();
+        for p in [Point::new(-1.0, 1.2), Point::new(0.5, 2.2), Point::new(1.2, 4.0), Point::new(0.0, 3.0)] {
+            let cap = s.clearance(&p, 10.0);
+            assert_eq!(s.obstacle_clearance(&p, cap), s.clearance(&p, cap), "at {p:?}");
+        }
+        // near a wall the obstacles alone are farther than the wall
+        let p = Point::new(-1.9, 0.1);
+        assert!(s.obstacle_clearance(&p, 10.0) > s.clearance(&p, 10.0));
     }
 
     #[test]
