@@ -315,32 +315,30 @@ impl GridClearance {
         .filter(move |p| area.contains(p))
     }
 
-    /// Whether the grid-frame segment `ab` keeps a distance of at least `r`
-    /// from every boundary square (exact; endpoints assumed outside blocked cells).
-    fn segment_clear_of_boundary(&self, a: &Point, b: &Point, r: f64) -> bool {
+    /// The boundary buckets whose cells may lie within `reach` of the
+    /// grid-frame point `q`: `(bx0, bx1, by0, by1)`, inclusive.
+    fn buckets_near(&self, q: &Point, reach: f64) -> (i64, i64, i64, i64) {
         let res = self.grid.resolution();
-        let reach = r + res;
         let to_bucket = |v: f64| (((v / res).floor() as i64 + 1).div_euclid(BUCKET)).max(0);
-        let bh = self.boundary.len() / self.bw;
-        let (bx0, bx1) =
-            (to_bucket(a.x.min(b.x) - reach), to_bucket(a.x.max(b.x) + reach).min(self.bw as i64 - 1));
-        let (by0, by1) =
-            (to_bucket(a.y.min(b.y) - reach), to_bucket(a.y.max(b.y) + reach).min(bh as i64 - 1));
+        let bh = (self.boundary.len() / self.bw) as i64;
+        (
+            to_bucket(q.x - reach),
+            to_bucket(q.x + reach).min(self.bw as i64 - 1),
+            to_bucket(q.y - reach),
+            to_bucket(q.y + reach).min(bh - 1),
+        )
+    }
+
+    /// Whether every boundary square of bucket `(bx, by)` keeps a distance
+    /// of at least `r` from the grid-frame segment `ab` (exact).
+    fn bucket_clear(&self, bx: i64, by: i64, a: &Point, b: &Point, r: f64) -> bool {
+        let res = self.grid.resolution();
         let near = r + res * std::f64::consts::FRAC_1_SQRT_2;
-        for by in by0..=by1 {
-            for bx in bx0..=bx1 {
-                for &(cx, cy) in &self.boundary[(by as usize) * self.bw + bx as usize] {
-                    let c = Point::new((f64::from(cx) + 0.5) * res, (f64::from(cy) + 0.5) * res);
-                    if crate::distance::distance_point_segment(&c, a, b) > near {
-                        continue;
-                    }
-                    if segment_square_distance(a, b, i64::from(cx), i64::from(cy), res) < r {
-                        return false;
-                    }
-                }
-            }
-        }
-        true
+        self.boundary[(by as usize) * self.bw + bx as usize].iter().all(|&(cx, cy)| {
+            let c = Point::new((f64::from(cx) + 0.5) * res, (f64::from(cy) + 0.5) * res);
+            crate::distance::distance_point_segment(&c, a, b) > near
+                || segment_square_distance(a, b, i64::from(cx), i64::from(cy), res) >= r
+        })
     }
 
     /// The grid the queries run against.
@@ -418,28 +416,62 @@ impl GridClearance {
     }
 
     /// Whether the capsule of radius `r` around the map-frame segment `ab`
-    /// keeps a distance of at least `r` from every blocked square.
+    /// keeps a distance of at least `r` from every blocked square (exact;
+    /// endpoints assumed outside blocked cells).
+    ///
+    /// The segment is walked with the distance transform: where the
+    /// transform bounds the clearance well above `r` the walk jumps ahead by
+    /// the margin (every point within it is clear), elsewhere it samples
+    /// every half cell, and each such *borderline* sample has the boundary
+    /// squares of its own neighbourhood tested exactly against the whole
+    /// segment, so the exact work follows the segment's near-obstacle parts,
+    /// not its bounding box, and a collision ends the walk where it is found.
     pub fn capsule_free(&self, a: &Point, b: &Point, r: f64) -> bool {
         let res = self.grid.resolution();
         let (ga, gb) = (self.grid.to_grid_frame(a), self.grid.to_grid_frame(b));
         let len = (gb - ga).norm();
-        let steps = ((len / (0.5 * res)).ceil() as usize).max(1);
-        let h = len / steps as f64;
-        let mut borderline = false;
-        for i in 0..=steps {
-            let t = i as f64 / steps as f64;
-            let q = ga + (gb - ga) * t;
+        if !len.is_finite() {
+            return false;
+        }
+        let h = len / ((len / (0.5 * res)).ceil()).max(1.0);
+        // a square within `r` of a point within `h / 2` of a sample is
+        // within this of the sample
+        let reach = r + 0.5 * h + res;
+        let mut checked: Option<(i64, i64, i64, i64)> = None;
+        let mut s = 0.0;
+        loop {
+            let q = if len > 0.0 { ga + (gb - ga) * (s / len) } else { ga };
             let (ix, iy) = ((q.x / res).floor() as i64, (q.y / res).floor() as i64);
             if self.grid.is_blocked(ix, iy) {
                 return false;
             }
-            let lower = self.center_distance(ix, iy) - res * SQRT2 - 0.5 * h;
-            if lower < r {
-                borderline = true;
+            // the clearance of `q` is at least this
+            let lower = self.center_distance(ix, iy) - res * SQRT2;
+            let step = if lower - 0.5 * h < r {
+                // borderline: the squares near `q` exactly, each bucket once
+                // while consecutive samples share it
+                let (x0, x1, y0, y1) = self.buckets_near(&q, reach);
+                for by in y0..=y1 {
+                    for bx in x0..=x1 {
+                        let seen = checked.is_some_and(|(cx0, cx1, cy0, cy1)| {
+                            (cx0..=cx1).contains(&bx) && (cy0..=cy1).contains(&by)
+                        });
+                        if !seen && !self.bucket_clear(bx, by, &ga, &gb, r) {
+                            return false;
+                        }
+                    }
+                }
+                checked = Some((x0, x1, y0, y1));
+                h
+            } else {
+                // every point within `lower - r` of `q` is clear
+                (lower - r).max(h)
+            };
+            if s >= len {
+                return true;
             }
+            s = (s + step).min(len);
         }
-        // near obstacles: the exact distance to the boundary squares nearby
-        !borderline || self.segment_clear_of_boundary(&ga, &gb, r)
     }
 
     /// Whether the convex map-frame polygon `hull` overlaps no blocked square.
@@ -472,12 +504,35 @@ fn square_corners(cx: i64, cy: i64, res: f64) -> [Point; 4] {
 fn segment_square_distance(a: &Point, b: &Point, cx: i64, cy: i64, res: f64) -> f64 {
     let c = square_corners(cx, cy, res);
     let sq = Aabb::new(c[0], c[2]);
-    if sq.contains(a) || sq.contains(b) {
+    if segment_meets_box(a, b, &sq) {
         return 0.0;
     }
-    (0..4)
-        .map(|i| crate::distance::distance_segment_segment(a, b, &c[i], &c[(i + 1) % 4]))
-        .fold(f64::INFINITY, f64::min)
+    // a segment and a convex polygon apart are nearest at a vertex of one
+    // of them: an end of the segment or a corner of the square
+    c.iter()
+        .map(|k| crate::distance::distance_point_segment(k, a, b))
+        .fold(sq.distance_to_point(a).min(sq.distance_to_point(b)), f64::min)
+}
+
+/// Whether the closed segment `ab` and the closed box share a point
+/// (clipping the segment's parameter to both slabs).
+fn segment_meets_box(a: &Point, b: &Point, bx: &Aabb) -> bool {
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, dp, lo, hi) in [(a.x, b.x - a.x, bx.min.x, bx.max.x), (a.y, b.y - a.y, bx.min.y, bx.max.y)] {
+        if dp == 0.0 {
+            if p < lo || p > hi {
+                return false;
+            }
+        } else {
+            let (u0, u1) = ((lo - p) / dp, (hi - p) / dp);
+            t0 = t0.max(u0.min(u1));
+            t1 = t1.min(u0.max(u1));
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
 }
 
 fn convex_overlaps_square(hull: &[Point], cx: i64, cy: i64, res: f64) -> bool {
@@ -629,6 +684,41 @@ mod tests {
         for k in 0..200 {
             let p = Point::new(0.13 + (k as f64 * 0.137) % 3.7, 0.11 + (k as f64 * 0.071) % 2.8);
             assert!((c.clearance_estimate(&p) - c.clearance(&p, 10.0)).abs() <= 0.1 + 1e-9);
+        }
+    }
+
+    #[test]
+    fn segment_square_distance_is_the_edge_by_edge_distance() {
+        use crate::distance::distance_segment_segment;
+        // the reference: inside, or the nearest of the four edges
+        let reference = |a: &Point, b: &Point, cx: i64, cy: i64, res: f64| {
+            let c = square_corners(cx, cy, res);
+            if Aabb::new(c[0], c[2]).contains(a) || Aabb::new(c[0], c[2]).contains(b) {
+                return 0.0;
+            }
+            (0..4)
+                .map(|i| distance_segment_segment(a, b, &c[i], &c[(i + 1) % 4]))
+                .fold(f64::INFINITY, f64::min)
+        };
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..20_000 {
+            let a = Point::new(next() * 2.0 - 1.0, next() * 2.0 - 1.0);
+            // some axis-parallel and some degenerate segments
+            let b = match (next() * 4.0) as u32 {
+                0 => Point::new(a.x, next() * 2.0 - 1.0),
+                1 => Point::new(next() * 2.0 - 1.0, a.y),
+                2 if next() < 0.2 => a,
+                _ => Point::new(next() * 2.0 - 1.0, next() * 2.0 - 1.0),
+            };
+            let got = segment_square_distance(&a, &b, 0, -1, 0.3);
+            let want = reference(&a, &b, 0, -1, 0.3);
+            assert!((got - want).abs() <= 1e-12, "{a:?}-{b:?}: {got} vs {want}");
         }
     }
 

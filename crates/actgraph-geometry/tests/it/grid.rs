@@ -97,6 +97,33 @@ proptest! {
         }
     }
 
+    /// The same for long segments (end to end across the grid and around
+    /// it), where the walk jumps through open space and tests the squares
+    /// near each borderline stretch only.
+    #[test]
+    fn grid_capsule_free_long_segments_match_exact_distance(
+        grid in arb_grid(6.0, true),
+        segs in prop::collection::vec(((0.0..1.0f64, 0.0..1.0f64), (0.0..1.0f64, 0.0..1.0f64)), 16),
+        r in 0.02..0.4f64,
+    ) {
+        let c = GridClearance::new(grid.clone());
+        let reference = GridRef { grid: &grid };
+        for (fa, fb) in segs {
+            let ends = queries(&grid, &[fa, fb]);
+            let (a, b) = (ends[0], ends[1]);
+            let exact = reference.segment_distance(&a, &b);
+            if (exact - r).abs() > 1e-9 {
+                prop_assert_eq!(c.capsule_free(&a, &b, r), exact >= r, "{:?}-{:?} r {}: exact {}", a, b, r, exact);
+            }
+            if exact > 0.02 {
+                for delta in [1e-7, 1e-3] {
+                    prop_assert!(c.capsule_free(&a, &b, exact - delta), "{:?}-{:?}: exact {} but r - {} blocked", a, b, exact, delta);
+                    prop_assert!(!c.capsule_free(&a, &b, exact + delta), "{:?}-{:?}: exact {} but r + {} free", a, b, exact, delta);
+                }
+            }
+        }
+    }
+
     /// `GridClearance::convex_free` against a brute-force overlap test.
     #[test]
     fn grid_convex_free_matches_brute_force(
