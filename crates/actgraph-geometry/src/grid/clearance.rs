@@ -421,11 +421,12 @@ impl GridClearance {
     ///
     /// The segment is walked with the distance transform: where the
     /// transform bounds the clearance well above `r` the walk jumps ahead by
-    /// the margin (every point within it is clear), elsewhere it samples
-    /// every half cell, and each such *borderline* sample has the boundary
-    /// squares of its own neighbourhood tested exactly against the whole
-    /// segment, so the exact work follows the segment's near-obstacle parts,
-    /// not its bounding box, and a collision ends the walk where it is found.
+    /// the margin (every point within it is clear); elsewhere each
+    /// *borderline* sample has the boundary squares of its neighbourhood
+    /// tested exactly against the whole segment, which decides the stretch
+    /// of half a bucket around it, and the walk advances by that. So the
+    /// exact work follows the segment's near-obstacle parts, not its
+    /// bounding box, and a collision ends the walk where it is found.
     pub fn capsule_free(&self, a: &Point, b: &Point, r: f64) -> bool {
         let res = self.grid.resolution();
         let (ga, gb) = (self.grid.to_grid_frame(a), self.grid.to_grid_frame(b));
@@ -434,9 +435,15 @@ impl GridClearance {
             return false;
         }
         let h = len / ((len / (0.5 * res)).ceil()).max(1.0);
-        // a square within `r` of a point within `h / 2` of a sample is
-        // within this of the sample
-        let reach = r + 0.5 * h + res;
+        // Near obstacles the walk advances by `near_step` and tests exactly
+        // every boundary square within `r + near_step` of the sample (plus a
+        // cell for the bucket rounding): a square within `r` of a point
+        // within `near_step` of the sample is among them, so that whole
+        // stretch is decided. Half a bucket keeps consecutive samples'
+        // buckets overlapping; with `r <= 0` no square is within `r`, so
+        // the walk samples every half cell as the blocked-cell test needs.
+        let near_step = if r > 0.0 { (0.5 * BUCKET as f64 * res).max(h) } else { h };
+        let reach = r + near_step + res;
         let mut checked: Option<(i64, i64, i64, i64)> = None;
         let mut s = 0.0;
         loop {
@@ -447,25 +454,28 @@ impl GridClearance {
             }
             // the clearance of `q` is at least this
             let lower = self.center_distance(ix, iy) - res * SQRT2;
-            let step = if lower - 0.5 * h < r {
+            let step = if lower - r < h {
                 // borderline: the squares near `q` exactly, each bucket once
                 // while consecutive samples share it
-                let (x0, x1, y0, y1) = self.buckets_near(&q, reach);
-                for by in y0..=y1 {
-                    for bx in x0..=x1 {
-                        let seen = checked.is_some_and(|(cx0, cx1, cy0, cy1)| {
-                            (cx0..=cx1).contains(&bx) && (cy0..=cy1).contains(&by)
-                        });
-                        if !seen && !self.bucket_clear(bx, by, &ga, &gb, r) {
-                            return false;
+                let range = self.buckets_near(&q, reach);
+                if checked != Some(range) {
+                    let (x0, x1, y0, y1) = range;
+                    for by in y0..=y1 {
+                        for bx in x0..=x1 {
+                            let seen = checked.is_some_and(|(cx0, cx1, cy0, cy1)| {
+                                (cx0..=cx1).contains(&bx) && (cy0..=cy1).contains(&by)
+                            });
+                            if !seen && !self.bucket_clear(bx, by, &ga, &gb, r) {
+                                return false;
+                            }
                         }
                     }
+                    checked = Some(range);
                 }
-                checked = Some((x0, x1, y0, y1));
-                h
+                near_step
             } else {
                 // every point within `lower - r` of `q` is clear
-                (lower - r).max(h)
+                lower - r
             };
             if s >= len {
                 return true;
