@@ -327,10 +327,7 @@ pub(crate) fn run(root: &Path, args: &PeerArgs) -> anyhow::Result<bool> {
 
     if let Some(file) = &args.json {
         let report = Report {
-            unix_time: std::time::SystemTime::now()
-                .duration_since(std::time::UNIX_EPOCH)
-                .map(|d| d.as_secs())
-                .unwrap_or(0),
+            unix_time: unix_time(),
             repeat,
             timing: TIMING,
             target_ratio: TARGET_RATIO,
@@ -395,6 +392,11 @@ fn load_average() -> Option<[f64; 3]> {
     let text = std::fs::read_to_string("/proc/loadavg").ok()?;
     let mut it = text.split_whitespace().map(|s| s.parse::<f64>().ok());
     Some([it.next()??, it.next()??, it.next()??])
+}
+
+/// Seconds since the Unix epoch (0 if the clock is before it), for the reports.
+pub(crate) fn unix_time() -> u64 {
+    std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0)
 }
 
 /// What a Python virtual environment is for: the name in its messages,

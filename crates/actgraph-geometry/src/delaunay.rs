@@ -75,28 +75,32 @@ pub fn triangulate(points: &[Point]) -> Triangulation {
     Triangulation { edges, triangles }
 }
 
+/// The centre and radius of the circle through `a`, `b` and `c` (not
+/// finite when the three are collinear).
+pub fn circumcircle(a: &Point, b: &Point, c: &Point) -> (Point, f64) {
+    let (bx, by) = (b.x - a.x, b.y - a.y);
+    let (cx, cy) = (c.x - a.x, c.y - a.y);
+    let d = 2.0 * (bx * cy - by * cx);
+    let (b2, c2) = (bx * bx + by * by, cx * cx + cy * cy);
+    let ux = (cy * b2 - by * c2) / d;
+    let uy = (bx * c2 - cx * b2) / d;
+    (Point::new(a.x + ux, a.y + uy), ux.hypot(uy))
+}
+
 /// The Voronoi diagram of `sites` through their Delaunay triangulation:
 /// vertices are circumcentres, edges join the circumcentres of the two
 /// triangles beside each inner Delaunay edge.
 pub fn voronoi(sites: &[Point]) -> Voronoi {
     let (t, finite) = delaunator_of(sites);
-    let pts: Vec<delaunator::Point> = finite
-        .iter()
-        .map(|&i| delaunator::Point { x: sites[i as usize].x, y: sites[i as usize].y })
-        .collect();
     let ntri = t.triangles.len() / 3;
     let mut vertices = Vec::with_capacity(ntri);
     let mut radii = Vec::with_capacity(ntri);
     for k in 0..ntri {
-        let [a, b, c] = [t.triangles[3 * k], t.triangles[3 * k + 1], t.triangles[3 * k + 2]].map(|i| &pts[i]);
-        let (bx, by) = (b.x - a.x, b.y - a.y);
-        let (cx, cy) = (c.x - a.x, c.y - a.y);
-        let d = 2.0 * (bx * cy - by * cx);
-        let (b2, c2) = (bx * bx + by * by, cx * cx + cy * cy);
-        let ux = (cy * b2 - by * c2) / d;
-        let uy = (bx * c2 - cx * b2) / d;
-        vertices.push(Point::new(a.x + ux, a.y + uy));
-        radii.push(ux.hypot(uy));
+        let [a, b, c] = [t.triangles[3 * k], t.triangles[3 * k + 1], t.triangles[3 * k + 2]]
+            .map(|i| &sites[finite[i] as usize]);
+        let (centre, radius) = circumcircle(a, b, c);
+        vertices.push(centre);
+        radii.push(radius);
     }
     let mut edges = Vec::with_capacity(t.halfedges.len() / 2);
     for e in 0..t.halfedges.len() {

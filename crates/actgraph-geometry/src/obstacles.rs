@@ -211,19 +211,8 @@ impl ObstacleSet {
         }
         if let Some(g) = &self.grid {
             best = best.min(g.clearance(p, best));
-            if best <= 0.0 {
-                return 0.0;
-            }
         }
-        let region = Aabb::new(Point::new(p.x - best, p.y - best), Point::new(p.x + best, p.y + best));
-        self.broad.visit(&region, |i| {
-            let o = &self.obstacles[i as usize];
-            if self.enabled[i as usize] && o.aabb.distance_to_point(p) < best {
-                best = best.min(o.shape.distance_to_point(p));
-            }
-            best > 0.0
-        });
-        best
+        self.obstacle_clearance(p, best)
     }
 
     /// [`Self::clearance`] against the enabled obstacles alone, without the

@@ -29,7 +29,7 @@
 //! the ServiceSim office, and a path no longer than the grid's; reused
 //! queries are shown against the 10x / 1 ms target of the prepared map.
 
-use super::{load_average, rerun_release};
+use super::{load_average, rerun_release, unix_time};
 use actgraph::{Method, Planner};
 use actgraph_scene::{LoadOptions, parse_scene_str};
 use anyhow::{Context, bail};
@@ -217,10 +217,7 @@ pub(crate) fn run(root: &Path, args: &super::PeerArgs) -> anyhow::Result<bool> {
     );
     if let Some(file) = &args.json {
         let report = Report {
-            unix_time: std::time::SystemTime::now()
-                .duration_since(std::time::UNIX_EPOCH)
-                .map(|d| d.as_secs())
-                .unwrap_or(0),
+            unix_time: unix_time(),
             repeat: args.repeat,
             threads: rayon::current_num_threads(),
             load_before,

@@ -70,12 +70,13 @@ pub fn generalized_voronoi(set: &ObstacleSet, radius: f64, settings: &MovementSe
     // whose validity matters, then their clearances (on both cores for
     // large diagrams; a pure function of the vertex, so the same on any
     // number of threads): c < 0 = invalid
-    let far = |e: &actgraph_geometry::delaunay::VoronoiEdge| {
-        let (sa, sb) = (sites[e.sites[0] as usize], sites[e.sites[1] as usize]);
-        (sa - sb).norm_squared() > sep2
-    };
+    let far: Vec<&actgraph_geometry::delaunay::VoronoiEdge> = vor
+        .edges
+        .iter()
+        .filter(|e| (sites[e.sites[0] as usize] - sites[e.sites[1] as usize]).norm_squared() > sep2)
+        .collect();
     let mut needed = vec![false; vor.vertices.len()];
-    for e in vor.edges.iter().filter(|e| far(e)) {
+    for e in &far {
         needed[e.a as usize] = true;
         needed[e.b as usize] = true;
     }
@@ -107,7 +108,7 @@ pub fn generalized_voronoi(set: &ObstacleSet, radius: f64, settings: &MovementSe
     let mut edges = Vec::new();
     let key = |p: &Point| ((p.x * 1e7).round() as i64, (p.y * 1e7).round() as i64);
 
-    for e in vor.edges.iter().filter(|e| far(e)) {
+    for e in &far {
         let (a, b) = (e.a as usize, e.b as usize);
         if !valid(a) || !valid(b) {
             continue;

@@ -28,7 +28,7 @@
 
 use super::{MoveEdgeKind, MovementGraph, build_movement_graph, free_by_clearance};
 use crate::settings::MovementSettings;
-use actgraph_geometry::delaunay::triangulate;
+use actgraph_geometry::delaunay::{circumcircle, triangulate};
 use actgraph_geometry::{Aabb, Footprint, ObstacleSet, Point};
 use std::collections::BTreeSet;
 
@@ -80,15 +80,7 @@ pub fn patch_movement_graph_change(
     footprint: &Footprint,
     settings: &MovementSettings,
 ) -> Option<MovementGraph> {
-    let changed: Vec<Aabb> = freed.iter().chain(occupied).copied().collect();
-    let window = patch_window(set, &changed, footprint, settings)?;
-    let e = set.extent();
-    if window.width() * window.height() > settings.patch_max_fraction * e.width() * e.height() {
-        return None;
-    }
-    let local = build_movement_graph(&set.windowed(&window), footprint, settings);
-    let mut g =
-        if occupied.is_empty() { prior.clone() } else { without_blocked(prior, set, occupied, footprint) };
+    let PatchStart { window, local, mut g } = patch_start(prior, set, freed, occupied, footprint, settings)?;
     let n0 = g.points.len() as u32;
     let m0 = g.edges.len();
     // the prior nodes a local node (inside the window) can merge into, by index
@@ -157,6 +149,38 @@ pub fn patch_movement_graph_change(
     g.stats.delaunay_candidates += local.stats.delaunay_candidates;
     g.stats.shortcut_edges += local.stats.shortcut_edges + stitched;
     Some(g)
+}
+
+/// What a patch starts from: its window, the graph built in it, and the
+/// prior graph without what the occupied boxes block.
+struct PatchStart {
+    window: Aabb,
+    local: MovementGraph,
+    g: MovementGraph,
+}
+
+/// The window over the changed boxes (None when it is empty or more than
+/// `settings.patch_max_fraction` of the extent), the movement graph of the
+/// set in it, and `prior` without the nodes and edges that `occupied`
+/// blocks.
+fn patch_start(
+    prior: &MovementGraph,
+    set: &ObstacleSet,
+    freed: &[Aabb],
+    occupied: &[Aabb],
+    footprint: &Footprint,
+    settings: &MovementSettings,
+) -> Option<PatchStart> {
+    let changed: Vec<Aabb> = freed.iter().chain(occupied).copied().collect();
+    let window = patch_window(set, &changed, footprint, settings)?;
+    let e = set.extent();
+    if window.width() * window.height() > settings.patch_max_fraction * e.width() * e.height() {
+        return None;
+    }
+    let local = build_movement_graph(&set.windowed(&window), footprint, settings);
+    let g =
+        if occupied.is_empty() { prior.clone() } else { without_blocked(prior, set, occupied, footprint) };
+    Some(PatchStart { window, local, g })
 }
 
 /// Two edge lists sorted by their ends, with no edge in both, as one.
@@ -242,15 +266,11 @@ fn stars_are_delaunay(
             continue;
         }
         let [a, b, c] = t.map(|v| pts[v as usize]);
-        let (bx, by) = (b.x - a.x, b.y - a.y);
-        let (cx, cy) = (c.x - a.x, c.y - a.y);
-        let d = 2.0 * (bx * cy - by * cx);
-        if d == 0.0 {
+        let (centre, radius) = circumcircle(&a, &b, &c);
+        if !radius.is_finite() {
             return false;
         }
-        let (b2, c2) = (bx * bx + by * by, cx * cx + cy * cy);
-        let (ux, uy) = ((cy * b2 - by * c2) / d, (bx * c2 - cx * b2) / d);
-        let (centre, radius) = (Point::new(a.x + ux, a.y + uy), ux.hypot(uy) * (1.0 + 1e-9) + 1e-9);
+        let radius = radius * (1.0 + 1e-9) + 1e-9;
         let disc = Aabb::new(
             Point::new(centre.x - radius, centre.y - radius),
             Point::new(centre.x + radius, centre.y + radius),
@@ -468,18 +488,7 @@ mod tests {
         footprint: &Footprint,
         settings: &MovementSettings,
     ) -> Option<MovementGraph> {
-        let changed: Vec<Aabb> = freed.iter().chain(occupied).copied().collect();
-        let window = patch_window(set, &changed, footprint, settings)?;
-        let e = set.extent();
-        if window.width() * window.height() > settings.patch_max_fraction * e.width() * e.height() {
-            return None;
-        }
-        let local = build_movement_graph(&set.windowed(&window), footprint, settings);
-        let mut g = if occupied.is_empty() {
-            prior.clone()
-        } else {
-            without_blocked(prior, set, occupied, footprint)
-        };
+        let PatchStart { local, mut g, .. } = patch_start(prior, set, freed, occupied, footprint, settings)?;
         let n0 = g.points.len() as u32;
         let mut map = Vec::new();
         for (i, p) in local.points.iter().enumerate() {
