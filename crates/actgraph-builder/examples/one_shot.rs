@@ -2,9 +2,10 @@
 //! phase, for instruction counts: "where the time goes" in
 //! `docs/performance.md` is `valgrind --tool=callgrind` of this binary.
 //!
-//! `cargo run --release -p actgraph-builder --example one_shot -- MAP [RUNS]`,
+//! `cargo run --release -p actgraph-builder --example one_shot -- MAP [RUNS] [GVD]`,
 //! `MAP` a name of `xtask/grid-astar/queries.json` (`servicesim_office`);
-//! `RUNS` one-shot runs after the first (default 0). It prints the counts
+//! `RUNS` one-shot runs after the first (default 0); `GVD` `ridge` (the
+//! default) or `samples` (`MovementSettings::map_gvd`). It prints the counts
 //! of the graph and the path length, so a change that is meant to keep the
 //! graph can be checked at a glance. Run it with `RAYON_NUM_THREADS=1` for
 //! one core's instructions (callgrind runs threads one at a time anyway).
@@ -17,7 +18,7 @@
 //! and goal) and `plan` (search and shortening).
 
 use actgraph_builder::{
-    MovementGraph, MovementSettings, build_movement_graph, geometric_base, link_geometric,
+    MapGvd, MovementGraph, MovementSettings, build_movement_graph, geometric_base, link_geometric,
 };
 use actgraph_planner::{PlanSettings, best_strategy, plan_strategies};
 use actgraph_scene::{
@@ -88,13 +89,30 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let name = args.next().expect("usage: one_shot MAP [RUNS]");
     let runs: usize = args.next().map_or(0, |r| r.parse().expect("RUNS is a number"));
+    let map_gvd = match args.next().as_deref() {
+        None | Some("ridge") => MapGvd::Ridge,
+        Some("samples") => MapGvd::Samples,
+        Some(other) => panic!("the GVD is `ridge` or `samples`, not `{other}`"),
+    };
     let scene = scene(&name);
-    let s = MovementSettings::default();
+    let s = MovementSettings { map_gvd, ..MovementSettings::default() };
+    // the fastest run of each phase, ms
+    let mut best = [f64::INFINITY; 4];
+    let mut lap = |k: usize, t: &mut std::time::Instant| {
+        let now = std::time::Instant::now();
+        best[k] = best[k].min((now - *t).as_secs_f64() * 1e3);
+        *t = now;
+    };
     for run in 0..=runs {
+        let mut t = std::time::Instant::now();
         let world = world_geometry(&scene);
+        lap(0, &mut t);
         let mg = movement_graph(&scene, &world, &s);
+        lap(1, &mut t);
         let g = link(&scene, &world, &mg, &s);
+        lap(2, &mut t);
         let cost = plan(&scene, &world, &g);
+        lap(3, &mut t);
         if run == 0 {
             let st = mg.stats;
             println!(
@@ -116,4 +134,12 @@ fn main() {
         }
         black_box(cost);
     }
+    println!(
+        "fastest of {} runs (ms): world geometry {:.2}, movement graph {:.2}, link {:.2}, plan {:.2}",
+        runs + 1,
+        best[0],
+        best[1],
+        best[2],
+        best[3]
+    );
 }

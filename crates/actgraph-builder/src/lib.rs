@@ -33,4 +33,4 @@ pub use refine::{
     Kept, RefineError, RefineProblem, RefineSettings, Refined, ReliabilityAt, StepInput, StepRefinement,
     refine_position, refine_step,
 };
-pub use settings::MovementSettings;
+pub use settings::{MapGvd, MovementSettings};

@@ -3,6 +3,19 @@
 
 use serde::{Deserialize, Serialize};
 
+/// Where the GVD of a map comes from ([`MovementSettings::map_gvd`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MapGvd {
+    /// The ridge of the map's distance transform (feature transform),
+    /// for a set whose only obstacles are the map's cells; other sets use
+    /// the samples.
+    #[default]
+    Ridge,
+    /// The Voronoi diagram of the boundary samples, always.
+    Samples,
+}
+
 /// How the movement action possibility graph is built.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -22,6 +35,11 @@ pub struct MovementSettings {
     pub prune_length: f64,
     /// On maps, dead ends shorter than this many cells are pruned too.
     pub map_prune_cells: f64,
+    /// How the GVD of a map without other obstacles is found: from the
+    /// ridge of the map's distance transform (the default, linear in the
+    /// map's cells) or, as for every other obstacle set, from the Voronoi
+    /// diagram of boundary samples (see `docs/gvd.md`).
+    pub map_gvd: MapGvd,
     /// Extra distance (metres) of the nodes around obstacle corners and
     /// discs beyond the footprint radius (and the numerical
     /// [`crate::movement::CORNER_EPSILON`]); 0 (the default) puts them where
@@ -72,6 +90,7 @@ impl Default for MovementSettings {
             max_chain_segment: 1.0,
             prune_length: 0.25,
             map_prune_cells: 10.0,
+            map_gvd: MapGvd::Ridge,
             corner_margin: 0.0,
             corner_spacing: 0.35,
             corner_arc_step: std::f64::consts::PI / 8.0,

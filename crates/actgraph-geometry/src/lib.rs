@@ -35,7 +35,7 @@ pub type Vector = na::Vector2<f64>;
 pub use aabb::Aabb;
 pub use error::GeometryError;
 pub use footprint::Footprint;
-pub use grid::{CellState, GridClearance, OccupancyGrid};
+pub use grid::{CellState, GridClearance, OccupancyGrid, Ridge};
 pub use obstacles::{Obstacle, ObstacleId, ObstacleKind, ObstacleSet};
 pub use pose::Pose2;
 pub use shape::{Disc, PlacedShape, Shape};

@@ -9,7 +9,7 @@
 use crate::prepared::PreparedMap;
 use crate::session::Error;
 use actgraph_builder::movement::{GvdStats, MoveEdgeKind, MoveNodeKind, MovementStats};
-use actgraph_builder::{MovementGraph, MovementSettings};
+use actgraph_builder::{MapGvd, MovementGraph, MovementSettings};
 use actgraph_geometry::grid::CellState;
 use actgraph_geometry::{Footprint, ObstacleKind, ObstacleSet, PlacedShape, Point};
 use actgraph_scene::SceneError;
@@ -21,7 +21,7 @@ use std::path::Path;
 pub const SAVED_FORMAT: &str = "actgraph-movement-graph";
 
 /// The version this build writes and reads.
-pub const SAVED_VERSION: u32 = 1;
+pub const SAVED_VERSION: u32 = 2;
 
 /// The file's content (field names as in `docs/formats.md`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -44,8 +44,9 @@ pub struct SavedGraph {
     pub edges: Vec<[u32; 3]>,
     /// The build's counts: sites, voronoi vertices, valid vertices, gvd
     /// edges (of the GVD), gvd nodes, corner nodes, gvd edges, delaunay
-    /// candidates, shortcut edges, reused nodes.
-    pub stats: [u64; 10],
+    /// candidates, shortcut edges, reused nodes, and how the GVD was found
+    /// (0 boundary samples, 1 the map's ridge; since version 2).
+    pub stats: [u64; 11],
 }
 
 /// The hash a saved graph carries: FNV-1a (64 bit) over a canonical byte
@@ -165,6 +166,7 @@ impl PreparedMap {
                 s.delaunay_candidates,
                 s.shortcut_edges,
                 s.reused_nodes,
+                usize::from(s.gvd.construction == MapGvd::Ridge),
             ]
             .map(|v| v as u64),
         };
@@ -254,7 +256,13 @@ fn graph_of(s: &SavedGraph) -> Result<MovementGraph, String> {
     }
     let t = s.stats.map(|v| v as usize);
     let stats = MovementStats {
-        gvd: GvdStats { sites: t[0], voronoi_vertices: t[1], valid_vertices: t[2], gvd_edges: t[3] },
+        gvd: GvdStats {
+            construction: if t[10] == 1 { MapGvd::Ridge } else { MapGvd::Samples },
+            sites: t[0],
+            voronoi_vertices: t[1],
+            valid_vertices: t[2],
+            gvd_edges: t[3],
+        },
         gvd_nodes: t[4],
         corner_nodes: t[5],
         gvd_edges: t[6],
@@ -295,7 +303,7 @@ mod tests {
             clearance: vec![0.3; 3],
             kinds: vec![0, 1, 0],
             edges,
-            stats: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10],
+            stats: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 1],
         }
     }
 

@@ -12,19 +12,32 @@
 //! a sample spacing of a sample, so the circumradius minus that bounds the
 //! clearance from below: vertices far from obstacles are accepted without a
 //! query too. Only the ones in between get an exact clearance query.
+//!
+//! A map whose cells are the only obstacles (no objects, polygons or
+//! bounds) takes its GVD from the ridge of its distance transform instead
+//! ([`GridClearance::ridge`], `MovementSettings::map_gvd`): the same
+//! separation rule on the nearest blocked cells of neighbouring free cells,
+//! read off the feature transform in one pass, with the same validity test
+//! on the ridge's points (their clearance bounds in place of the
+//! circumradius and its slack).
 
 use super::MovementSettings;
+use crate::settings::MapGvd;
 use actgraph_geometry::delaunay::voronoi;
 use actgraph_geometry::sampling::boundary_sites;
-use actgraph_geometry::{ObstacleSet, Point};
+use actgraph_geometry::{GridClearance, ObstacleSet, Point};
 use std::collections::HashMap;
 
 /// Counts of the GVD construction, reported in `graph --json`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
 pub struct GvdStats {
-    /// Boundary samples.
+    /// How the GVD was found: `samples` (the Voronoi diagram of boundary
+    /// samples) or `ridge` (a map's distance transform).
+    pub construction: MapGvd,
+    /// Boundary samples (for the ridge: the map's boundary cells).
     pub sites: usize,
-    /// Voronoi vertices of the samples.
+    /// Voronoi vertices of the samples (for the ridge: its crossings and
+    /// junctions).
     pub voronoi_vertices: usize,
     /// Vertices kept (clearance at least the footprint radius, on the GVD).
     pub valid_vertices: usize,
@@ -46,15 +59,32 @@ pub struct Gvd {
     pub stats: GvdStats,
 }
 
-/// Builds the GVD of `set` for a footprint of circumscribed radius `radius`.
-pub fn generalized_voronoi(set: &ObstacleSet, radius: f64, settings: &MovementSettings) -> Gvd {
-    let sites = boundary_sites(set, settings.sample_spacing);
-    let vor = voronoi(&sites);
+/// The separation (metres) beyond which two nearest obstacle points make a
+/// GVD edge, for `set` and a footprint of circumscribed radius `radius`.
+fn site_separation(set: &ObstacleSet, radius: f64, settings: &MovementSettings) -> f64 {
     let mut spacing = settings.sample_spacing;
     if let Some(g) = set.grid() {
         spacing = spacing.max(1.5 * g.grid().resolution());
     }
-    let separation = (settings.gvd_site_separation * spacing).min(1.2 * radius);
+    (settings.gvd_site_separation * spacing).min(1.2 * radius)
+}
+
+/// The map of `set` when its GVD is to come from the map's ridge: the
+/// setting asks for it and the map's cells are the set's only obstacles.
+fn ridge_map<'a>(set: &'a ObstacleSet, settings: &MovementSettings) -> Option<&'a GridClearance> {
+    let grid = set.grid()?;
+    (settings.map_gvd == MapGvd::Ridge && set.bounds().is_none() && set.obstacles().next().is_none())
+        .then_some(grid)
+}
+
+/// Builds the GVD of `set` for a footprint of circumscribed radius `radius`.
+pub fn generalized_voronoi(set: &ObstacleSet, radius: f64, settings: &MovementSettings) -> Gvd {
+    if let Some(gvd) = ridge_map(set, settings).and_then(|grid| ridge_gvd(set, grid, radius, settings)) {
+        return gvd;
+    }
+    let sites = boundary_sites(set, settings.sample_spacing);
+    let vor = voronoi(&sites);
+    let separation = site_separation(set, radius, settings);
     // every boundary point lies within `slack` of a sample, so a vertex's
     // clearance is at least its circumradius minus `slack`
     let slack = match set.grid() {
@@ -132,10 +162,65 @@ pub fn generalized_voronoi(set: &ObstacleSet, radius: f64, settings: &MovementSe
     edges.sort_unstable();
     edges.dedup();
     let stats = GvdStats {
+        construction: MapGvd::Samples,
         sites: sites.len(),
         voronoi_vertices: vor.vertices.len(),
         valid_vertices: points.len(),
         gvd_edges: edges.len(),
     };
     Gvd { points, clearance: point_clearance, edges, stats }
+}
+
+/// The GVD of a map from the ridge of its distance transform, restricted
+/// to the points where the footprint fits (`None` for a map too large for
+/// the feature transform).
+fn ridge_gvd(
+    set: &ObstacleSet,
+    grid: &GridClearance,
+    radius: f64,
+    settings: &MovementSettings,
+) -> Option<Gvd> {
+    let ridge = grid.ridge(site_separation(set, radius, settings))?;
+    let extent = set.extent();
+    // c < 0 = invalid; decided by the bounds where they suffice
+    let valid_clearance = |&i: &u32| -> f64 {
+        let (p, [lower, upper]) = (ridge.points[i as usize], ridge.clearance[i as usize]);
+        if upper < radius || !extent.contains(&p) {
+            -1.0
+        } else if lower >= radius {
+            lower
+        } else {
+            let c = set.clearance(&p, upper + 1e-9);
+            if c >= radius { c } else { -1.0 }
+        }
+    };
+    let ids: Vec<u32> = (0..ridge.points.len() as u32).collect();
+    let clearance = super::map_in_order(&ids, ids.len() >= super::PARALLEL_VERTICES, valid_clearance);
+    let mut new_id = vec![u32::MAX; ridge.points.len()];
+    let mut points = Vec::new();
+    let mut point_clearance = Vec::new();
+    for (i, &c) in clearance.iter().enumerate() {
+        if c >= 0.0 {
+            new_id[i] = points.len() as u32;
+            points.push(ridge.points[i]);
+            point_clearance.push(c);
+        }
+    }
+    let mut edges: Vec<[u32; 2]> = ridge
+        .edges
+        .iter()
+        .map(|&[a, b]| (new_id[a as usize], new_id[b as usize]))
+        .filter(|&(a, b)| a != u32::MAX && b != u32::MAX && a != b)
+        .map(|(a, b)| [a.min(b), a.max(b)])
+        .collect();
+    edges.sort_unstable();
+    edges.dedup();
+    let stats = GvdStats {
+        construction: MapGvd::Ridge,
+        sites: grid.site_count(),
+        voronoi_vertices: ridge.points.len(),
+        valid_vertices: points.len(),
+        gvd_edges: edges.len(),
+    };
+    Some(Gvd { points, clearance: point_clearance, edges, stats })
 }

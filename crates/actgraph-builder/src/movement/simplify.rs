@@ -19,15 +19,42 @@ pub struct Simplified {
     pub edges: Vec<[u32; 2]>,
 }
 
-fn adjacency(n: usize, edges: &[[u32; 2]], alive: &[bool]) -> Vec<Vec<u32>> {
-    let mut adj = vec![Vec::new(); n];
-    for (k, e) in edges.iter().enumerate() {
-        if alive[k] {
-            adj[e[0] as usize].push(k as u32);
-            adj[e[1] as usize].push(k as u32);
+/// The alive edges at each vertex, in edge order (compressed rows: one
+/// allocation, not one per vertex).
+struct Adjacency {
+    start: Vec<u32>,
+    list: Vec<u32>,
+}
+
+impl Adjacency {
+    fn new(n: usize, edges: &[[u32; 2]], alive: &[bool]) -> Self {
+        let mut start = vec![0u32; n + 1];
+        for (e, _) in edges.iter().zip(alive).filter(|(_, a)| **a) {
+            start[e[0] as usize + 1] += 1;
+            start[e[1] as usize + 1] += 1;
         }
+        for v in 0..n {
+            start[v + 1] += start[v];
+        }
+        let mut fill: Vec<u32> = start[..n].to_vec();
+        let mut list = vec![0u32; start[n] as usize];
+        for (k, (e, _)) in edges.iter().zip(alive).enumerate().filter(|(_, (_, a))| **a) {
+            for v in *e {
+                list[fill[v as usize] as usize] = k as u32;
+                fill[v as usize] += 1;
+            }
+        }
+        Self { start, list }
     }
-    adj
+
+    /// The alive edges at `v`.
+    fn of(&self, v: u32) -> &[u32] {
+        &self.list[self.start[v as usize] as usize..self.start[v as usize + 1] as usize]
+    }
+
+    fn degree(&self, v: u32) -> usize {
+        (self.start[v as usize + 1] - self.start[v as usize]) as usize
+    }
 }
 
 fn other(e: &[u32; 2], v: u32) -> u32 {
@@ -37,8 +64,8 @@ fn other(e: &[u32; 2], v: u32) -> u32 {
 /// Removes dead-end branches (leaf to junction) shorter than `limit`.
 fn prune(g: &Gvd, limit: f64, alive: &mut [bool]) {
     let n = g.points.len();
-    let adj = adjacency(n, &g.edges, alive);
-    let degree: Vec<usize> = adj.iter().map(|a| a.len()).collect();
+    let adj = Adjacency::new(n, &g.edges, alive);
+    let degree: Vec<usize> = (0..n as u32).map(|v| adj.degree(v)).collect();
     for leaf in 0..n {
         if degree[leaf] != 1 {
             continue;
@@ -47,7 +74,7 @@ fn prune(g: &Gvd, limit: f64, alive: &mut [bool]) {
         let mut length = 0.0;
         let (mut v, mut prev_edge) = (leaf as u32, u32::MAX);
         loop {
-            let next = adj[v as usize].iter().copied().find(|&e| e != prev_edge && alive[e as usize]);
+            let next = adj.of(v).iter().copied().find(|&e| e != prev_edge && alive[e as usize]);
             let Some(e) = next else { break };
             let w = other(&g.edges[e as usize], v);
             length += (g.points[w as usize] - g.points[v as usize]).norm();
@@ -90,8 +117,8 @@ pub fn simplify(
         prune(g, limit, &mut alive);
         prune(g, limit, &mut alive);
     }
-    let adj = adjacency(n, &g.edges, &alive);
-    let key: Vec<bool> = adj.iter().map(|a| a.len() != 2).collect();
+    let adj = Adjacency::new(n, &g.edges, &alive);
+    let key: Vec<bool> = (0..n as u32).map(|v| adj.degree(v) != 2).collect();
     let mut edge_done = vec![false; g.edges.len()];
 
     // the chains between junctions (and leaves), walked in index order
@@ -105,7 +132,7 @@ pub fn simplify(
             if key[w as usize] || w == start {
                 break;
             }
-            let next = adj[w as usize].iter().copied().find(|&x| !edge_done[x as usize]);
+            let next = adj.of(w).iter().copied().find(|&x| !edge_done[x as usize]);
             match next {
                 Some(x) => {
                     v = w;
@@ -121,7 +148,7 @@ pub fn simplify(
         if !key[v as usize] {
             continue;
         }
-        for &e in &adj[v as usize] {
+        for &e in adj.of(v) {
             if !edge_done[e as usize] {
                 chains.push(walk(v, e, &mut edge_done));
             }
@@ -129,7 +156,7 @@ pub fn simplify(
     }
     // pure cycles (no junction on them)
     for v in 0..n as u32 {
-        for &e in &adj[v as usize] {
+        for &e in adj.of(v) {
             if !edge_done[e as usize] {
                 chains.push(walk(v, e, &mut edge_done));
             }

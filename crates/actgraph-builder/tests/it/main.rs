@@ -11,4 +11,5 @@ mod invariants;
 mod pipeline;
 mod reference;
 mod regressions;
+mod ridge;
 mod wdag;

@@ -23,13 +23,16 @@ use crate::{Aabb, Point};
 /// count as blocked).
 #[derive(Debug, Clone)]
 pub struct GridClearance {
-    grid: OccupancyGrid,
+    pub(super) grid: OccupancyGrid,
     /// The window of the padded grid (the grid with a ring of blocked cells
     /// around it) the transform covers: the free cells'
     /// bounding box grown by one cell. Every cell outside it is blocked.
-    window: Window,
+    pub(super) window: Window,
     /// Distance (metres) from each window cell centre to the nearest blocked centre.
-    dist: Vec<f32>,
+    pub(super) dist: Vec<f32>,
+    /// The window cell `y << 16 | x` of that nearest blocked centre (the
+    /// feature transform), per window cell; empty for a window too large.
+    pub(super) feature: Vec<u32>,
     /// Boundary cells (blocked, with a free 4-neighbour; outside cells
     /// included) bucketed in squares of [`BUCKET`] cells: the only squares
     /// a free point can be nearest to.
@@ -43,12 +46,18 @@ pub struct GridClearance {
 
 /// A rectangle of padded cells `[x0, x0 + w) x [y0, y0 + h)`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-struct Window {
-    x0: usize,
-    y0: usize,
-    w: usize,
-    h: usize,
+pub(super) struct Window {
+    pub(super) x0: usize,
+    pub(super) y0: usize,
+    pub(super) w: usize,
+    pub(super) h: usize,
 }
+
+/// The widest and highest transform window (cells) that gets a feature
+/// transform: its cell coordinates fit in 16 bits each, packed into one
+/// `u32` per cell. A larger map (over 3 km on a side at 5 cm) has no ridge
+/// ([`GridClearance::ridge`]) and its GVD comes from boundary samples.
+pub const MAX_FEATURE_SIDE: usize = 1 << 16;
 
 /// Side of a boundary bucket, in cells.
 const BUCKET: i64 = 8;
@@ -56,14 +65,16 @@ const BUCKET: i64 = 8;
 /// Grids with at least this many window cells use both cores (rayon) for
 /// the transform and the boundary cells; smaller ones are not worth a
 /// thread. The result is the same either way.
-const PARALLEL_CELLS: usize = 1 << 16;
+pub(super) const PARALLEL_CELLS: usize = 1 << 16;
 
 const SQRT2: f64 = std::f64::consts::SQRT_2;
 
 /// The squared 1-D distance transform of `f` (squared distances along a
-/// column) into `d`: the lower envelope of parabolas (Felzenszwalb &
-/// Huttenlocher). `v` and `z` are scratch of `n` and `n + 1` entries.
-fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
+/// column) into `d`, and into `from` the index whose parabola gives each
+/// minimum (the nearest column of the row): the lower envelope of
+/// parabolas (Felzenszwalb & Huttenlocher). `v` and `z` are scratch of `n`
+/// and `n + 1` entries.
+fn edt_1d(f: &[f64], d: &mut [f64], from: &mut [u32], v: &mut [usize], z: &mut [f64]) {
     let n = f.len();
     let mut k = 0usize;
     v[0] = 0;
@@ -91,13 +102,14 @@ fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
         }
     }
     k = 0;
-    for (q, dq) in d.iter_mut().enumerate().take(n) {
+    for (q, (dq, fq)) in d.iter_mut().zip(from.iter_mut()).enumerate().take(n) {
         while z[k + 1] < q as f64 {
             k += 1;
         }
         let vk = v[k];
         let diff = q as f64 - vk as f64;
         *dq = diff * diff + f[vk];
+        *fq = vk as u32;
     }
 }
 
@@ -160,18 +172,22 @@ fn free_window(grid: &OccupancyGrid) -> Window {
 }
 
 /// The exact Euclidean distance transform of the window's blocked cell
-/// centres, in metres.
-fn distance_transform(mask: &[bool], win: Window, res: f64, parallel: bool) -> Vec<f32> {
+/// centres, in metres, and the feature transform: for every window cell
+/// the window cell `(x, y)` of a nearest blocked centre (itself when
+/// blocked; ties are broken the same way on every run), when the window
+/// is at most [`MAX_FEATURE_SIDE`] cells on each side (else no features),
+/// packed as `y << 16 | x`.
+fn distance_transform(mask: &[bool], win: Window, res: f64, parallel: bool) -> (Vec<f32>, Vec<u32>) {
     let (w, h) = (win.w, win.h);
     let mw = w + 2;
-    const INF: f64 = 1e20;
     // columns: on a binary image the 1-D transform is the distance to the
     // nearest blocked cell of the column, found by one sweep up and one down
-    // (row by row, so memory is read in order), in strips of columns
-    let mut col = vec![0.0f64; w * h];
+    // (row by row, so memory is read in order), in strips of columns; kept
+    // in cells, squared by the row pass
+    let mut col = vec![0u32; w * h];
     let strips = if parallel { 2 } else { 1 };
     let strip_w = w.div_ceil(strips).max(1);
-    let mut pieces: Vec<(usize, Vec<&mut [f64]>)> = (0..strips).map(|s| (s * strip_w, Vec::new())).collect();
+    let mut pieces: Vec<(usize, Vec<&mut [u32]>)> = (0..strips).map(|s| (s * strip_w, Vec::new())).collect();
     for row in col.chunks_mut(w.max(1)) {
         let mut rest = row;
         for (k, piece) in pieces.iter_mut().enumerate() {
@@ -183,41 +199,66 @@ fn distance_transform(mask: &[bool], win: Window, res: f64, parallel: bool) -> V
     }
     for_each(pieces, parallel, |(x0, mut rows)| {
         let sw = rows.first().map_or(0, |r| r.len());
-        let mut near = vec![INF; sw];
+        let mut near = vec![u32::MAX; sw];
         for (y, row) in rows.iter_mut().enumerate() {
             let m = &mask[(y + 1) * mw + 1 + x0..(y + 1) * mw + 1 + x0 + sw];
             for ((d, n), b) in row.iter_mut().zip(near.iter_mut()).zip(m) {
-                *n = if *b { 0.0 } else { *n + 1.0 };
+                *n = if *b { 0 } else { n.saturating_add(1) };
                 *d = *n;
             }
         }
-        near.fill(INF);
+        near.fill(u32::MAX);
         for row in rows.iter_mut().rev() {
             for (d, n) in row.iter_mut().zip(near.iter_mut()) {
-                *n = if *d == 0.0 { 0.0 } else { (*n + 1.0).min(*d) };
-                *d = *n * *n;
+                *n = if *d == 0 { 0 } else { n.saturating_add(1).min(*d) };
+                *d = *n;
             }
         }
     });
-    // rows: the lower envelope of parabolas, then metres
-    let mut dist = vec![0.0f32; w * h];
-    let rows: Vec<(&[f64], &mut [f32])> = col.chunks(w.max(1)).zip(dist.chunks_mut(w.max(1))).collect();
+    // rows: the lower envelope of parabolas, then metres; a cell's feature
+    // is in the winning column, at its column distance below the cell when
+    // that cell is blocked (the lower row first), else above
+    // the row pass overwrites each row of column distances with the bits of
+    // its distances in metres, so one buffer serves both
+    let with_features = w <= MAX_FEATURE_SIDE && h <= MAX_FEATURE_SIDE;
+    let mut feature = vec![0u32; if with_features { w * h } else { 0 }];
+    type Row<'a> = (usize, &'a mut [u32], Option<&'a mut [u32]>);
+    let mut features = feature.chunks_mut(w.max(1));
+    let rows: Vec<Row> = col.chunks_mut(w.max(1)).enumerate().map(|(y, f)| (y, f, features.next())).collect();
     let chunk = rows.len().div_ceil(if parallel { 8 } else { 1 }).max(1);
-    let mut groups: Vec<Vec<(&[f64], &mut [f32])>> = Vec::new();
+    let mut groups: Vec<Vec<Row>> = Vec::new();
     let mut it = rows.into_iter().peekable();
     while it.peek().is_some() {
         groups.push(it.by_ref().take(chunk).collect());
     }
     for_each(groups, parallel, |group| {
-        let (mut out, mut v, mut z) = (vec![0.0; w], vec![0usize; w], vec![0.0; w + 1]);
-        for (f, d) in group {
-            edt_1d(f, &mut out, &mut v, &mut z);
-            for (o, d2) in d.iter_mut().zip(&out) {
-                *o = (d2.sqrt() * res) as f32;
+        let (mut out, mut from, mut v, mut z) =
+            (vec![0.0; w], vec![0u32; w], vec![0usize; w], vec![0.0; w + 1]);
+        let (mut squared, mut column) = (vec![0.0f64; w], vec![0u32; w]);
+        for (y, row, ft) in group {
+            // (every column of the window has a blocked cell: its outer ring)
+            column.copy_from_slice(row);
+            for (sq, c) in squared.iter_mut().zip(&column) {
+                *sq = f64::from(*c) * f64::from(*c);
+            }
+            edt_1d(&squared, &mut out, &mut from, &mut v, &mut z);
+            for (o, d2) in row.iter_mut().zip(&out) {
+                *o = ((d2.sqrt() * res) as f32).to_bits();
+            }
+            if let Some(ft) = ft {
+                for (fe, &fx) in ft.iter_mut().zip(&from) {
+                    let dc = column[fx as usize] as usize;
+                    // window cell (x, y) is mask cell (x + 1, y + 1)
+                    let below = y >= dc && mask[(y - dc + 1) * mw + fx as usize + 1];
+                    let fy = if below { y - dc } else { y + dc };
+                    *fe = ((fy as u32) << 16) | fx;
+                }
             }
         }
     });
-    dist
+    // (in place: the same allocation)
+    let dist: Vec<f32> = col.into_iter().map(f32::from_bits).collect();
+    (dist, feature)
 }
 
 /// Grid cells `(x, y)`, row by row.
@@ -278,7 +319,7 @@ impl GridClearance {
         let window = free_window(&grid);
         let parallel = window.w * window.h >= PARALLEL_CELLS && rayon::current_num_threads() > 1;
         let mask = blocked_mask(&grid, window);
-        let dist = distance_transform(&mask, window, grid.resolution(), parallel);
+        let (dist, feature) = distance_transform(&mask, window, grid.resolution(), parallel);
         let (four, sites) = boundary_cells(&mask, window, &grid, parallel);
         let bw = (pw as i64 + BUCKET - 1) / BUCKET;
         let bh = (ph as i64 + BUCKET - 1) / BUCKET;
@@ -287,7 +328,7 @@ impl GridClearance {
             let (bx, by) = ((i64::from(ix) + 1) / BUCKET, (i64::from(iy) + 1) / BUCKET);
             boundary[(by * bw + bx) as usize].push((ix, iy));
         }
-        Self { grid, window, dist, boundary, bw: bw as usize, sites }
+        Self { grid, window, dist, feature, boundary, bw: bw as usize, sites }
     }
 
     /// Map-frame centres of the map's Voronoi sites: the blocked cells with
@@ -295,6 +336,11 @@ impl GridClearance {
     /// gives them (same order), found once with the transform.
     pub fn boundary_cell_centers(&self) -> impl Iterator<Item = Point> + '_ {
         self.sites.iter().map(|&(ix, iy)| self.grid.cell_center(i64::from(ix), i64::from(iy)))
+    }
+
+    /// How many Voronoi sites the map has ([`Self::boundary_cell_centers`]).
+    pub fn site_count(&self) -> usize {
+        self.sites.len()
     }
 
     /// [`Self::boundary_cell_centers`] that lie in `area`, in the same
@@ -630,6 +676,25 @@ mod tests {
                     .fold(f64::INFINITY, f64::min);
                 let got = c.center_distance(ix, iy);
                 assert!((got - brute).abs() < 1e-6, "cell ({ix}, {iy}): {got} vs {brute}");
+            }
+        }
+    }
+
+    #[test]
+    fn every_feature_is_a_nearest_blocked_cell() {
+        let g = scattered(61, 37);
+        let c = GridClearance::new(g.clone());
+        let win = c.window;
+        for y in 0..win.h {
+            for x in 0..win.w {
+                let (fx, fy) =
+                    ((c.feature[y * win.w + x] & 0xffff) as usize, (c.feature[y * win.w + x] >> 16) as usize);
+                // window cell (x, y) is grid cell (x0 + x - 1, y0 + y - 1)
+                let (ix, iy) = ((win.x0 + x) as i64 - 1, (win.y0 + y) as i64 - 1);
+                let (bx, by) = ((win.x0 + fx) as i64 - 1, (win.y0 + fy) as i64 - 1);
+                assert!(g.is_blocked(bx, by), "cell ({ix}, {iy}): feature ({bx}, {by}) is free");
+                let d = (((bx - ix).pow(2) + (by - iy).pow(2)) as f64).sqrt() * 0.05;
+                assert!((d - c.center_distance(ix, iy)).abs() < 1e-6, "cell ({ix}, {iy})");
             }
         }
     }

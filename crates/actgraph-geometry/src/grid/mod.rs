@@ -8,8 +8,10 @@
 //! cells, and everything outside the grid, are blocked.
 
 mod clearance;
+mod ridge;
 
-pub use clearance::GridClearance;
+pub use clearance::{GridClearance, MAX_FEATURE_SIDE};
+pub use ridge::Ridge;
 
 use crate::{Aabb, GeometryError, Point, Pose2};
 
