@@ -113,6 +113,65 @@ fn edt_1d(f: &[f64], d: &mut [f64], from: &mut [u32], v: &mut [usize], z: &mut [
     }
 }
 
+/// [`edt_1d`] in whole numbers, for squared column distances `f` that are
+/// integers: the parabolas' intersections are kept as fractions `zn / zd`
+/// and compared by cross-multiplication, so the envelope is exact and needs
+/// no division (the division was most of a transform's time). `zn` and `zd`
+/// are scratch of `n + 1` entries. The products stay below 2^62 when
+/// `(max f + n²) · 2n` does ([`integer_envelope_fits`]).
+fn edt_1d_integer(
+    f: &[i64],
+    d: &mut [f64],
+    from: &mut [u32],
+    v: &mut [usize],
+    zn: &mut [i64],
+    zd: &mut [i64],
+) {
+    let n = f.len();
+    if n == 0 {
+        return;
+    }
+    // v[0..=k] are the parabolas of the envelope; for j >= 1, parabola v[j]
+    // is lowest from zn[j] / zd[j] on (zd > 0)
+    let mut k = 0usize;
+    v[0] = 0;
+    for q in 1..n {
+        let fq = f[q] + (q * q) as i64;
+        loop {
+            let vk = v[k];
+            let num = fq - (f[vk] + (vk * vk) as i64);
+            let den = 2 * (q - vk) as i64;
+            if k > 0 && num * zd[k] <= zn[k] * den {
+                k -= 1;
+                continue;
+            }
+            k += 1;
+            v[k] = q;
+            zn[k] = num;
+            zd[k] = den;
+            break;
+        }
+    }
+    let last = k;
+    k = 0;
+    for (q, (dq, fq)) in d.iter_mut().zip(from.iter_mut()).enumerate().take(n) {
+        while k < last && zn[k + 1] < q as i64 * zd[k + 1] {
+            k += 1;
+        }
+        let vk = v[k];
+        let diff = q as i64 - vk as i64;
+        *dq = (diff * diff + f[vk]) as f64;
+        *fq = vk as u32;
+    }
+}
+
+/// Whether [`edt_1d_integer`] stays within `i64` on rows of `w` cells whose
+/// column distances are at most `h` cells.
+fn integer_envelope_fits(w: usize, h: usize) -> bool {
+    let (w, h) = (w as u128, h as u128);
+    (h * h + w * w) * 2 * w < 1u128 << 62
+}
+
 /// Runs `f` on every item, on both cores when `parallel`; the results are
 /// the same either way (every item is independent).
 fn for_each<T: Send>(items: Vec<T>, parallel: bool, f: impl Fn(T) + Sync + Send) {
@@ -231,17 +290,27 @@ fn distance_transform(mask: &[bool], win: Window, res: f64, parallel: bool) -> (
     while it.peek().is_some() {
         groups.push(it.by_ref().take(chunk).collect());
     }
+    // whole numbers where they fit (every map short of 10^6 cells a side)
+    let integer = integer_envelope_fits(w, h);
     for_each(groups, parallel, |group| {
         let (mut out, mut from, mut v, mut z) =
             (vec![0.0; w], vec![0u32; w], vec![0usize; w], vec![0.0; w + 1]);
         let (mut squared, mut column) = (vec![0.0f64; w], vec![0u32; w]);
+        let (mut whole, mut zn, mut zd) = (vec![0i64; w], vec![0i64; w + 1], vec![0i64; w + 1]);
         for (y, row, ft) in group {
             // (every column of the window has a blocked cell: its outer ring)
             column.copy_from_slice(row);
-            for (sq, c) in squared.iter_mut().zip(&column) {
-                *sq = f64::from(*c) * f64::from(*c);
+            if integer {
+                for (sq, c) in whole.iter_mut().zip(&column) {
+                    *sq = i64::from(*c) * i64::from(*c);
+                }
+                edt_1d_integer(&whole, &mut out, &mut from, &mut v, &mut zn, &mut zd);
+            } else {
+                for (sq, c) in squared.iter_mut().zip(&column) {
+                    *sq = f64::from(*c) * f64::from(*c);
+                }
+                edt_1d(&squared, &mut out, &mut from, &mut v, &mut z);
             }
-            edt_1d(&squared, &mut out, &mut from, &mut v, &mut z);
             for (o, d2) in row.iter_mut().zip(&out) {
                 *o = ((d2.sqrt() * res) as f32).to_bits();
             }
@@ -678,6 +747,35 @@ mod tests {
                 assert!((got - brute).abs() < 1e-6, "cell ({ix}, {iy}): {got} vs {brute}");
             }
         }
+    }
+
+    #[test]
+    fn the_integer_envelope_is_the_float_one() {
+        // squared column distances of a few patterns, and both envelopes
+        let rows: [Vec<i64>; 4] = [
+            vec![0, 1, 4, 9, 4, 1, 0],
+            vec![0, 100, 100, 100, 0, 25, 25, 0, 1, 0],
+            vec![9, 4, 1, 0, 1, 4, 9, 16, 25],
+            (0..200).map(|q: i64| (q * 7919 % 23).pow(2)).collect(),
+        ];
+        for f in rows {
+            let n = f.len();
+            let ff: Vec<f64> = f.iter().map(|&x| x as f64).collect();
+            let (mut d1, mut d2) = (vec![0.0; n], vec![0.0; n]);
+            let (mut f1, mut f2) = (vec![0u32; n], vec![0u32; n]);
+            let (mut v, mut z) = (vec![0usize; n], vec![0.0; n + 1]);
+            let (mut zn, mut zd) = (vec![0i64; n + 1], vec![0i64; n + 1]);
+            edt_1d(&ff, &mut d1, &mut f1, &mut v, &mut z);
+            edt_1d_integer(&f, &mut d2, &mut f2, &mut v, &mut zn, &mut zd);
+            assert_eq!(d1, d2, "{f:?}");
+            // the brute-force minimum, reached by the chosen column
+            for q in 0..n {
+                let best = (0..n).map(|p| (q as i64 - p as i64).pow(2) + f[p]).min().unwrap();
+                assert_eq!(d2[q], best as f64);
+                assert_eq!((q as i64 - i64::from(f2[q])).pow(2) + f[f2[q] as usize], best);
+            }
+        }
+        assert!(integer_envelope_fits(65_536, 65_536) && !integer_envelope_fits(10_000_000, 1));
     }
 
     #[test]
