@@ -6,10 +6,14 @@
 //!
 //! * `distance_transform`: `WorldGeometry::new`, which decodes nothing (the
 //!   map is decoded with the scene) and builds the map's `GridClearance`
-//!   (the exact distance transform and the boundary cells);
-//! * `sampling`: the boundary samples (Voronoi sites);
-//! * `voronoi`: the Delaunay triangulation of the samples and its dual;
-//! * `gvd`: sampling + Voronoi + the filter to the GVD's valid vertices;
+//!   (the exact distance and feature transform and the boundary cells);
+//! * `ridge`: the ridge of the transform (`GridClearance::ridge`), the
+//!   GVD's raw points and edges on a map without objects;
+//! * `gvd`: the GVD the builder uses (`generalized_voronoi`: the ridge and
+//!   the filter to the points where the footprint fits);
+//! * `sampling`, `voronoi`, `gvd_samples`: the boundary-sample
+//!   construction it replaced (`MapGvd::Samples`), for comparison: the
+//!   samples, their Delaunay triangulation and dual, and the whole GVD;
 //! * `simplify`: pruning and the Douglas-Peucker chains (sweep tests);
 //! * `movement_graph`: the whole movement graph (GVD, simplification,
 //!   Delaunay shortcuts); the shortcuts are this less `gvd` and `simplify`;
@@ -23,7 +27,7 @@
 //! skipped with a note when that folder is absent.
 
 use actgraph_builder::movement::{generalized_voronoi, simplify};
-use actgraph_builder::{MovementSettings, build_geometric, build_movement_graph};
+use actgraph_builder::{MapGvd, MovementSettings, build_geometric, build_movement_graph};
 use actgraph_geometry::delaunay::voronoi;
 use actgraph_geometry::sampling::boundary_sites;
 use actgraph_planner::{PlanSettings, plan_strategies};
@@ -89,12 +93,20 @@ fn map_build(c: &mut Criterion) {
         group.bench_function("distance_transform", |b| {
             b.iter(|| black_box(WorldGeometry::new(black_box(&scene), &geometry)))
         });
+        if let Some(grid) = set.grid() {
+            // the separation the builder uses on this map (as `gvd.rs`)
+            let spacing = settings.sample_spacing.max(1.5 * grid.grid().resolution());
+            let separation = (settings.gvd_site_separation * spacing).min(1.2 * r);
+            group.bench_function("ridge", |b| b.iter(|| black_box(grid.ridge(black_box(separation)))));
+        }
+        group.bench_function("gvd", |b| b.iter(|| black_box(generalized_voronoi(set, r, &settings))));
         group.bench_function("sampling", |b| {
             b.iter(|| black_box(boundary_sites(set, settings.sample_spacing)))
         });
         let sites = boundary_sites(set, settings.sample_spacing);
         group.bench_function("voronoi", |b| b.iter(|| black_box(voronoi(black_box(&sites)))));
-        group.bench_function("gvd", |b| b.iter(|| black_box(generalized_voronoi(set, r, &settings))));
+        let samples = MovementSettings { map_gvd: MapGvd::Samples, ..settings.clone() };
+        group.bench_function("gvd_samples", |b| b.iter(|| black_box(generalized_voronoi(set, r, &samples))));
         let gvd = generalized_voronoi(set, r, &settings);
         group.bench_function("simplify", |b| b.iter(|| black_box(simplify(&gvd, set, fp, &settings))));
         group.bench_function("movement_graph", |b| {
