@@ -266,6 +266,7 @@ pub(crate) fn run(root: &Path, args: &PeerArgs) -> anyhow::Result<bool> {
     let repeat = args.repeat;
     let per_scene = u64::from(repeat) * if models.is_some() { 2 } else { 1 };
     let load_before = load_average();
+    let cpu_before = cpu_times();
     if let Some(l) = load_before {
         println!("load average before: {:.2} {:.2} {:.2}", l[0], l[1], l[2]);
     }
@@ -303,11 +304,13 @@ pub(crate) fn run(root: &Path, args: &PeerArgs) -> anyhow::Result<bool> {
     }
     bar.finish_and_clear();
     let load_after = load_average();
+    let steal = steal_share(cpu_before, cpu_times());
 
     print_tables(&rows, &skipped, repeat, models.is_some());
     if let Some(l) = load_after {
         println!("load average after: {:.2} {:.2} {:.2}", l[0], l[1], l[2]);
     }
+    report_steal(steal);
     let busy = load_before.into_iter().chain(load_after).any(|l| l[0] > 1.0);
     if busy {
         println!("the machine was busy (1-minute load above 1.0): these numbers are preliminary");
@@ -386,6 +389,51 @@ fn rerun_release(root: &Path) -> anyhow::Result<bool> {
         _ => bail!("the release run failed ({status})"),
     }
 }
+
+/// The machine's CPU time counters so far (Linux `/proc/stat`, all CPUs):
+/// user, nice, system, idle, iowait, irq, softirq, steal, in clock ticks.
+pub(crate) fn cpu_times() -> Option<[u64; 8]> {
+    parse_cpu_times(&std::fs::read_to_string("/proc/stat").ok()?)
+}
+
+/// The first (`cpu`) line of a `/proc/stat` text.
+fn parse_cpu_times(text: &str) -> Option<[u64; 8]> {
+    let line = text.lines().find(|l| l.starts_with("cpu "))?;
+    let mut it = line.split_whitespace().skip(1).map(|v| v.parse::<u64>().ok());
+    let mut out = [0u64; 8];
+    for v in &mut out {
+        *v = it.next()??;
+    }
+    Some(out)
+}
+
+/// The share of the CPU time between two [`cpu_times`] that the host of a
+/// virtual machine took for others (steal): a run with more than a few
+/// per cent of it was measured on a machine slower than it looks, by up to
+/// that share, whatever the load average says.
+pub(crate) fn steal_share(before: Option<[u64; 8]>, after: Option<[u64; 8]>) -> Option<f64> {
+    let (b, a) = (before?, after?);
+    let total: u64 = a.iter().zip(&b).map(|(x, y)| x.saturating_sub(*y)).sum();
+    (total > 0).then(|| a[7].saturating_sub(b[7]) as f64 / total as f64)
+}
+
+/// Prints the steal share of a run and whether it makes the run's times
+/// untrustworthy (more than [`STEAL_LIMIT`]); true when it does.
+pub(crate) fn report_steal(steal: Option<f64>) -> bool {
+    let Some(s) = steal else { return false };
+    println!("CPU time taken by the host (steal) during the run: {:.1} %", 100.0 * s);
+    let stolen = s > STEAL_LIMIT;
+    if stolen {
+        println!(
+            "the host took more than {:.0} % of the CPU time: the times are slower than this machine is, and not comparable with other runs",
+            100.0 * STEAL_LIMIT
+        );
+    }
+    stolen
+}
+
+/// The steal share above which a run's times are not to be quoted.
+const STEAL_LIMIT: f64 = 0.05;
 
 /// The 1-, 5- and 15-minute load averages (Linux).
 fn load_average() -> Option<[f64; 3]> {
@@ -1077,6 +1125,25 @@ fn print_tables(rows: &[Row], skipped: &[Skipped], repeat: u32, with_field: bool
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn steal_is_the_share_of_stolen_ticks() {
+        let stat = |steal: u64| {
+            format!("cpu  100 0 50 800 10 0 0 {steal} 0 0\ncpu0 50 0 25 400 5 0 0 {steal} 0 0\nintr 1 2 3\n")
+        };
+        let before = parse_cpu_times(&stat(40)).unwrap();
+        assert_eq!(before, [100, 0, 50, 800, 10, 0, 0, 40]);
+        // 100 more ticks in all, 40 of them stolen
+        let mut after = before;
+        after[0] += 50;
+        after[3] += 10;
+        after[7] += 40;
+        let share = steal_share(Some(before), Some(after)).unwrap();
+        assert!((share - 0.4).abs() < 1e-12, "{share}");
+        assert_eq!(steal_share(Some(before), Some(before)), None);
+        assert_eq!(parse_cpu_times("intr 1 2\n"), None);
+        assert_eq!(parse_cpu_times("cpu  1 2 3\n"), None);
+    }
 
     fn peer(feasible: bool, cost: f64, smoothed: f64) -> PeerResult {
         PeerResult {

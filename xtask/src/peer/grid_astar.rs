@@ -29,7 +29,7 @@
 //! the ServiceSim office, and a path no longer than the grid's; reused
 //! queries are shown against the 10x / 1 ms target of the prepared map.
 
-use super::{load_average, rerun_release, unix_time};
+use super::{cpu_times, load_average, report_steal, rerun_release, steal_share, unix_time};
 use actgraph::{Method, Planner};
 use actgraph_scene::{LoadOptions, parse_scene_str};
 use anyhow::{Context, bail};
@@ -142,6 +142,9 @@ struct Report {
     threads: usize,
     load_before: Option<[f64; 3]>,
     load_after: Option<[f64; 3]>,
+    /// The share of CPU time the host took during the run (virtual
+    /// machines; `None` off Linux).
+    steal: Option<f64>,
     grid_versions: serde_json::Value,
     rows: Vec<Row>,
     skipped: Vec<String>,
@@ -181,6 +184,7 @@ pub(crate) fn run(root: &Path, args: &super::PeerArgs) -> anyhow::Result<bool> {
     };
     let python = super::ensure_venv(&needs, &venv)?;
     let load_before = load_average();
+    let cpu_before = cpu_times();
     if let Some(l) = load_before {
         println!("load average before: {:.2} {:.2} {:.2}", l[0], l[1], l[2]);
     }
@@ -203,10 +207,12 @@ pub(crate) fn run(root: &Path, args: &super::PeerArgs) -> anyhow::Result<bool> {
         }
     }
     let load_after = load_average();
+    let steal = steal_share(cpu_before, cpu_times());
     print_table(&rows, &skipped);
     if let Some(l) = load_after {
         println!("load average after: {:.2} {:.2} {:.2}", l[0], l[1], l[2]);
     }
+    report_steal(steal);
     if load_before.into_iter().chain(load_after).any(|l| l[0] > 1.0) {
         println!("the machine was busy (1-minute load above 1.0): these numbers are preliminary");
     }
@@ -222,6 +228,7 @@ pub(crate) fn run(root: &Path, args: &super::PeerArgs) -> anyhow::Result<bool> {
             threads: rayon::current_num_threads(),
             load_before,
             load_after,
+            steal,
             grid_versions: grid.versions.clone(),
             rows: rows.clone(),
             skipped: skipped.clone(),
