@@ -22,7 +22,8 @@ use crate::Point;
 /// map frame.
 #[derive(Debug, Clone, Default)]
 pub struct Ridge {
-    /// Crossings and junctions, row by row from the bottom.
+    /// The crossings, row by row from the bottom, then the junctions in the
+    /// same order.
     pub points: Vec<Point>,
     /// Per point, bounds `[lower, upper]` (metres) of its distance to the
     /// nearest blocked cell square: the upper bound is its distance to a
