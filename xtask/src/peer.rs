@@ -417,19 +417,17 @@ pub(crate) fn steal_share(before: Option<[u64; 8]>, after: Option<[u64; 8]>) -> 
     (total > 0).then(|| a[7].saturating_sub(b[7]) as f64 / total as f64)
 }
 
-/// Prints the steal share of a run and whether it makes the run's times
-/// untrustworthy (more than [`STEAL_LIMIT`]); true when it does.
-pub(crate) fn report_steal(steal: Option<f64>) -> bool {
-    let Some(s) = steal else { return false };
+/// Prints the steal share of a run, with a warning when it makes the run's
+/// times untrustworthy (more than [`STEAL_LIMIT`]).
+pub(crate) fn report_steal(steal: Option<f64>) {
+    let Some(s) = steal else { return };
     println!("CPU time taken by the host (steal) during the run: {:.1} %", 100.0 * s);
-    let stolen = s > STEAL_LIMIT;
-    if stolen {
+    if s > STEAL_LIMIT {
         println!(
             "the host took more than {:.0} % of the CPU time: the times are slower than this machine is, and not comparable with other runs",
             100.0 * STEAL_LIMIT
         );
     }
-    stolen
 }
 
 /// The steal share above which a run's times are not to be quoted.

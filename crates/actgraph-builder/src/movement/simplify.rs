@@ -65,9 +65,8 @@ fn other(e: &[u32; 2], v: u32) -> u32 {
 fn prune(g: &Gvd, limit: f64, alive: &mut [bool]) {
     let n = g.points.len();
     let adj = Adjacency::new(n, &g.edges, alive);
-    let degree: Vec<usize> = (0..n as u32).map(|v| adj.degree(v)).collect();
     for leaf in 0..n {
-        if degree[leaf] != 1 {
+        if adj.degree(leaf as u32) != 1 {
             continue;
         }
         let mut chain = Vec::new();
@@ -83,8 +82,8 @@ fn prune(g: &Gvd, limit: f64, alive: &mut [bool]) {
                 chain.clear();
                 break;
             }
-            if degree[w as usize] != 2 {
-                if degree[w as usize] < 3 {
+            if adj.degree(w) != 2 {
+                if adj.degree(w) < 3 {
                     chain.clear(); // an isolated piece: keep it
                 }
                 break;
@@ -118,7 +117,8 @@ pub fn simplify(
         prune(g, limit, &mut alive);
     }
     let adj = Adjacency::new(n, &g.edges, &alive);
-    let key: Vec<bool> = (0..n as u32).map(|v| adj.degree(v) != 2).collect();
+    // junctions and leaves: where chains start and end
+    let key = |v: u32| adj.degree(v) != 2;
     let mut edge_done = vec![false; g.edges.len()];
 
     // the chains between junctions (and leaves), walked in index order
@@ -129,7 +129,7 @@ pub fn simplify(
             edge_done[e as usize] = true;
             let w = other(&g.edges[e as usize], v);
             chain.push(w);
-            if key[w as usize] || w == start {
+            if key(w) || w == start {
                 break;
             }
             let next = adj.of(w).iter().copied().find(|&x| !edge_done[x as usize]);
@@ -145,7 +145,7 @@ pub fn simplify(
     };
     let mut chains = Vec::new();
     for v in 0..n as u32 {
-        if !key[v as usize] {
+        if !key(v) {
             continue;
         }
         for &e in adj.of(v) {

@@ -69,57 +69,16 @@ pub(super) const PARALLEL_CELLS: usize = 1 << 16;
 
 const SQRT2: f64 = std::f64::consts::SQRT_2;
 
-/// The squared 1-D distance transform of `f` (squared distances along a
-/// column) into `d`, and into `from` the index whose parabola gives each
-/// minimum (the nearest column of the row): the lower envelope of
-/// parabolas (Felzenszwalb & Huttenlocher). `v` and `z` are scratch of `n`
-/// and `n + 1` entries.
-fn edt_1d(f: &[f64], d: &mut [f64], from: &mut [u32], v: &mut [usize], z: &mut [f64]) {
-    let n = f.len();
-    let mut k = 0usize;
-    v[0] = 0;
-    z[0] = f64::NEG_INFINITY;
-    z[1] = f64::INFINITY;
-    for q in 1..n {
-        loop {
-            let vk = v[k];
-            let s = ((f[q] + (q * q) as f64) - (f[vk] + (vk * vk) as f64)) / (2.0 * (q as f64 - vk as f64));
-            if s <= z[k] {
-                if k == 0 {
-                    v[0] = q;
-                    z[0] = f64::NEG_INFINITY;
-                    z[1] = f64::INFINITY;
-                    break;
-                }
-                k -= 1;
-                continue;
-            }
-            k += 1;
-            v[k] = q;
-            z[k] = s;
-            z[k + 1] = f64::INFINITY;
-            break;
-        }
-    }
-    k = 0;
-    for (q, (dq, fq)) in d.iter_mut().zip(from.iter_mut()).enumerate().take(n) {
-        while z[k + 1] < q as f64 {
-            k += 1;
-        }
-        let vk = v[k];
-        let diff = q as f64 - vk as f64;
-        *dq = diff * diff + f[vk];
-        *fq = vk as u32;
-    }
-}
-
-/// [`edt_1d`] in whole numbers, for squared column distances `f` that are
-/// integers: the parabolas' intersections are kept as fractions `zn / zd`
-/// and compared by cross-multiplication, so the envelope is exact and needs
-/// no division (the division was most of a transform's time). `zn` and `zd`
-/// are scratch of `n + 1` entries. The products stay below 2^62 when
-/// `(max f + n²) · 2n` does ([`integer_envelope_fits`]).
-fn edt_1d_integer(
+/// The squared 1-D distance transform of the squared column distances `f`
+/// (whole numbers) into `d`, and into `from` the index whose parabola gives
+/// each minimum (the nearest column of the row): the lower envelope of
+/// parabolas (Felzenszwalb & Huttenlocher), in whole numbers. The
+/// parabolas' intersections are kept as fractions `zn / zd` and compared by
+/// cross-multiplication in `P` (`i64` where the products fit, see
+/// [`products_fit_i64`], else `i128`), so the envelope is exact and needs no
+/// division (the division was most of a transform's time). `v` is scratch of
+/// `n` entries, `zn` and `zd` of `n + 1`.
+fn edt_1d<P: From<i64> + std::ops::Mul<Output = P> + PartialOrd>(
     f: &[i64],
     d: &mut [f64],
     from: &mut [u32],
@@ -141,7 +100,7 @@ fn edt_1d_integer(
             let vk = v[k];
             let num = fq - (f[vk] + (vk * vk) as i64);
             let den = 2 * (q - vk) as i64;
-            if k > 0 && num * zd[k] <= zn[k] * den {
+            if k > 0 && P::from(num) * P::from(zd[k]) <= P::from(zn[k]) * P::from(den) {
                 k -= 1;
                 continue;
             }
@@ -155,7 +114,7 @@ fn edt_1d_integer(
     let last = k;
     k = 0;
     for (q, (dq, fq)) in d.iter_mut().zip(from.iter_mut()).enumerate().take(n) {
-        while k < last && zn[k + 1] < q as i64 * zd[k + 1] {
+        while k < last && P::from(zn[k + 1]) < P::from(q as i64) * P::from(zd[k + 1]) {
             k += 1;
         }
         let vk = v[k];
@@ -165,9 +124,9 @@ fn edt_1d_integer(
     }
 }
 
-/// Whether [`edt_1d_integer`] stays within `i64` on rows of `w` cells whose
-/// column distances are at most `h` cells.
-fn integer_envelope_fits(w: usize, h: usize) -> bool {
+/// Whether [`edt_1d`]'s products fit `i64` on rows of `w` cells whose
+/// column distances are at most `h` cells: `(h² + w²) · 2w < 2^62`.
+fn products_fit_i64(w: usize, h: usize) -> bool {
     let (w, h) = (w as u128, h as u128);
     (h * h + w * w) * 2 * w < 1u128 << 62
 }
@@ -274,11 +233,10 @@ fn distance_transform(mask: &[bool], win: Window, res: f64, parallel: bool) -> (
             }
         }
     });
-    // rows: the lower envelope of parabolas, then metres; a cell's feature
-    // is in the winning column, at its column distance below the cell when
+    // rows: the lower envelope of parabolas, then metres, written over the
+    // row's column distances (one buffer serves both); a cell's feature is
+    // in the winning column, at its column distance below the cell when
     // that cell is blocked (the lower row first), else above
-    // the row pass overwrites each row of column distances with the bits of
-    // its distances in metres, so one buffer serves both
     let with_features = w <= MAX_FEATURE_SIDE && h <= MAX_FEATURE_SIDE;
     let mut feature = vec![0u32; if with_features { w * h } else { 0 }];
     type Row<'a> = (usize, &'a mut [u32], Option<&'a mut [u32]>);
@@ -290,26 +248,22 @@ fn distance_transform(mask: &[bool], win: Window, res: f64, parallel: bool) -> (
     while it.peek().is_some() {
         groups.push(it.by_ref().take(chunk).collect());
     }
-    // whole numbers where they fit (every map short of 10^6 cells a side)
-    let integer = integer_envelope_fits(w, h);
+    // (every map short of about 10^6 cells a side)
+    let narrow = products_fit_i64(w, h);
     for_each(groups, parallel, |group| {
-        let (mut out, mut from, mut v, mut z) =
-            (vec![0.0; w], vec![0u32; w], vec![0usize; w], vec![0.0; w + 1]);
-        let (mut squared, mut column) = (vec![0.0f64; w], vec![0u32; w]);
-        let (mut whole, mut zn, mut zd) = (vec![0i64; w], vec![0i64; w + 1], vec![0i64; w + 1]);
+        let (mut out, mut from, mut v) = (vec![0.0; w], vec![0u32; w], vec![0usize; w]);
+        let (mut column, mut squared) = (vec![0u32; w], vec![0i64; w]);
+        let (mut zn, mut zd) = (vec![0i64; w + 1], vec![0i64; w + 1]);
         for (y, row, ft) in group {
             // (every column of the window has a blocked cell: its outer ring)
             column.copy_from_slice(row);
-            if integer {
-                for (sq, c) in whole.iter_mut().zip(&column) {
-                    *sq = i64::from(*c) * i64::from(*c);
-                }
-                edt_1d_integer(&whole, &mut out, &mut from, &mut v, &mut zn, &mut zd);
+            for (sq, c) in squared.iter_mut().zip(&column) {
+                *sq = i64::from(*c) * i64::from(*c);
+            }
+            if narrow {
+                edt_1d::<i64>(&squared, &mut out, &mut from, &mut v, &mut zn, &mut zd);
             } else {
-                for (sq, c) in squared.iter_mut().zip(&column) {
-                    *sq = f64::from(*c) * f64::from(*c);
-                }
-                edt_1d(&squared, &mut out, &mut from, &mut v, &mut z);
+                edt_1d::<i128>(&squared, &mut out, &mut from, &mut v, &mut zn, &mut zd);
             }
             for (o, d2) in row.iter_mut().zip(&out) {
                 *o = ((d2.sqrt() * res) as f32).to_bits();
@@ -749,6 +703,49 @@ mod tests {
         }
     }
 
+    /// The floating-point lower envelope (Felzenszwalb & Huttenlocher as
+    /// published, the transform's row pass until 2026-12-21): the
+    /// reference [`edt_1d`] is compared with.
+    fn edt_1d_float(f: &[f64], d: &mut [f64], from: &mut [u32], v: &mut [usize], z: &mut [f64]) {
+        let n = f.len();
+        let mut k = 0usize;
+        v[0] = 0;
+        z[0] = f64::NEG_INFINITY;
+        z[1] = f64::INFINITY;
+        for q in 1..n {
+            loop {
+                let vk = v[k];
+                let s =
+                    ((f[q] + (q * q) as f64) - (f[vk] + (vk * vk) as f64)) / (2.0 * (q as f64 - vk as f64));
+                if s <= z[k] {
+                    if k == 0 {
+                        v[0] = q;
+                        z[0] = f64::NEG_INFINITY;
+                        z[1] = f64::INFINITY;
+                        break;
+                    }
+                    k -= 1;
+                    continue;
+                }
+                k += 1;
+                v[k] = q;
+                z[k] = s;
+                z[k + 1] = f64::INFINITY;
+                break;
+            }
+        }
+        k = 0;
+        for (q, (dq, fq)) in d.iter_mut().zip(from.iter_mut()).enumerate().take(n) {
+            while z[k + 1] < q as f64 {
+                k += 1;
+            }
+            let vk = v[k];
+            let diff = q as f64 - vk as f64;
+            *dq = diff * diff + f[vk];
+            *fq = vk as u32;
+        }
+    }
+
     #[test]
     fn the_integer_envelope_is_the_float_one() {
         // squared column distances of a few patterns, and both envelopes
@@ -765,9 +762,12 @@ mod tests {
             let (mut f1, mut f2) = (vec![0u32; n], vec![0u32; n]);
             let (mut v, mut z) = (vec![0usize; n], vec![0.0; n + 1]);
             let (mut zn, mut zd) = (vec![0i64; n + 1], vec![0i64; n + 1]);
-            edt_1d(&ff, &mut d1, &mut f1, &mut v, &mut z);
-            edt_1d_integer(&f, &mut d2, &mut f2, &mut v, &mut zn, &mut zd);
+            edt_1d_float(&ff, &mut d1, &mut f1, &mut v, &mut z);
+            edt_1d::<i64>(&f, &mut d2, &mut f2, &mut v, &mut zn, &mut zd);
             assert_eq!(d1, d2, "{f:?}");
+            let (mut d3, mut f3) = (vec![0.0; n], vec![0u32; n]);
+            edt_1d::<i128>(&f, &mut d3, &mut f3, &mut v, &mut zn, &mut zd);
+            assert_eq!((&d2, &f2), (&d3, &f3), "{f:?}");
             // the brute-force minimum, reached by the chosen column
             for q in 0..n {
                 let best = (0..n).map(|p| (q as i64 - p as i64).pow(2) + f[p]).min().unwrap();
@@ -775,7 +775,7 @@ mod tests {
                 assert_eq!((q as i64 - i64::from(f2[q])).pow(2) + f[f2[q] as usize], best);
             }
         }
-        assert!(integer_envelope_fits(65_536, 65_536) && !integer_envelope_fits(10_000_000, 1));
+        assert!(products_fit_i64(65_536, 65_536) && !products_fit_i64(10_000_000, 1));
     }
 
     #[test]

@@ -118,12 +118,6 @@ fn band_crossings(
     }
 }
 
-/// The id of the crossing at cell `x` of `all[range]` (sorted by `x`), if any.
-fn find(all: &[Crossing], range: std::ops::Range<usize>, x: u32) -> u32 {
-    let start = range.start;
-    all[range].binary_search_by_key(&x, |c| c.0).map_or(NONE, |k| (start + k) as u32)
-}
-
 /// Joins the crossings on the sides of a block (`ids`: those of its four
 /// sides that are crossings) into `edges`, through a junction at their
 /// mean when there are three or four; `cells` are the block's four cells
@@ -146,8 +140,10 @@ fn join(
             // (x, y), (x + 1, y), (x, y + 1), (x + 1, y + 1))
             let (u, v) = (j.0 - cells[0].0.0, j.1 - cells[0].0.1);
             let weights = [(1.0 - u) * (1.0 - v), u * (1.0 - v), (1.0 - u) * v, u * v];
-            let around: Vec<(Cell, f64, f64)> =
-                cells.iter().zip(weights).map(|((c, f), wt)| (*c, d2(*c, *f), wt)).collect();
+            let mut around = [((0.0, 0.0), 0.0, 0.0); 4];
+            for (a, ((c, f), wt)) in around.iter_mut().zip(cells.iter().zip(weights)) {
+                *a = (*c, d2(*c, *f), wt);
+            }
             let lower = lower_bound(&around, j);
             at.push(j);
             bounds.push([lower, upper]);
@@ -247,12 +243,15 @@ impl GridClearance {
                 if x as usize + 1 >= w {
                     continue;
                 }
-                let sides = [
-                    find(&all, below.clone(), x),
-                    find(&all, vertical.clone(), x + 1),
-                    find(&all, above.clone(), x),
-                    find(&all, vertical.clone(), x),
-                ];
+                // the cursors stand at each list's first crossing at or
+                // after x, so the block's sides are where they point
+                let at_x =
+                    |i: usize, end: usize, x: u32| if i < end && all[i].0 == x { i as u32 } else { NONE };
+                let (left, right) = match at_x(iv, vertical.end, x) {
+                    NONE => (NONE, at_x(iv, vertical.end, x + 1)),
+                    l => (l, at_x(iv + 1, vertical.end, x + 1)),
+                };
+                let sides = [at_x(ib, below.end, x), right, at_x(ia, above.end, x), left];
                 let mut ids = [NONE; 4];
                 let mut k = 0;
                 for s in sides.into_iter().filter(|&s| s != NONE) {
