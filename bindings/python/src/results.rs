@@ -279,7 +279,7 @@ impl PyGraph {
             edges: edges.to_pyarray(py).unbind(),
             costs: PyArray1::from_vec(py, costs).unbind(),
             edge_kinds: g.edges.iter().map(|e| serde_name(&e.kind)).collect(),
-            edge_actions: g.edges.iter().map(|e| e.action.clone()).collect(),
+            edge_actions: g.edges.iter().map(|e| e.action.to_string()).collect(),
             start: g.start,
             layers: g.layers.len(),
             removed: g.layers.iter().map(|l| l.removed.clone()).collect(),

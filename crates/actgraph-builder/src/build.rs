@@ -9,7 +9,9 @@
 //! answer to the scene's own start and goal is the fresh one by construction.
 
 use crate::graph::{ActionGraph, Layer, NodeId, NodeKind};
-use crate::movement::{MovementGraph, build_movement_graph, link_candidates};
+use crate::movement::{
+    MovementGraph, NearestNodes, build_movement_graph, link_candidates, link_candidates_near,
+};
 use crate::settings::MovementSettings;
 use actgraph_geometry::{Footprint, ObstacleSet, Point};
 use actgraph_scene::{Scene, WorldGeometry};
@@ -47,7 +49,26 @@ pub fn link_geometric(
     goal: Option<Point>,
     settings: &MovementSettings,
 ) {
-    let goal = link_ends(g, 0, 0, mg, set, footprint, start, goal, settings);
+    link_geometric_near(g, mg, None, set, footprint, start, goal, settings);
+}
+
+/// [`link_geometric`] with the nearest nodes of the start and goal taken
+/// from `near`, an index of `mg`'s points built once for many queries (a
+/// prepared map's), instead of ordering every node per query: the same
+/// links ([`link_candidates_near`]).
+#[allow(clippy::too_many_arguments)]
+pub fn link_geometric_near(
+    g: &mut ActionGraph,
+    mg: &MovementGraph,
+    near: Option<&NearestNodes>,
+    set: &ObstacleSet,
+    footprint: &Footprint,
+    start: Point,
+    goal: Option<Point>,
+    settings: &MovementSettings,
+) {
+    let ends = Ends { mg, near, set, footprint, settings };
+    let goal = ends.link(g, 0, 0, start, goal);
     g.layers.push(Layer {
         index: 0,
         removed: Vec::new(),
@@ -72,40 +93,60 @@ pub(crate) fn link_start_and_goal(
     settings: &MovementSettings,
 ) -> Option<NodeId> {
     let start = scene.robot.pose.position();
-    let footprint = &scene.robot.footprint;
-    link_ends(g, layer, base, mg, set, footprint, start, scene.task.goal.position, settings)
+    let ends = Ends { mg, near: None, set, footprint: &scene.robot.footprint, settings };
+    ends.link(g, layer, base, start, scene.task.goal.position)
 }
 
-/// [`link_start_and_goal`] for a given start and goal.
-#[allow(clippy::too_many_arguments)]
-fn link_ends(
-    g: &mut ActionGraph,
-    layer: u32,
-    base: NodeId,
-    mg: &MovementGraph,
-    set: &ObstacleSet,
-    footprint: &Footprint,
-    start_pos: Point,
-    goal: Option<Point>,
-    settings: &MovementSettings,
-) -> Option<NodeId> {
-    let start = (layer == 0).then(|| {
-        let s = g.add_node(start_pos, 0, NodeKind::Start);
-        g.start = s;
-        for (i, _) in link_candidates(set, footprint, &mg.points, &start_pos, settings.link_k) {
-            g.add_link(s, base + i);
+/// What linking a start and goal to a movement graph reads.
+struct Ends<'a> {
+    mg: &'a MovementGraph,
+    /// An index of `mg`'s points, when there is one.
+    near: Option<&'a NearestNodes>,
+    set: &'a ObstacleSet,
+    footprint: &'a Footprint,
+    settings: &'a MovementSettings,
+}
+
+impl Ends<'_> {
+    /// The nodes `p` links to ([`link_candidates`], or
+    /// [`link_candidates_near`] with an index).
+    fn candidates(&self, p: &Point) -> Vec<(u32, f64)> {
+        let (points, k) = (&self.mg.points, self.settings.link_k);
+        match self.near {
+            Some(near) => link_candidates_near(self.set, self.footprint, points, near, p, k),
+            None => link_candidates(self.set, self.footprint, points, p, k),
         }
-        s
-    });
-    let goal = goal?;
-    let gn = g.add_node(goal, layer, NodeKind::Goal);
-    for (i, _) in link_candidates(set, footprint, &mg.points, &goal, settings.link_k) {
-        g.add_link(gn, base + i);
     }
-    if let Some(s) = start
-        && set.sweep_free(&start_pos, &goal, footprint)
-    {
-        g.add_link(s, gn);
+
+    /// Adds the start node (in layer 0) and the goal node with their links
+    /// (see [`link_start_and_goal`]); the movement graph's node `i` is
+    /// `base + i` of `g`.
+    fn link(
+        &self,
+        g: &mut ActionGraph,
+        layer: u32,
+        base: NodeId,
+        start_pos: Point,
+        goal: Option<Point>,
+    ) -> Option<NodeId> {
+        let start = (layer == 0).then(|| {
+            let s = g.add_node(start_pos, 0, NodeKind::Start);
+            g.start = s;
+            for (i, _) in self.candidates(&start_pos) {
+                g.add_link(s, base + i);
+            }
+            s
+        });
+        let goal = goal?;
+        let gn = g.add_node(goal, layer, NodeKind::Goal);
+        for (i, _) in self.candidates(&goal) {
+            g.add_link(gn, base + i);
+        }
+        if let Some(s) = start
+            && self.set.sweep_free(&start_pos, &goal, self.footprint)
+        {
+            g.add_link(s, gn);
+        }
+        Some(gn)
     }
-    Some(gn)
 }

@@ -99,8 +99,11 @@ pub struct Edge {
     pub cost: f64,
     /// What it is.
     pub kind: EdgeKind,
-    /// The action label ([`MOVEMENT`] for movement edges, [`ARRIVAL`] for arrivals).
-    pub action: String,
+    /// The action label ([`MOVEMENT`] for movement edges, [`ARRIVAL`] for
+    /// arrivals). Those two are borrowed, not allocated, so copying a graph
+    /// of movement edges (every query on a prepared map does) copies no
+    /// strings; an action's label is owned.
+    pub action: std::borrow::Cow<'static, str>,
     /// The action's target object, if any.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub target: Option<String>,
@@ -260,7 +263,7 @@ impl ActionGraph {
             to,
             cost,
             kind: EdgeKind::Action,
-            action: action.to_string(),
+            action: action.to_string().into(),
             target: Some(target.to_string()),
             undirected: false,
             reliability,
@@ -297,7 +300,7 @@ impl ActionGraph {
             to: goal,
             cost: 0.0,
             kind: EdgeKind::Arrival,
-            action: ARRIVAL.to_string(),
+            action: ARRIVAL.into(),
             target: None,
             undirected: false,
             reliability: None,

@@ -18,7 +18,7 @@ pub mod refine;
 pub mod settings;
 
 pub use action_model::{ActionModelSettings, ModelUse};
-pub use build::{build_geometric, geometric_base, link_geometric};
+pub use build::{build_geometric, geometric_base, link_geometric, link_geometric_near};
 pub use graph::{
     ARRIVAL, ActionGraph, Edge, EdgeKind, EdgeReliability, Layer, LayerAction, MOVEMENT, Node, NodeId,
     NodeKind, ReplacedObject,

@@ -256,7 +256,7 @@ pub fn route_graph_with(g: &ActionGraph, name: &str, best: Option<&Strategy>) ->
         let operation = (edge.kind == EdgeKind::Action).then(|| {
             let target = edge.target.as_deref();
             let influenced = influenced_of(g, from, &edge.action, target);
-            (edge.action.clone(), operation_metadata(target, influenced, from, to, edge.cost))
+            (edge.action.to_string(), operation_metadata(target, influenced, from, to, edge.cost))
         });
         features.push(edge_feature(EdgeOut {
             id: 2 * e,

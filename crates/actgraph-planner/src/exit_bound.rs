@@ -31,7 +31,7 @@
 //!
 //! Its cost is one relaxation per pair (arc entering a layer, arc leaving
 //! it) and query, so a graph where that exceeds a budget (many states with
-//! many actions each) keeps the bound by layers ([`ExitArcs::usable`]).
+//! many actions each) keeps the bound by layers ([`ExitArcs::usable_within`]).
 
 use actgraph_geometry::Point;
 use std::cmp::Reverse;
@@ -56,18 +56,16 @@ pub(crate) struct ExitArcs {
     arcs: Vec<ExitArc>,
     /// Per dense layer: the arcs entering it (indices into `arcs`).
     entering: Vec<Vec<u32>>,
-    usable: bool,
+    /// The pairs (arc entering a layer, arc leaving it) one query relaxes.
+    pairs: usize,
 }
 
 impl ExitArcs {
     /// Groups the arcs `(tail, head, cost, tail layer, head layer)` of a
-    /// graph with `layer_count` dense layers. The bound is usable when the
-    /// pairs one query relaxes (`sum over layers of entering * leaving`) are
-    /// at most `budget`.
+    /// graph with `layer_count` dense layers.
     pub(crate) fn new(
         layer_count: usize,
         arcs: impl IntoIterator<Item = (Point, Point, f64, u32, u32)>,
-        budget: usize,
     ) -> Self {
         let arcs: Vec<ExitArc> = arcs
             .into_iter()
@@ -80,12 +78,14 @@ impl ExitArcs {
             leaving[a.from as usize] += 1;
         }
         let pairs: usize = entering.iter().zip(&leaving).map(|(e, l)| e.len() * l).sum();
-        Self { arcs, entering, usable: pairs <= budget }
+        Self { arcs, entering, pairs }
     }
 
-    /// Whether the goal queries use this bound (else the bound by layers).
-    pub(crate) fn usable(&self) -> bool {
-        self.usable
+    /// Whether the goal queries use this bound (else the bound by layers):
+    /// when the pairs one query relaxes (`sum over layers of entering *
+    /// leaving`) are at most `budget`.
+    pub(crate) fn usable_within(&self, budget: usize) -> bool {
+        self.pairs <= budget
     }
 }
 
@@ -212,7 +212,7 @@ mod tests {
     /// in layer 0 into layer 1 at the same place, cost 2.
     fn two_layers() -> ExitArcs {
         let x = Point::new(0.0, 5.0);
-        ExitArcs::new(2, [(x, x, 2.0, 0, 1)], 100)
+        ExitArcs::new(2, [(x, x, 2.0, 0, 1)])
     }
 
     #[test]
@@ -243,12 +243,13 @@ mod tests {
     fn cycles_between_layers_settle() {
         // pick up in layer 0 -> 1, place back 1 -> 0; the goal is in layer 0
         let (x, y) = (Point::new(1.0, 0.0), Point::new(4.0, 0.0));
-        let arcs = ExitArcs::new(2, [(x, x, 1.0, 0, 1), (y, y, 1.0, 1, 0)], 100);
+        let arcs = ExitArcs::new(2, [(x, x, 1.0, 0, 1), (y, y, 1.0, 1, 0)]);
         let mut b = ExitBound::default();
         b.prepare(&arcs, 1.0, [(0, Point::new(6.0, 0.0))]);
         // in layer 1 the only way is to place at y: 3 m from x, then 1, then 2 m
         assert!((b.at(1, &x) - 6.0).abs() < 1e-12);
         assert!((b.at(0, &x) - 5.0).abs() < 1e-12, "in layer 0 straight there");
-        assert!(!ExitArcs::new(2, [(x, x, 1.0, 0, 1), (y, y, 1.0, 1, 0)], 0).usable());
+        let both = ExitArcs::new(2, [(x, x, 1.0, 0, 1), (y, y, 1.0, 1, 0)]);
+        assert!(!both.usable_within(0) && both.usable_within(2));
     }
 }

@@ -9,10 +9,14 @@
 
 pub mod any_angle;
 mod exit_bound;
+pub mod prepared;
 pub mod search;
 pub mod shorten;
 pub mod strategy;
 pub mod taut;
 
+pub use prepared::PreparedGraph;
 pub use search::{SearchGraph, ShortestPaths};
-pub use strategy::{PlanSettings, Step, StepKind, Strategy, best_strategy, plan_strategies};
+pub use strategy::{
+    PlanSettings, Step, StepKind, Strategy, best_strategy, plan_strategies, plan_strategies_prepared,
+};

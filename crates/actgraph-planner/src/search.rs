@@ -87,7 +87,6 @@ use crate::exit_bound::{ExitArcs, ExitBound};
 use actgraph_builder::{ActionGraph, NodeId};
 use actgraph_geometry::Point;
 use petgraph::csr::Csr;
-use petgraph::visit::EdgeRef;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -143,21 +142,94 @@ pub struct Arc {
 /// The action graph as a directed CSR graph (undirected edges both ways),
 /// with what the goal queries' heuristic needs: node positions, node
 /// layers and the arcs between layers.
+///
+/// A search graph is its *core* (the rows of one graph, shared behind an
+/// `Arc`) plus an *overlay*: the arcs and nodes that
+/// [`SearchGraph::extended`] appended for one query. [`SearchGraph::new`]
+/// has an empty overlay.
 #[derive(Debug, Clone)]
 pub struct SearchGraph {
+    core: std::sync::Arc<Core>,
+    overlay: Overlay,
+    /// Whether the goal queries use the exit bound (the core's arcs between
+    /// layers, within the budget of this graph's arc count).
+    exits_usable: bool,
+}
+
+/// The rows of one graph and what its heuristic needs.
+#[derive(Debug)]
+struct Core {
     csr: CsrGraph,
     reverse: CsrGraph,
     positions: Vec<Point>,
+    /// The graph's distinct node layers, sorted (dense layer `i` is `layers[i]`).
+    layers: Vec<u32>,
     /// Dense layer index of each node.
     layer_of: Vec<u32>,
-    /// Number of dense layers.
-    layer_count: usize,
     /// Per dense layer `b`: the layers `a` with an arc `a -> b`, and the
     /// cheapest such arc's cost minus `w` times its length.
     layer_in: Vec<Vec<(u32, f64)>>,
     /// The arcs between layers, for the exit bound.
     exits: ExitArcs,
+    /// The exit bound's budget override (tests), see [`ExitArcs::usable_within`].
+    exit_budget: Option<usize>,
     heuristic_weight: f64,
+    /// How many edges of the action graph the rows were built from.
+    edge_count: usize,
+}
+
+/// Nodes and arcs on top of a core: a query's start and goal and their links.
+#[derive(Debug, Clone, Default)]
+struct Overlay {
+    /// Positions of the nodes after the core's.
+    positions: Vec<Point>,
+    /// Their dense layers.
+    layer_of: Vec<u32>,
+    /// Arcs `(tail, head, weight)` sorted by tail, then head, as a CSR row is.
+    out: Vec<(u32, u32, Arc)>,
+    /// The same arcs reversed, `(head, tail, weight)`, sorted likewise.
+    inn: Vec<(u32, u32, Arc)>,
+}
+
+/// The arcs of `list` (sorted by tail) whose tail is `u`.
+#[inline]
+fn overlay_row(list: &[(u32, u32, Arc)], u: u32) -> &[(u32, u32, Arc)] {
+    if list.is_empty() {
+        return list;
+    }
+    let lo = list.partition_point(|a| a.0 < u);
+    let len = list[lo..].partition_point(|a| a.0 == u);
+    &list[lo..lo + len]
+}
+
+/// The arcs of the edges `edges` (index offset `first`), both ways for
+/// undirected ones: `(tail, head, weight)`.
+fn arcs_of(edges: &[actgraph_builder::Edge], first: usize) -> Vec<(u32, u32, Arc)> {
+    let mut arcs: Vec<(u32, u32, Arc)> = Vec::with_capacity(edges.len() * 2);
+    for (i, e) in edges.iter().enumerate() {
+        let a = Arc { cost: e.cost, edge: (first + i) as u32 };
+        arcs.push((e.from, e.to, a));
+        if e.undirected {
+            arcs.push((e.to, e.from, a));
+        }
+    }
+    arcs
+}
+
+/// Sorts arcs as a CSR row is (by tail, head, cost, edge), keeps the
+/// cheapest of parallel arcs and drops self-loops: `csr_from_arcs`'s rule.
+fn normalise_arcs(arcs: &mut Vec<(u32, u32, Arc)>) {
+    arcs.sort_unstable_by(|a, b| {
+        a.0.cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cost.total_cmp(&b.2.cost)).then(a.2.edge.cmp(&b.2.edge))
+    });
+    arcs.dedup_by(|later, kept| later.0 == kept.0 && later.1 == kept.1);
+    arcs.retain(|a| a.0 != a.1);
+}
+
+/// The exit bound's budget for a graph of `arcs` arcs: one query's
+/// relaxation should cost no more than a pass over the arcs.
+fn exit_budget(arcs: usize) -> usize {
+    4096 + arcs
 }
 
 impl SearchGraph {
@@ -170,14 +242,7 @@ impl SearchGraph {
     /// [`SearchGraph::new`] with the budget of the exit bound's relaxation
     /// set (None: a pass over the arcs, see [`crate::exit_bound`]'s docs).
     fn with_exit_budget(g: &ActionGraph, budget: Option<usize>) -> Self {
-        let mut arcs: Vec<(u32, u32, Arc)> = Vec::with_capacity(g.edges.len() * 2);
-        for (i, e) in g.edges.iter().enumerate() {
-            let a = Arc { cost: e.cost, edge: i as u32 };
-            arcs.push((e.from, e.to, a));
-            if e.undirected {
-                arcs.push((e.to, e.from, a));
-            }
-        }
+        let arcs = arcs_of(&g.edges, 0);
         let n = g.nodes.len();
         let csr = csr_from_arcs(&arcs, n);
         let rev: Vec<(u32, u32, Arc)> = arcs.iter().map(|&(a, b, w)| (b, a, w)).collect();
@@ -216,34 +281,155 @@ impl SearchGraph {
                 }
             }
         }
-        // one query's relaxation should cost no more than a pass over the arcs
-        let exits = ExitArcs::new(layer_count, between, budget.unwrap_or(4096 + csr.edge_count()));
-        Self { csr, reverse, positions, layer_of, layer_count, layer_in, exits, heuristic_weight }
+        let exits = ExitArcs::new(layer_count, between);
+        let exits_usable = exits.usable_within(budget.unwrap_or(exit_budget(csr.edge_count())));
+        let core = Core {
+            csr,
+            reverse,
+            positions,
+            layers,
+            layer_of,
+            layer_in,
+            exits,
+            exit_budget: budget,
+            heuristic_weight,
+            edge_count: g.edges.len(),
+        };
+        Self { core: std::sync::Arc::new(core), overlay: Overlay::default(), exits_usable }
+    }
+
+    /// The search graph of `g` when `g` is the graph this one's core was
+    /// built from with nodes and edges **appended** (a prepared map's graph
+    /// with one query's start and goal linked to it): the core's rows are
+    /// shared, and only the appended arcs are sorted into an overlay, so it
+    /// costs what the appended part costs, not what the graph costs.
+    ///
+    /// It is the same search graph as [`SearchGraph::new`]`(g)`: the same
+    /// arcs leave and enter every node in the same order, with the same
+    /// heuristic. When the appended part could change more than the rows
+    /// (an edge between two of the core's nodes, which could be parallel to
+    /// one of its arcs; an arc between layers; a node in a layer the core
+    /// has not; an arc cheaper than its length, which could lower the
+    /// heuristic's weight; a position that is not finite) it is built as
+    /// [`SearchGraph::new`]`(g)` instead. Any overlay of `self` is ignored.
+    ///
+    /// The caller guarantees that `g` starts with the core's graph (its
+    /// first nodes and edges are those the core was built from); with
+    /// fewer nodes or edges than that, `g` is built anew.
+    pub fn extended(&self, g: &ActionGraph) -> SearchGraph {
+        let core = &self.core;
+        let (n0, e0) = (core.positions.len(), core.edge_count);
+        if g.nodes.len() < n0 || g.edges.len() < e0 {
+            return Self::with_exit_budget(g, core.exit_budget);
+        }
+        debug_assert!(
+            g.nodes[..n0]
+                .iter()
+                .zip(&core.positions)
+                .all(|(n, p)| n.position == *p || !p.x.is_finite() || !p.y.is_finite()),
+            "the graph does not start with the core's nodes"
+        );
+        let rebuild = || Self::with_exit_budget(g, core.exit_budget);
+        let mut overlay = Overlay::default();
+        for node in &g.nodes[n0..] {
+            let p = node.position;
+            let Ok(dense) = core.layers.binary_search(&node.layer) else { return rebuild() };
+            if !(p.x.is_finite() && p.y.is_finite()) {
+                return rebuild();
+            }
+            overlay.positions.push(p);
+            overlay.layer_of.push(dense as u32);
+        }
+        let appended = &g.edges[e0..];
+        let mut out = arcs_of(appended, e0);
+        for &(a, b, arc) in &out {
+            let old = |v: u32| (v as usize) < n0;
+            if old(a) && old(b) {
+                return rebuild();
+            }
+            let (pa, pb) = (self.position_in(&overlay, a), self.position_in(&overlay, b));
+            let (la, lb) = (self.dense_layer_in(&overlay, a), self.dense_layer_in(&overlay, b));
+            if la != lb {
+                return rebuild();
+            }
+            let len = (pb - pa).norm();
+            if len > 0.0 && arc.cost < len {
+                return rebuild();
+            }
+        }
+        let mut inn: Vec<(u32, u32, Arc)> = out.iter().map(|&(a, b, w)| (b, a, w)).collect();
+        normalise_arcs(&mut out);
+        normalise_arcs(&mut inn);
+        overlay.out = out;
+        overlay.inn = inn;
+        let arcs = core.csr.edge_count() + overlay.out.len();
+        let exits_usable = core.exits.usable_within(core.exit_budget.unwrap_or(exit_budget(arcs)));
+        SearchGraph { core: self.core.clone(), overlay, exits_usable }
+    }
+
+    /// The position of node `v` of a graph with this core and `overlay`
+    /// (`v` must be a node of it).
+    fn position_in(&self, overlay: &Overlay, v: u32) -> Point {
+        let n0 = self.core.positions.len();
+        let v = v as usize;
+        if v < n0 { self.core.positions[v] } else { overlay.positions[v - n0] }
+    }
+
+    /// The dense layer of node `v` of a graph with this core and `overlay`.
+    fn dense_layer_in(&self, overlay: &Overlay, v: u32) -> u32 {
+        let n0 = self.core.layer_of.len();
+        let v = v as usize;
+        if v < n0 { self.core.layer_of[v] } else { overlay.layer_of[v - n0] }
+    }
+
+    /// The dense layer of `node`.
+    fn dense_layer(&self, node: NodeId) -> u32 {
+        self.dense_layer_in(&self.overlay, node)
+    }
+
+    /// The core's row of `node` (heads and weights; empty for an overlay node).
+    #[inline]
+    fn core_row(&self, node: NodeId) -> (&[u32], &[Arc]) {
+        let csr = &self.core.csr;
+        if (node as usize) < self.core.positions.len() {
+            (csr.neighbors_slice(node), csr.edges_slice(node))
+        } else {
+            (&[], &[])
+        }
     }
 
     /// The arcs leaving `node` as `(head, weight)`.
     pub fn arcs(&self, node: NodeId) -> impl Iterator<Item = (NodeId, Arc)> + '_ {
-        self.csr.edges(node).map(|e| (e.target(), *e.weight()))
+        let (heads, weights) = self.core_row(node);
+        let extra = overlay_row(&self.overlay.out, node);
+        heads.iter().copied().zip(weights.iter().copied()).chain(extra.iter().map(|&(_, v, a)| (v, a)))
     }
 
     /// The arcs entering `node` as `(tail, weight)`.
     pub fn in_arcs(&self, node: NodeId) -> impl Iterator<Item = (NodeId, Arc)> + '_ {
-        self.reverse.edges(node).map(|e| (e.target(), *e.weight()))
+        let rev = &self.core.reverse;
+        let (heads, weights): (&[u32], &[Arc]) = if (node as usize) < self.core.positions.len() {
+            (rev.neighbors_slice(node), rev.edges_slice(node))
+        } else {
+            (&[], &[])
+        };
+        let extra = overlay_row(&self.overlay.inn, node);
+        heads.iter().copied().zip(weights.iter().copied()).chain(extra.iter().map(|&(_, v, a)| (v, a)))
     }
 
     /// Number of nodes.
     pub fn node_count(&self) -> usize {
-        self.csr.node_count()
+        self.core.positions.len() + self.overlay.positions.len()
     }
 
     /// The heads of the arcs leaving `node`.
     pub fn neighbors(&self, node: NodeId) -> impl Iterator<Item = NodeId> + '_ {
-        self.csr.neighbors_slice(node).iter().copied()
+        self.arcs(node).map(|(v, _)| v)
     }
 
     /// Position of `node` (from [`ActionGraph::nodes`]).
     pub fn position(&self, node: NodeId) -> Point {
-        self.positions[node as usize]
+        self.position_in(&self.overlay, node)
     }
 
     /// The factor `w` in `[0, 1]` of the goal queries' heuristic: the
@@ -252,7 +438,7 @@ impl SearchGraph {
     /// spans, as every graph the builder makes does; 0 when a node position
     /// is not finite).
     pub fn heuristic_weight(&self) -> f64 {
-        self.heuristic_weight
+        self.core.heuristic_weight
     }
 
     /// Dijkstra from `source` over every node.
@@ -319,7 +505,7 @@ impl SearchGraph {
     fn layer_bounds(&self, layer: u32, out: &mut [f64]) {
         out.fill(f64::INFINITY);
         out[layer as usize] = 0.0;
-        if self.layer_count == 1 {
+        if self.core.layers.len() == 1 {
             return;
         }
         let mut heap = BinaryHeap::new();
@@ -329,7 +515,7 @@ impl SearchGraph {
             if d > out[b as usize] {
                 continue;
             }
-            for &(a, c) in &self.layer_in[b as usize] {
+            for &(a, c) in &self.core.layer_in[b as usize] {
                 let da = d + c;
                 if da < out[a as usize] {
                     out[a as usize] = da;
@@ -353,20 +539,20 @@ impl SearchGraph {
             remaining += usize::from(!goals[..i].contains(&t));
         }
         let stop_at_goals = !goals.is_empty();
-        let (w, lc) = (self.heuristic_weight, self.layer_count);
-        let exit_bound = stop_at_goals && self.exits.usable();
+        let (w, lc) = (self.core.heuristic_weight, self.core.layers.len());
+        let exit_bound = stop_at_goals && self.exits_usable;
         if exit_bound {
             s.exit_bound.prepare(
-                &self.exits,
+                &self.core.exits,
                 w,
-                goals.iter().map(|&t| (self.layer_of[t as usize], self.positions[t as usize])),
+                goals.iter().map(|&t| (self.dense_layer(t), self.position(t))),
             );
         } else {
             // per goal: its position and its row of layer bounds
-            s.goal_pos.extend(goals.iter().map(|&t| self.positions[t as usize]));
+            s.goal_pos.extend(goals.iter().map(|&t| self.position(t)));
             s.bounds.resize(goals.len() * lc, 0.0);
             for (i, &t) in goals.iter().enumerate() {
-                self.layer_bounds(self.layer_of[t as usize], &mut s.bounds[i * lc..(i + 1) * lc]);
+                self.layer_bounds(self.dense_layer(t), &mut s.bounds[i * lc..(i + 1) * lc]);
             }
         }
         let (goal_pos, bounds, through_exits): (&[Point], &[f64], &ExitBound) =
@@ -376,7 +562,7 @@ impl SearchGraph {
             if !stop_at_goals {
                 return 0.0;
             }
-            let (p, layer) = (self.positions[v as usize], self.layer_of[v as usize] as usize);
+            let (p, layer) = (self.position(v), self.dense_layer(v) as usize);
             if exit_bound {
                 return through_exits.at(layer, &p);
             }
@@ -412,9 +598,10 @@ impl SearchGraph {
                     break;
                 }
             }
-            let heads = self.csr.neighbors_slice(node);
-            let weights = self.csr.edges_slice(node);
-            for (&next, a) in heads.iter().zip(weights) {
+            let (heads, weights) = self.core_row(node);
+            let extra = overlay_row(&self.overlay.out, node);
+            let row = heads.iter().copied().zip(weights.iter().copied());
+            for (next, a) in row.chain(extra.iter().map(|&(_, v, a)| (v, a))) {
                 let c = g + a.cost;
                 let l = &mut labels[next as usize];
                 // a label of an earlier search counts as unreached
@@ -855,6 +1042,77 @@ mod tests {
                     }
                 }
             }
+            }
+        }
+
+        /// A graph extended by appended nodes and edges (a query's start and
+        /// goal, linked to the graph, as a prepared map's queries are) is the
+        /// search graph built from scratch: the same arcs out of and into
+        /// every node in the same order, the same positions and weight, and
+        /// the same goal queries. Appended parts that could change more than
+        /// the rows (an edge between two old nodes, across layers, cheaper
+        /// than its length) fall back to the build and are just as equal.
+        #[test]
+        fn an_extended_graph_is_the_graph_built_anew(
+            points in arb_points(),
+            layers in 1usize..4,
+            moves in arb_moves(),
+            actions in arb_actions(),
+            ends in prop::collection::vec(((0.0f64..10.0, 0.0f64..10.0), 0usize..4), 1..3),
+            links in prop::collection::vec(
+                (0usize..3, 0usize..160, prop_oneof![8 => Just(1.0), 8 => 1.0f64..2.0, 1 => 0.2f64..1.0]),
+                0..12,
+            ),
+            old_pair in prop::option::weighted(0.2, (0usize..160, 0usize..160)),
+            sources in prop::collection::vec(0usize..170, 1..3),
+        ) {
+            let base = layered(&points, layers, &moves, &actions);
+            let prepared = SearchGraph::new(&base);
+            let n0 = base.nodes.len();
+            let mut g = base.clone();
+            for &((x, y), layer) in &ends {
+                g.add_node(Point::new(x, y), (layer % layers) as u32, NodeKind::Gvd);
+            }
+            let n = g.nodes.len();
+            for &(end, to, stretch) in &links {
+                let from = (n0 + end % (n - n0)) as u32;
+                let e = movement(&g, from, (to % n) as u32, stretch);
+                g.edges.push(e);
+            }
+            if let Some((a, b)) = old_pair {
+                let e = movement(&g, (a % n0) as u32, (b % n0) as u32, 1.0);
+                g.edges.push(e);
+            }
+            let fresh = SearchGraph::new(&g);
+            let extended = prepared.extended(&g);
+            // the overlay is used exactly when the appended part only adds rows
+            let appended = &g.edges[base.edges.len()..];
+            let adds_rows = old_pair.is_none()
+                && appended.iter().all(|e| {
+                    let (a, b) = (&g.nodes[e.from as usize], &g.nodes[e.to as usize]);
+                    let len = (b.position - a.position).norm();
+                    a.layer == b.layer && !(len > 0.0 && e.cost < len)
+                });
+            prop_assert_eq!(std::sync::Arc::ptr_eq(&extended.core, &prepared.core), adds_rows);
+            prop_assert_eq!(extended.node_count(), fresh.node_count());
+            prop_assert_eq!(extended.heuristic_weight().to_bits(), fresh.heuristic_weight().to_bits());
+            prop_assert_eq!(extended.exits_usable, fresh.exits_usable);
+            for v in 0..n as u32 {
+                prop_assert_eq!(extended.position(v), fresh.position(v));
+                prop_assert_eq!(extended.dense_layer(v), fresh.dense_layer(v));
+                let (a, b): (Vec<_>, Vec<_>) = (extended.arcs(v).collect(), fresh.arcs(v).collect());
+                prop_assert_eq!(a, b, "arcs out of {}", v);
+                let (a, b): (Vec<_>, Vec<_>) = (extended.in_arcs(v).collect(), fresh.in_arcs(v).collect());
+                prop_assert_eq!(a, b, "arcs into {}", v);
+            }
+            let (mut se, mut sf) = (SearchScratch::new(), SearchScratch::new());
+            for &source in &sources {
+                let source = (source % n) as u32;
+                for goal in [n as u32 - 1, 0, source] {
+                    let (ce, cf) = (extended.shortest_path(source, goal, &mut se), fresh.shortest_path(source, goal, &mut sf));
+                    prop_assert_eq!(ce.map(f64::to_bits), cf.map(f64::to_bits));
+                    prop_assert_eq!(se.edges_to(&g, goal), sf.edges_to(&g, goal));
+                }
             }
         }
 

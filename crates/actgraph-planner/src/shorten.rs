@@ -18,9 +18,18 @@ use actgraph_geometry::{Footprint, ObstacleSet, Point};
 pub const RELAX_RADIUS: f64 = 1.5;
 
 /// The nodes of one layer bucketed in square cells of [`RELAX_RADIUS`].
+///
+/// The buckets of one graph are shared behind an `Arc`; those of a graph
+/// with nodes appended ([`NodeBuckets::extended`]) add the appended nodes
+/// of the layer on top, without copying the shared ones.
 #[derive(Debug, Clone)]
 pub struct NodeBuckets {
-    cells: std::collections::HashMap<(i64, i64), Vec<NodeId>>,
+    cells: std::sync::Arc<std::collections::HashMap<(i64, i64), Vec<NodeId>>>,
+    layer: u32,
+    /// How many nodes the graph of `cells` had.
+    nodes: usize,
+    /// Appended nodes of the layer with their cells.
+    extra: Vec<((i64, i64), NodeId)>,
 }
 
 impl NodeBuckets {
@@ -32,7 +41,29 @@ impl NodeBuckets {
                 cells.entry(Self::key(&n.position)).or_default().push(i as NodeId);
             }
         }
-        Self { cells }
+        Self { cells: std::sync::Arc::new(cells), layer, nodes: graph.nodes.len(), extra: Vec::new() }
+    }
+
+    /// The buckets of `graph`'s layer when `graph` is the graph these
+    /// buckets were made from with nodes appended: the shared buckets plus
+    /// the appended nodes of the layer (the same set of nodes per cell as
+    /// [`NodeBuckets::new`]`(graph, layer)`). Appended nodes of `self` are
+    /// dropped first; a graph with fewer nodes than the shared buckets' is
+    /// bucketed anew.
+    pub fn extended(&self, graph: &ActionGraph) -> Self {
+        if graph.nodes.len() < self.nodes {
+            return Self::new(graph, self.layer);
+        }
+        let extra = (self.nodes..graph.nodes.len())
+            .filter(|&i| graph.nodes[i].layer == self.layer)
+            .map(|i| (Self::key(&graph.nodes[i].position), i as NodeId))
+            .collect();
+        Self { cells: self.cells.clone(), layer: self.layer, nodes: self.nodes, extra }
+    }
+
+    /// The layer bucketed.
+    pub fn layer(&self) -> u32 {
+        self.layer
     }
 
     fn key(p: &Point) -> (i64, i64) {
@@ -42,11 +73,10 @@ impl NodeBuckets {
     /// Nodes within [`RELAX_RADIUS`] of `p` (and a few more from the same cells).
     fn near(&self, p: &Point) -> impl Iterator<Item = NodeId> + '_ {
         let (cx, cy) = Self::key(p);
-        (-1..=1)
-            .flat_map(move |dy| (-1..=1).map(move |dx| (cx + dx, cy + dy)))
-            .filter_map(|k| self.cells.get(&k))
-            .flatten()
-            .copied()
+        (-1..=1).flat_map(move |dy| (-1..=1).map(move |dx| (cx + dx, cy + dy))).flat_map(move |k| {
+            let shared = self.cells.get(&k).into_iter().flatten().copied();
+            shared.chain(self.extra.iter().filter(move |(c, _)| *c == k).map(|&(_, n)| n))
+        })
     }
 }
 

@@ -1,6 +1,7 @@
 //! Strategies: the cheapest way from the start into each layer's goal.
 
 use crate::any_angle::{Link, any_angle_search};
+use crate::prepared::PreparedGraph;
 use crate::search::SearchGraph;
 use crate::shorten::{NodeBuckets, ShortenContext, shorten_run};
 use crate::taut::pull_taut;
@@ -112,7 +113,35 @@ pub fn plan_strategies(
     footprint: &Footprint,
     settings: &PlanSettings,
 ) -> Vec<Strategy> {
-    let sg = SearchGraph::new(g);
+    plan_on(g, SearchGraph::new(g), |layer| NodeBuckets::new(g, layer), layer_sets, footprint, settings)
+}
+
+/// [`plan_strategies`] on `g`, a graph that `prepared` was made from with
+/// nodes and edges appended (one query's start and goal, linked): the
+/// prepared search graph and node buckets are extended by the appended
+/// part instead of built again, and the strategies are the same as
+/// [`plan_strategies`]`(g, ...)` gives.
+pub fn plan_strategies_prepared(
+    prepared: &PreparedGraph,
+    g: &ActionGraph,
+    layer_sets: &[&ObstacleSet],
+    footprint: &Footprint,
+    settings: &PlanSettings,
+) -> Vec<Strategy> {
+    let sg = prepared.extended_search(g);
+    plan_on(g, sg, |layer| prepared.extended_buckets(g, layer), layer_sets, footprint, settings)
+}
+
+/// The planning of [`plan_strategies`] with its search graph given and its
+/// node buckets made by `bucket` (each layer's when first needed).
+fn plan_on(
+    g: &ActionGraph,
+    sg: SearchGraph,
+    bucket: impl Fn(u32) -> NodeBuckets,
+    layer_sets: &[&ObstacleSet],
+    footprint: &Footprint,
+    settings: &PlanSettings,
+) -> Vec<Strategy> {
     // one search for every goal layer; a single goal gets A*
     let goals: Vec<u32> = g.layers.iter().filter_map(|l| l.goal).collect();
     let target = match goals.as_slice() {
@@ -168,7 +197,7 @@ pub fn plan_strategies(
             }
             let pos = |n: &NodeId| g.nodes[*n as usize].position;
             let kept: Vec<Point> = if settings.shorten {
-                let buckets = buckets[layer as usize].get_or_init(|| NodeBuckets::new(g, layer));
+                let buckets = buckets[layer as usize].get_or_init(|| bucket(layer));
                 let obstacles = layer_sets[layer as usize];
                 let ctx = ShortenContext { graph: g, obstacles, footprint, buckets };
                 let mut kept: Vec<Point> =
@@ -207,7 +236,7 @@ pub fn plan_strategies(
                 flush(&mut run, run_layer, &mut steps);
                 steps.push(Step {
                     kind: StepKind::Action,
-                    action: edge.action.clone(),
+                    action: edge.action.to_string(),
                     from: None,
                     to: None,
                     at: Some(xy(&pu)),

@@ -270,7 +270,7 @@ mod tests {
             to,
             cost: 1.0,
             kind,
-            action: action.into(),
+            action: action.to_string().into(),
             target: None,
             undirected: kind != EdgeKind::Action,
             reliability: None,

@@ -45,7 +45,7 @@ pub(crate) fn draw_edges(svg: &mut Svg, g: &ActionGraph, filter: LayerFilter, t:
         }
         let (pa, pb) = (t.apply(&a.position), t.apply(&b.position));
         if e.kind == EdgeKind::Action {
-            let entry = actions.entry(e.action.as_str()).or_default();
+            let entry = actions.entry(e.action.as_ref()).or_default();
             if (a.position - b.position).norm() > 1e-6 {
                 entry.0.move_to(pa).line_to(pb);
             } else {

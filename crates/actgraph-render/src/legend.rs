@@ -232,7 +232,7 @@ pub(crate) fn legend_entries(
         }
     }
     let mut actions: Vec<&str> =
-        graph.edges.iter().filter(|e| e.kind == EdgeKind::Action).map(|e| e.action.as_str()).collect();
+        graph.edges.iter().filter(|e| e.kind == EdgeKind::Action).map(|e| e.action.as_ref()).collect();
     actions.sort_unstable();
     actions.dedup();
     for a in actions {

@@ -9,7 +9,8 @@
 //! preparing (default 32); with `person`, each query also adds a 0.25 m
 //! person on the middle of that query's longest movement step (the graph
 //! patched locally). It prints the path lengths' sum, so a change meant to
-//! keep the plans can be checked at a glance. The query phase is the
+//! keep the plans can be checked at a glance, and the mean time per query
+//! of the fastest of five rounds over them. The query phase is the
 //! function `queries` (`#[inline(never)]`), the preparation `prepare`.
 
 use actgraph::geometry::Shape;
@@ -100,12 +101,21 @@ fn main() {
             (s, t, changes)
         })
         .collect();
-    let (total, found) = queries(&p, &qs);
+    // the fastest of five rounds over the queries, for a quick time
+    let mut fastest = std::time::Duration::MAX;
+    let (mut total, mut found) = (0.0, 0);
+    for _ in 0..5 {
+        let t0 = std::time::Instant::now();
+        (total, found) = queries(&p, &qs);
+        fastest = fastest.min(t0.elapsed());
+    }
     let mg = p.movement_graph();
     println!(
-        "{name}: {} nodes {} edges; {found} of {} queries planned, lengths sum {total:.6} m",
+        "{name}: {} nodes {} edges; {found} of {} queries planned, lengths sum {total:.6} m; \
+         {:.1} µs per query (fastest of 5 rounds)",
         mg.points.len(),
         mg.edges.len(),
-        qs.len()
+        qs.len(),
+        fastest.as_secs_f64() * 1e6 / qs.len().max(1) as f64
     );
 }

@@ -65,13 +65,14 @@
 //! what to cache, keyed by that grid, with the changed objects' terms
 //! applied on top.
 
+use crate::saved::{decode_saved, map_hash};
 use crate::session::{Built, Error, Planned, plan_built};
-use actgraph_builder::movement::patch_movement_graph_change;
+use actgraph_builder::movement::{NearestNodes, patch_movement_graph_change};
 use actgraph_builder::{
-    ActionGraph, MovementGraph, MovementSettings, build_movement_graph, geometric_base, link_geometric,
+    ActionGraph, MovementGraph, MovementSettings, build_movement_graph, geometric_base, link_geometric_near,
 };
 use actgraph_geometry::{Aabb, Footprint, Obstacle, ObstacleKind, ObstacleSet, Point, Pose2, Shape};
-use actgraph_planner::PlanSettings;
+use actgraph_planner::{PlanSettings, PreparedGraph};
 use actgraph_scene::limits::exceeded_message;
 use actgraph_scene::{Scene, SceneError, WorldGeometry, WorldGeometrySettings};
 use std::path::PathBuf;
@@ -123,6 +124,13 @@ pub struct PreparedMap {
     pub(crate) world: WorldGeometry,
     pub(crate) movement: MovementGraph,
     base: ActionGraph,
+    /// The search graph and node buckets of `base`, which every query
+    /// without changes extends by its start and goal (None for the one-shot
+    /// plan, which builds them once for its one query).
+    planning_graph: Option<PreparedGraph>,
+    /// An index of the movement graph's nodes for linking each query's
+    /// start and goal (None for the one-shot plan, as `planning_graph`).
+    nearest: Option<NearestNodes>,
     pub(crate) settings: MovementSettings,
     planning: PlanSettings,
     pub(crate) geometry: WorldGeometrySettings,
@@ -130,29 +138,73 @@ pub struct PreparedMap {
     prepare_time: Duration,
 }
 
+/// What a [`PreparedMap`] is made for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Use {
+    /// Many queries: the planning structures of the graph are prepared too.
+    Queries,
+    /// The one query of a one-shot plan ([`PreparedMap::into_graph`]).
+    OneShot,
+}
+
+/// The settings a prepared map keeps.
+pub(crate) struct PrepareSettings<'a> {
+    pub(crate) movement: &'a MovementSettings,
+    pub(crate) planning: &'a PlanSettings,
+    pub(crate) geometry: &'a WorldGeometrySettings,
+    pub(crate) max_graph_nodes: usize,
+}
+
 impl PreparedMap {
     /// Builds the movement graph of `scene`'s initial world (the caller
     /// has checked that the scene is movement-only).
-    pub(crate) fn build(
-        scene: Scene,
-        movement: &MovementSettings,
-        planning: &PlanSettings,
-        geometry: &WorldGeometrySettings,
-        max_graph_nodes: usize,
-    ) -> Self {
+    pub(crate) fn build(scene: Scene, settings: &PrepareSettings<'_>, use_: Use) -> Self {
         let t0 = Instant::now();
-        let world = WorldGeometry::new(&scene, geometry);
-        let mg = build_movement_graph(world.initial(), &scene.robot.footprint, movement);
-        let base = geometric_base(&mg);
+        let world = WorldGeometry::new(&scene, settings.geometry);
+        let mg = build_movement_graph(world.initial(), &scene.robot.footprint, settings.movement);
+        Self::assemble(scene, world, mg, settings, use_, t0)
+    }
+
+    /// The prepared map of `scene` with the movement graph saved in `bytes`
+    /// (read from `file`) instead of a build: the world geometry is made,
+    /// the file checked against its hash ([`PreparedMap::with_saved`]'s
+    /// checks) and the graph taken as saved.
+    pub(crate) fn load(
+        scene: Scene,
+        settings: &PrepareSettings<'_>,
+        bytes: &[u8],
+        file: &std::path::Path,
+    ) -> Result<Self, Error> {
+        let t0 = Instant::now();
+        let world = WorldGeometry::new(&scene, settings.geometry);
+        let hash = map_hash(world.initial(), &scene.robot.footprint, settings.movement);
+        let mg = decode_saved(bytes, file, &hash, &scene.source)?;
+        Ok(Self::assemble(scene, world, mg, settings, Use::Queries, t0))
+    }
+
+    /// The prepared map of a world and its movement graph.
+    fn assemble(
+        scene: Scene,
+        world: WorldGeometry,
+        movement: MovementGraph,
+        settings: &PrepareSettings<'_>,
+        use_: Use,
+        t0: Instant,
+    ) -> Self {
+        let base = geometric_base(&movement);
+        let planning_graph = (use_ == Use::Queries).then(|| PreparedGraph::new(&base));
+        let nearest = (use_ == Use::Queries).then(|| NearestNodes::new(&movement.points));
         Self {
             scene,
             world,
-            movement: mg,
+            movement,
             base,
-            settings: movement.clone(),
-            planning: planning.clone(),
-            geometry: *geometry,
-            max_graph_nodes,
+            planning_graph,
+            nearest,
+            settings: settings.movement.clone(),
+            planning: settings.planning.clone(),
+            geometry: *settings.geometry,
+            max_graph_nodes: settings.max_graph_nodes,
             prepare_time: t0.elapsed(),
         }
     }
@@ -162,7 +214,10 @@ impl PreparedMap {
     pub(crate) fn with_movement(self, movement: MovementGraph) -> Self {
         let t0 = Instant::now();
         let base = geometric_base(&movement);
-        Self { movement, base, prepare_time: t0.elapsed(), ..self }
+        let queries = self.planning_graph.is_some();
+        let planning_graph = queries.then(|| PreparedGraph::new(&base));
+        let nearest = queries.then(|| NearestNodes::new(&movement.points));
+        Self { movement, base, planning_graph, nearest, prepare_time: t0.elapsed(), ..self }
     }
 
     /// The scene it was prepared from (its own start and goal are one query).
@@ -198,7 +253,9 @@ impl PreparedMap {
         changes: &[Change],
     ) -> Result<Planned, Error> {
         let built = self.graph(start, goal, changes, true)?;
-        Ok(plan_built(built, &self.scene, &self.planning))
+        // a query without changes extends the prepared graph; a patched one has its own
+        let prepared = if changes.is_empty() { self.planning_graph.as_ref() } else { None };
+        Ok(plan_built(built, &self.scene, &self.planning, prepared))
     }
 
     /// The linked (and patched) graph of one query, unplanned. `check`:
@@ -239,7 +296,7 @@ impl PreparedMap {
         }
         let patched;
         let (mg, mut graph) = match &changed {
-            None => (&self.movement, base.unwrap_or_else(|| self.base.clone())),
+            None => (&self.movement, base.unwrap_or_else(|| self.base_with_room())),
             Some((set, freed, occupied)) => {
                 patched =
                     patch_movement_graph_change(&self.movement, set, freed, occupied, fp, &self.settings)
@@ -247,7 +304,9 @@ impl PreparedMap {
                 (&patched, geometric_base(&patched))
             }
         };
-        link_geometric(&mut graph, mg, set, fp, start.position(), goal, &self.settings);
+        // the index is of the prepared graph's nodes, not of a patched graph's
+        let nearest = if changed.is_none() { self.nearest.as_ref() } else { None };
+        link_geometric_near(&mut graph, mg, nearest, set, fp, start.position(), goal, &self.settings);
         let cap = self.max_graph_nodes;
         if graph.nodes.len() > cap {
             let m = exceeded_message("max_graph_nodes", cap, graph.nodes.len(), "graph nodes");
@@ -263,6 +322,19 @@ impl PreparedMap {
             kind: None,
             build_time: t0.elapsed(),
         })
+    }
+
+    /// A copy of the prepared graph with room for one query's start, goal
+    /// and their links, so that linking appends to it without moving the
+    /// copied edges again (each end links to at most `link_k` nodes at
+    /// first; should it link to more, the vector grows as usual).
+    fn base_with_room(&self) -> ActionGraph {
+        let b = &self.base;
+        let mut nodes = Vec::with_capacity(b.nodes.len() + 2);
+        nodes.extend_from_slice(&b.nodes);
+        let mut edges = Vec::with_capacity(b.edges.len() + 2 * self.settings.link_k + 1);
+        edges.extend_from_slice(&b.edges);
+        ActionGraph { layers: b.layers.clone(), nodes, edges, start: b.start }
     }
 
     /// The obstacle set with `changes` applied, the boxes they freed and

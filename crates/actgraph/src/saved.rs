@@ -179,49 +179,59 @@ impl PreparedMap {
     /// in `bytes` (read from `file`), after checking that the file is a
     /// saved graph of this version and that its hash is this map's. A
     /// foreign, corrupt, other-version or stale file is bad input naming
-    /// `file` and the reason.
+    /// `file` and the reason. (The command line's `plan --graph` loads the
+    /// file without building a graph first, [`crate::Session::prepare_saved`].)
     pub fn with_saved(self, bytes: &[u8], file: &Path) -> Result<PreparedMap, Error> {
-        let bad = |field: &str, m: String| -> Error { SceneError::new(file, field, m).into() };
-        let foreign = || {
-            bad(
-                "",
-                format!(
-                    "not a saved actgraph graph (expected CBOR with format \"{SAVED_FORMAT}\", written by `actgraph graph --save`)"
-                ),
-            )
-        };
-        let value: ciborium::Value = ciborium::from_reader(bytes).map_err(|_| foreign())?;
-        let header = value.as_map().ok_or_else(foreign)?;
-        let get = |k: &str| header.iter().find(|(key, _)| key.as_text() == Some(k)).map(|(_, v)| v);
-        if get("format").and_then(|v| v.as_text()) != Some(SAVED_FORMAT) {
-            return Err(foreign());
-        }
-        let version = get("version").and_then(|v| v.as_integer()).and_then(|i| u32::try_from(i).ok());
-        if version != Some(SAVED_VERSION) {
-            let v = version.map_or("none".to_string(), |v| v.to_string());
-            return Err(bad(
-                "version",
-                format!(
-                    "saved-graph version {v}, this actgraph reads version {SAVED_VERSION}: save it again"
-                ),
-            ));
-        }
-        let saved: SavedGraph =
-            value.deserialized().map_err(|e| bad("", format!("corrupt saved graph: {e}")))?;
-        let hash = self.hash();
-        if saved.hash != hash {
-            return Err(bad(
-                "hash",
-                format!(
-                    "stale: it was saved for another map, objects, footprint or settings (file {}, scene {} gives {hash}); save it again",
-                    saved.hash,
-                    self.scene.source.display()
-                ),
-            ));
-        }
-        let movement = graph_of(&saved).map_err(|m| bad("", format!("corrupt saved graph: {m}")))?;
+        let movement = decode_saved(bytes, file, &self.hash(), &self.scene.source)?;
         Ok(self.with_movement(movement))
     }
+}
+
+/// The movement graph saved in `bytes` (read from `file`), after checking
+/// that the file is a saved graph of this version whose hash is `hash`
+/// (that of the scene `scene_file`). A foreign, corrupt, other-version or
+/// stale file is bad input naming `file` and the reason.
+pub(crate) fn decode_saved(
+    bytes: &[u8],
+    file: &Path,
+    hash: &str,
+    scene_file: &Path,
+) -> Result<MovementGraph, Error> {
+    let bad = |field: &str, m: String| -> Error { SceneError::new(file, field, m).into() };
+    let foreign = || {
+        bad(
+            "",
+            format!(
+                "not a saved actgraph graph (expected CBOR with format \"{SAVED_FORMAT}\", written by `actgraph graph --save`)"
+            ),
+        )
+    };
+    let value: ciborium::Value = ciborium::from_reader(bytes).map_err(|_| foreign())?;
+    let header = value.as_map().ok_or_else(foreign)?;
+    let get = |k: &str| header.iter().find(|(key, _)| key.as_text() == Some(k)).map(|(_, v)| v);
+    if get("format").and_then(|v| v.as_text()) != Some(SAVED_FORMAT) {
+        return Err(foreign());
+    }
+    let version = get("version").and_then(|v| v.as_integer()).and_then(|i| u32::try_from(i).ok());
+    if version != Some(SAVED_VERSION) {
+        let v = version.map_or("none".to_string(), |v| v.to_string());
+        return Err(bad(
+            "version",
+            format!("saved-graph version {v}, this actgraph reads version {SAVED_VERSION}: save it again"),
+        ));
+    }
+    let saved: SavedGraph = value.deserialized().map_err(|e| bad("", format!("corrupt saved graph: {e}")))?;
+    if saved.hash != hash {
+        return Err(bad(
+            "hash",
+            format!(
+                "stale: it was saved for another map, objects, footprint or settings (file {}, scene {} gives {hash}); save it again",
+                saved.hash,
+                scene_file.display()
+            ),
+        ));
+    }
+    graph_of(&saved).map_err(|m| bad("", format!("corrupt saved graph: {m}")))
 }
 
 /// The movement graph of a saved file, its structure checked.

@@ -13,7 +13,7 @@
 //! | Chapter 3 (WDAG) | world states up to the bound | the initial state | movement | refused (bad input) |
 
 use crate::plugins::Plugins;
-use crate::prepared::PreparedMap;
+use crate::prepared::{PrepareSettings, PreparedMap, Use};
 use actgraph_builder::{
     ActionBuild, ActionGraph, BuildError, BuildInput, Method, MovementSettings, StateSettings, StatesInfo,
     build_action_graph,
@@ -21,7 +21,9 @@ use actgraph_builder::{
 use actgraph_geometry::ObstacleSet;
 use actgraph_hri::{ApproachReport, HriSetup};
 use actgraph_knowledge::{Knowledge, KnowledgeKind, load_knowledge};
-use actgraph_planner::{PlanSettings, Strategy, best_strategy, plan_strategies};
+use actgraph_planner::{
+    PlanSettings, PreparedGraph, Strategy, best_strategy, plan_strategies, plan_strategies_prepared,
+};
 use actgraph_scene::limits::{DEFAULT_MAX_GRAPH_NODES, DEFAULT_MAX_WORLD_STATES};
 use actgraph_scene::scene_graph::WorldState;
 use actgraph_scene::{
@@ -105,7 +107,13 @@ impl Planner {
         if scene.limits.max_graph_nodes != DEFAULT_MAX_GRAPH_NODES {
             cap = scene.limits.max_graph_nodes;
         }
-        Ok(PreparedMap::build(scene.clone(), &self.movement, &self.planning, &self.geometry, cap))
+        let settings = PrepareSettings {
+            movement: &self.movement,
+            planning: &self.planning,
+            geometry: &self.geometry,
+            max_graph_nodes: cap,
+        };
+        Ok(PreparedMap::build(scene.clone(), &settings, Use::Queries))
     }
 
     /// A session on an already validated scene: reads its knowledge and
@@ -217,7 +225,8 @@ impl Session<'_> {
         let t0 = Instant::now();
         let knowledge = self.knowledge.as_ref().filter(|_| method != Method::Geometric);
         let Some(knowledge) = knowledge else {
-            let mut built = self.prepare_movement().into_graph(scene.robot.pose, scene.task.goal.position)?;
+            let once = PreparedMap::build(scene.clone(), &self.prepare_settings(), Use::OneShot);
+            let mut built = once.into_graph(scene.robot.pose, scene.task.goal.position)?;
             built.build_time = t0.elapsed();
             return Ok(built);
         };
@@ -247,14 +256,28 @@ impl Session<'_> {
         if self.knowledge.is_some() && method != Method::Geometric {
             return Err(not_preparable(&self.scene, method).into());
         }
-        Ok(self.prepare_movement())
+        Ok(PreparedMap::build(self.scene.clone(), &self.prepare_settings(), Use::Queries))
     }
 
-    /// [`Session::prepare`] for a movement-only graph, without the check.
-    fn prepare_movement(&self) -> PreparedMap {
+    /// [`Session::prepare`] with the movement graph saved in `bytes` (read
+    /// from `file`, written by `graph --save`) instead of a build: the file
+    /// is checked against the scene's map hash, and no graph is built.
+    pub fn prepare_saved(&self, method: Method, bytes: &[u8], file: &Path) -> Result<PreparedMap, Error> {
+        if self.knowledge.is_some() && method != Method::Geometric {
+            return Err(not_preparable(&self.scene, method).into());
+        }
+        PreparedMap::load(self.scene.clone(), &self.prepare_settings(), bytes, file)
+    }
+
+    /// The settings of this session's prepared maps.
+    fn prepare_settings(&self) -> PrepareSettings<'_> {
         let p = self.planner;
-        let cap = self.states().max_graph_nodes;
-        PreparedMap::build(self.scene.clone(), &p.movement, &p.planning, &p.geometry, cap)
+        PrepareSettings {
+            movement: &p.movement,
+            planning: &p.planning,
+            geometry: &p.geometry,
+            max_graph_nodes: self.states().max_graph_nodes,
+        }
     }
 
     /// Builds and plans: strategy 1 is the initial layer (feasible only
@@ -265,7 +288,7 @@ impl Session<'_> {
     /// queried once with the scene's start and goal.
     pub fn plan(&self, method: Method) -> Result<Planned, Error> {
         let built = self.build(method)?;
-        Ok(plan_built(built, &self.scene, &self.planner.planning))
+        Ok(plan_built(built, &self.scene, &self.planner.planning, None))
     }
 
     /// The HRI setup of the scene (people, reliability models, grid).
@@ -284,11 +307,22 @@ impl Session<'_> {
 
 /// Plans every strategy of a built graph (the search and shortening);
 /// shared by [`Session::plan`] and [`PreparedMap::plan`], so both answer
-/// the same graph the same way.
-pub(crate) fn plan_built(built: Built, scene: &Scene, planning: &PlanSettings) -> Planned {
+/// the same graph the same way. `prepared`: the planning structures of the
+/// graph `built.graph` extends (a prepared map's, for a query without
+/// changes), which give the same strategies as building them anew.
+pub(crate) fn plan_built(
+    built: Built,
+    scene: &Scene,
+    planning: &PlanSettings,
+    prepared: Option<&PreparedGraph>,
+) -> Planned {
     let t0 = Instant::now();
     let sets: Vec<&ObstacleSet> = built.obstacles.iter().collect();
-    let mut strategies = plan_strategies(&built.graph, &sets, &scene.robot.footprint, planning);
+    let fp = &scene.robot.footprint;
+    let mut strategies = match prepared {
+        Some(p) => plan_strategies_prepared(p, &built.graph, &sets, fp, planning),
+        None => plan_strategies(&built.graph, &sets, fp, planning),
+    };
     if let Some(w0) = built.world_states.first() {
         let goal = &scene.task.goal.relations;
         strategies.retain(|s| s.layer == 0 || built.world_states[s.layer as usize].satisfies(goal));

@@ -1,5 +1,6 @@
 //! Linking a free point (start, goal, action position) to a graph.
 
+use super::nearest::NearestNodes;
 use actgraph_geometry::{Footprint, ObstacleSet, Point};
 
 /// The nodes of `points` that `p` is linked to: every node visible from
@@ -43,6 +44,34 @@ pub fn link_candidates(
         }
         lo = end;
         hi = end * 8;
+    }
+    out.sort_unstable_by_key(|e| e.0);
+    out
+}
+
+/// [`link_candidates`] with the `k` nearest nodes taken from `near`, an
+/// index of `points` ([`NearestNodes`]), instead of ordering every node:
+/// the same result. When `near` cannot answer (too few nodes, a point
+/// that is not finite) or none of the `k` nearest is visible (the wider
+/// rings need the full order), it is [`link_candidates`] itself.
+pub fn link_candidates_near(
+    set: &ObstacleSet,
+    footprint: &Footprint,
+    points: &[Point],
+    near: &NearestNodes,
+    p: &Point,
+    k: usize,
+) -> Vec<(u32, f64)> {
+    let Some(nearest) = near.k_nearest(points, p, k.max(1)) else {
+        return link_candidates(set, footprint, points, p, k);
+    };
+    let mut out: Vec<(u32, f64)> = nearest
+        .into_iter()
+        .filter(|&(_, i)| set.sweep_free(p, &points[i as usize], footprint))
+        .map(|(d2, i)| (i, d2.sqrt()))
+        .collect();
+    if out.is_empty() {
+        return link_candidates(set, footprint, points, p, k);
     }
     out.sort_unstable_by_key(|e| e.0);
     out

@@ -5,13 +5,15 @@
 mod corners;
 mod gvd;
 mod link;
+mod nearest;
 mod patch;
 mod simplify;
 
 pub use crate::settings::MovementSettings;
 pub use corners::{CORNER_EPSILON, corner_nodes};
 pub use gvd::{Gvd, GvdStats, generalized_voronoi};
-pub use link::link_candidates;
+pub use link::{link_candidates, link_candidates_near};
+pub use nearest::NearestNodes;
 pub use patch::{patch_movement_graph, patch_movement_graph_change, patch_window};
 pub use simplify::{Simplified, simplify};
 

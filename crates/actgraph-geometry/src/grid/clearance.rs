@@ -399,14 +399,40 @@ impl GridClearance {
     }
 
     /// Whether every boundary square of bucket `(bx, by)` keeps a distance
-    /// of at least `r` from the grid-frame segment `ab` (exact).
-    fn bucket_clear(&self, bx: i64, by: i64, a: &Point, b: &Point, r: f64) -> bool {
+    /// of at least `r` from the grid-frame segment `seg` (exact).
+    ///
+    /// Conservative filters come first, deciding only what is certain: a
+    /// whole bucket whose centres all lie farther than `r` plus half a
+    /// cell's diagonal from the segment is clear, then by squared distances
+    /// (no square root) a square whose centre lies that far is clear and
+    /// one whose centre lies nearer than `r` is touched. Their thresholds
+    /// are widened by a relative `1e-9`, far above the rounding of the
+    /// squares, so the filters never decide against the exact test.
+    fn bucket_clear(&self, bx: i64, by: i64, seg: &Segment, r: f64) -> bool {
+        let squares = &self.boundary[(by as usize) * self.bw + bx as usize];
+        if squares.is_empty() {
+            return true;
+        }
         let res = self.grid.resolution();
         let near = r + res * std::f64::consts::FRAC_1_SQRT_2;
-        self.boundary[(by as usize) * self.bw + bx as usize].iter().all(|&(cx, cy)| {
+        let near2 = near * near * (1.0 + 1e-9);
+        // the bucket's cells are (BUCKET bx - 1 ..= BUCKET bx + BUCKET - 2),
+        // likewise in y: their centres lie within `half` of `centre`
+        let mid = |b: i64| (BUCKET as f64 * b as f64 + 0.5 * (BUCKET - 2) as f64) * res;
+        let centre = Point::new(mid(bx), mid(by));
+        let half = 0.5 * (BUCKET - 1) as f64 * res * SQRT2;
+        let far = near + half;
+        if seg.distance2(&centre) > far * far * (1.0 + 1e-9) {
+            return true;
+        }
+        // a square whose centre is nearer than `r` is certainly touched
+        let touched2 = r * r * (1.0 - 1e-9);
+        squares.iter().all(|&(cx, cy)| {
             let c = Point::new((f64::from(cx) + 0.5) * res, (f64::from(cy) + 0.5) * res);
-            crate::distance::distance_point_segment(&c, a, b) > near
-                || segment_square_distance(a, b, i64::from(cx), i64::from(cy), res) >= r
+            let d2 = seg.distance2(&c);
+            d2 > near2
+                || (d2 >= touched2
+                    && segment_square_distance(&seg.a, &seg.b, i64::from(cx), i64::from(cy), res) >= r)
         })
     }
 
@@ -513,16 +539,27 @@ impl GridClearance {
         // the walk samples every half cell as the blocked-cell test needs.
         let near_step = if r > 0.0 { (0.5 * BUCKET as f64 * res).max(h) } else { h };
         let reach = r + near_step + res;
+        let seg = Segment::new(ga, gb);
+        // per sample: a multiply-add, not a division (a cell found this way
+        // may be the neighbour of the one `/ res` finds when the sample lies
+        // on their shared side; the bound below holds for any cell's centre)
+        let dir = if len > 0.0 { (gb - ga) / len } else { crate::Vector::zeros() };
+        let inv_res = 1.0 / res;
         let mut checked: Option<(i64, i64, i64, i64)> = None;
         let mut s = 0.0;
         loop {
-            let q = if len > 0.0 { ga + (gb - ga) * (s / len) } else { ga };
-            let (ix, iy) = ((q.x / res).floor() as i64, (q.y / res).floor() as i64);
-            if self.grid.is_blocked(ix, iy) {
+            let q = if s >= len { gb } else { ga + dir * s };
+            let (ix, iy) = ((q.x * inv_res).floor() as i64, (q.y * inv_res).floor() as i64);
+            // 0 exactly for a blocked cell (its own centre), >= one cell for a free one
+            let centre = self.center_distance(ix, iy);
+            if centre <= 0.0 {
                 return false;
             }
-            // the clearance of `q` is at least this
-            let lower = self.center_distance(ix, iy) - res * SQRT2;
+            // the clearance of `q` is at least this: a blocked square lies
+            // within half a diagonal of its centre, which is at least
+            // `centre` from the cell's centre `c`, which is |q - c| from q
+            let c = Point::new((ix as f64 + 0.5) * res, (iy as f64 + 0.5) * res);
+            let lower = centre - (q - c).norm() - res * std::f64::consts::FRAC_1_SQRT_2;
             let step = if lower - r < h {
                 // borderline: the squares near `q` exactly, each bucket once
                 // while consecutive samples share it
@@ -534,7 +571,7 @@ impl GridClearance {
                             let seen = checked.is_some_and(|(cx0, cx1, cy0, cy1)| {
                                 (cx0..=cx1).contains(&bx) && (cy0..=cy1).contains(&by)
                             });
-                            if !seen && !self.bucket_clear(bx, by, &ga, &gb, r) {
+                            if !seen && !self.bucket_clear(bx, by, &seg, r) {
                                 return false;
                             }
                         }
@@ -578,6 +615,32 @@ impl GridClearance {
 fn square_corners(cx: i64, cy: i64, res: f64) -> [Point; 4] {
     let (x0, y0) = (cx as f64 * res, cy as f64 * res);
     [Point::new(x0, y0), Point::new(x0 + res, y0), Point::new(x0 + res, y0 + res), Point::new(x0, y0 + res)]
+}
+
+/// A segment prepared for many squared point distances.
+struct Segment {
+    a: Point,
+    b: Point,
+    /// `b - a`.
+    d: crate::Vector,
+    /// `1 / |d|²` (0 for a point).
+    inv_len2: f64,
+}
+
+impl Segment {
+    fn new(a: Point, b: Point) -> Self {
+        let d = b - a;
+        let len2 = d.norm_squared();
+        Self { a, b, d, inv_len2: if len2 > 0.0 { 1.0 / len2 } else { 0.0 } }
+    }
+
+    /// The squared distance from `p` to the segment.
+    #[inline]
+    fn distance2(&self, p: &Point) -> f64 {
+        let ap = p - self.a;
+        let t = (ap.dot(&self.d) * self.inv_len2).clamp(0.0, 1.0);
+        (ap - self.d * t).norm_squared()
+    }
 }
 
 fn segment_square_distance(a: &Point, b: &Point, cx: i64, cy: i64, res: f64) -> f64 {
@@ -681,6 +744,21 @@ mod tests {
         }
         cells[(h / 2) * w + 5] = CellState::Free; // a door in the wall
         OccupancyGrid::new(w, h, 0.05, Pose2::identity(), cells).unwrap()
+    }
+
+    /// `capsule_free` reads a cell's blockedness from its centre distance:
+    /// 0 exactly for the blocked cells, inside the grid and around it.
+    #[test]
+    fn the_centre_distance_is_zero_exactly_on_blocked_cells() {
+        let g = scattered(61, 37);
+        let c = GridClearance::new(g.clone());
+        for iy in -3..g.height() as i64 + 3 {
+            for ix in -3..g.width() as i64 + 3 {
+                let d = c.center_distance(ix, iy);
+                assert_eq!(d == 0.0, g.is_blocked(ix, iy), "cell ({ix}, {iy}) at {d}");
+                assert!(d == 0.0 || d >= g.resolution() * (1.0 - 1e-6));
+            }
+        }
     }
 
     #[test]

@@ -17,11 +17,10 @@ pub(crate) fn prepare(
     method: Method,
     graph: Option<&Path>,
 ) -> Result<PreparedMap, CliError> {
-    let p = session.prepare(method)?;
-    let Some(file) = graph else { return Ok(p) };
+    let Some(file) = graph else { return Ok(session.prepare(method)?) };
     let bytes = std::fs::read(file)
         .map_err(|e| CliError::BadInput(format!("{}: cannot read the saved graph: {e}", file.display())))?;
-    Ok(p.with_saved(&bytes, file)?)
+    Ok(session.prepare_saved(method, &bytes, file)?)
 }
 
 /// `graph --save FILE`: writes the prepared map's movement graph; returns
