@@ -85,10 +85,18 @@ fn a_query_of_the_scene_s_own_start_and_goal_is_the_fresh_plan_on_every_fixture(
         let world = actgraph::scene::WorldGeometry::new(&scene, &planner().geometry);
         let one_shot = actgraph::builder::build_geometric(&scene, &world, &planner().movement);
         assert_eq!(one_shot, planned.built.graph, "{what}: one-shot build");
-        // the saved graph gives the same again
-        let loaded =
-            prepared.clone().with_saved(&prepared.to_saved_bytes(), Path::new("g.bin")).expect("loads");
+        // the saved graph gives the same again, swapped in or loaded without a build
+        let bytes = prepared.to_saved_bytes();
+        let loaded = prepared.clone().with_saved(&bytes, Path::new("g.bin")).expect("loads");
         identical(&fresh, &loaded.plan(scene.robot.pose, goal, &[]).expect("plans"), &what);
+        let method = if scene.knowledge.is_none() { Method::Full } else { Method::Geometric };
+        let direct = session.prepare_saved(method, &bytes, Path::new("g.bin")).expect("loads");
+        assert_eq!(direct.movement_graph().points, prepared.movement_graph().points, "{what}");
+        identical(&fresh, &direct.plan(scene.robot.pose, goal, &[]).expect("plans"), &what);
+        if scene.knowledge.is_some() {
+            let e = session.prepare_saved(Method::Full, &bytes, Path::new("g.bin")).expect_err("refused");
+            assert!(e.to_string().contains("movement-only"), "{what}: {e}");
+        }
         checked += 1;
     }
     assert!(checked >= 15, "only {checked} fixtures with a goal position");
