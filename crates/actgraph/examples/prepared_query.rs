@@ -6,7 +6,8 @@
 //! `MAP` a name of `xtask/grid-astar/queries.json` (`aws_small_house`),
 //! `QUERIES` how many of the bench's 32 start/goal pairs (movement-graph
 //! nodes picked by a fixed LCG, as `benches/prepared.rs`) to plan after
-//! preparing (default 32); with `person`, each query also adds a 0.25 m
+//! preparing (default 32), or `side-by-side:N` for the map's own queries of
+//! that file (those of `cargo xtask peer --grid-astar`), each N times; with `person`, each query also adds a 0.25 m
 //! person on the middle of that query's longest movement step (the graph
 //! patched locally). It prints the path lengths' sum, so a change meant to
 //! keep the plans can be checked at a glance, and the mean time per query
@@ -87,14 +88,35 @@ fn queries(p: &PreparedMap, qs: &[(Pose2, Point, Vec<Change>)]) -> (f64, usize) 
     (total, found)
 }
 
+/// The map's own start/goal pairs of `xtask/grid-astar/queries.json` (the
+/// side by side's), each `n` times.
+fn side_by_side_pairs(name: &str, n: usize) -> Vec<(Pose2, Point)> {
+    let text =
+        std::fs::read_to_string(workspace().join("xtask/grid-astar/queries.json")).expect("the query file");
+    let file: serde_json::Value = serde_json::from_str(&text).expect("the query file parses");
+    let maps = file["maps"].as_array().expect("maps");
+    let m = maps.iter().find(|m| m["name"] == name).unwrap_or_else(|| panic!("no map {name}"));
+    let xy = |v: &serde_json::Value| (v[0].as_f64().expect("x"), v[1].as_f64().expect("y"));
+    let mut out = Vec::new();
+    for q in m["queries"].as_array().expect("queries") {
+        let ((sx, sy), (gx, gy)) = (xy(&q["start"]), xy(&q["goal"]));
+        out.extend(std::iter::repeat_n((Pose2::new(sx, sy, 0.0), Point::new(gx, gy)), n));
+    }
+    out
+}
+
 fn main() {
     let mut args = std::env::args().skip(1);
-    let name = args.next().expect("usage: prepared_query MAP [QUERIES] [person]");
-    let n: usize = args.next().map_or(32, |v| v.parse().expect("QUERIES is a number"));
+    let name = args.next().expect("usage: prepared_query MAP [QUERIES | side-by-side:N] [person]");
+    let count = args.next().unwrap_or_else(|| "32".into());
     let with_person = args.next().is_some_and(|a| a == "person");
     let planner = Planner::builtin().expect("plugins");
     let p = prepare(&planner, &name);
-    let qs: Vec<(Pose2, Point, Vec<Change>)> = pairs(&p, n)
+    let chosen = match count.strip_prefix("side-by-side:") {
+        Some(n) => side_by_side_pairs(&name, n.parse().expect("side-by-side:N takes a number")),
+        None => pairs(&p, count.parse().expect("QUERIES is a number")),
+    };
+    let qs: Vec<(Pose2, Point, Vec<Change>)> = chosen
         .into_iter()
         .map(|(s, t)| {
             let changes = if with_person { person(&p, s, t).into_iter().collect() } else { Vec::new() };

@@ -26,17 +26,21 @@
 //! What a query costs:
 //!
 //! * **without changes** nothing of the map is computed again: the start
-//!   and goal are linked to the prepared graph (their nearest nodes, the
-//!   sweep tests of those links) and the graph is searched. The graph the
+//!   and goal are linked to the prepared graph (their nearest nodes from
+//!   the prepared [`NearestNodes`] index, the sweep tests of those links)
+//!   and the graph is searched on the prepared [`PreparedGraph`]: its CSR
+//!   search rows and node buckets are built once, and each query extends
+//!   them by its two nodes and their links (the same rows in the same
+//!   order as a build from scratch, so the same plan). The graph the
 //!   query returns ([`Built::graph`], owned by its [`Planned`]) is the
 //!   prepared one with the two nodes and their links appended, so its node
 //!   and edge arrays are copied: `Built::graph` is a plain, owned
 //!   [`ActionGraph`] that the reports, figures and the Python package read,
 //!   and sharing its arrays would change that type. The copy is a memory
-//!   copy plus one small string per edge (its `movement` label), about a
-//!   tenth of what linking and searching the ServiceSim office's graph
-//!   costs; the one-shot plan ([`crate::Session::plan`]) moves the graph
-//!   instead of copying it. The query's obstacle set is a copy of the
+//!   copy (the `movement` labels are borrowed, not allocated), with room
+//!   reserved for the links; the one-shot plan ([`crate::Session::plan`])
+//!   moves the graph instead of copying it, and builds no planning
+//!   structures to keep. The query's obstacle set is a copy of the
 //!   prepared one whose map (the grid and its exact distance transform) is
 //!   shared behind an `Arc`;
 //! * **with changes** the prepared graph is patched in a window around the

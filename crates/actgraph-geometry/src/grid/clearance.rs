@@ -426,7 +426,8 @@ impl GridClearance {
             return true;
         }
         // a square whose centre is nearer than `r` is certainly touched
-        let touched2 = r * r * (1.0 - 1e-9);
+        // (with `r <= 0` no square is: the exact test decides)
+        let touched2 = if r > 0.0 { r * r * (1.0 - 1e-9) } else { -1.0 };
         squares.iter().all(|&(cx, cy)| {
             let c = Point::new((f64::from(cx) + 0.5) * res, (f64::from(cy) + 0.5) * res);
             let d2 = seg.distance2(&c);
@@ -980,6 +981,21 @@ mod tests {
         assert!(!c.capsule_free(&Point::new(0.5, 1.55), &Point::new(3.5, 1.55), 0.2));
         assert!(c.capsule_free(&Point::new(0.5, 0.5), &Point::new(3.5, 0.5), 0.2));
         assert!(!c.capsule_free(&Point::new(0.5, 0.5), &Point::new(3.5, 0.5), 0.45));
+        // 3 cm below the pillar (y 1.5 to 1.6): clear up to r = 3 cm, and for
+        // r <= 0 only a blocked cell on the segment blocks it
+        let (a, b) = (Point::new(0.5, 1.47), Point::new(3.5, 1.47));
+        for (r, free) in [(0.04, false), (0.02, true), (0.0, true), (-0.05, true)] {
+            assert_eq!(c.capsule_free(&a, &b, r), free, "r {r}");
+        }
+        assert!(!c.capsule_free(&Point::new(0.5, 1.55), &Point::new(3.5, 1.55), -0.05));
+        // the exact bucket test itself: the pillar's square is 1 cm from the
+        // segment, so clear for r = 5 mm, touched for r = 2 cm, and clear for
+        // any r <= 0 (its centre 6 cm away, nearer than |r|, is no reason to reject)
+        let seg = Segment::new(Point::new(1.99, 0.5), Point::new(1.99, 2.5));
+        let (bx, by) = ((20 + 1) / BUCKET, (15 + 1) / BUCKET);
+        assert!(c.bucket_clear(bx, by, &seg, 0.005));
+        assert!(!c.bucket_clear(bx, by, &seg, 0.02));
+        assert!(c.bucket_clear(bx, by, &seg, -0.08) && c.bucket_clear(bx, by, &seg, -0.3));
     }
 
     #[test]
