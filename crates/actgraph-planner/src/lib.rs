@@ -2,7 +2,9 @@
 //! start gives the cheapest way into every layer's goal (the strategies);
 //! the best strategy is the cheapest feasible one. Movement runs inside a
 //! layer can be shortened by line-of-sight checks (string pulling) and then
-//! pulled taut against the obstacles, off the graph's nodes.
+//! pulled taut against the obstacles, off the graph's nodes. A graph that
+//! many queries extend by their own start and goal (a prepared map's) has
+//! its search rows and node buckets built once ([`PreparedGraph`]).
 //!
 //! Depends on geometry, scene and builder; must not depend on hri,
 //! rendering or the command line.

@@ -290,29 +290,58 @@ type Cells = Vec<(i32, i32)>;
 /// The window's boundary cells (blocked, with a free 4-neighbour) and the
 /// map's Voronoi sites (blocked and inside the grid, with a free
 /// 8-neighbour), as grid cells, row by row from the bottom.
+///
+/// The padded mask is packed into rows of 64-cell words first, so a word's
+/// neighbour tests are a few shifts and ands for 64 cells at once, and
+/// only the cells that are boundary cells are visited one by one.
 fn boundary_cells(mask: &[bool], win: Window, grid: &OccupancyGrid, parallel: bool) -> (Cells, Cells) {
-    let mw = win.w + 2;
+    let (mw, mh) = (win.w + 2, win.h + 2);
+    let words = mw.div_ceil(64);
+    let pack_row = |r: usize| -> Vec<u64> {
+        let row = &mask[r * mw..(r + 1) * mw];
+        row.chunks(64)
+            .map(|chunk| chunk.iter().enumerate().fold(0u64, |w, (j, &b)| w | (u64::from(b) << j)))
+            .collect()
+    };
+    let bits: Vec<u64> = if parallel {
+        use rayon::prelude::*;
+        (0..mh).into_par_iter().flat_map_iter(pack_row).collect()
+    } else {
+        (0..mh).flat_map(pack_row).collect()
+    };
     let (gw, gh) = (grid.width() as i64, grid.height() as i64);
     let row_cells = |y: usize| {
         let (mut four, mut eight) = (Vec::new(), Vec::new());
-        let at = |x: usize, y: usize| mask[y * mw + x];
         let my = y + 1;
-        for mx in 1..=win.w {
-            if !at(mx, my) {
+        let row = |r: usize| &bits[r * words..(r + 1) * words];
+        let (down, cur, up) = (row(my - 1), row(my), row(my + 1));
+        // bit x of `west(r, k)` is cell x - 1 of row r, of `east(r, k)` cell x + 1
+        let west = |r: &[u64], k: usize| (r[k] << 1) | if k > 0 { r[k - 1] >> 63 } else { 0 };
+        let east = |r: &[u64], k: usize| (r[k] >> 1) | if k + 1 < words { r[k + 1] << 63 } else { 0 };
+        for k in 0..words {
+            if cur[k] == 0 {
                 continue;
             }
-            let free4 = !at(mx - 1, my) || !at(mx + 1, my) || !at(mx, my - 1) || !at(mx, my + 1);
-            let free8 = free4
-                || !at(mx - 1, my - 1)
-                || !at(mx + 1, my - 1)
-                || !at(mx - 1, my + 1)
-                || !at(mx + 1, my + 1);
-            let (ix, iy) = ((win.x0 + mx) as i64 - 2, (win.y0 + my) as i64 - 2);
-            if free4 {
-                four.push((ix as i32, iy as i32));
-            }
-            if free8 && ix >= 0 && iy >= 0 && ix < gw && iy < gh {
-                eight.push((ix as i32, iy as i32));
+            let sides = west(cur, k) & east(cur, k) & up[k] & down[k];
+            let corners = west(up, k) & east(up, k) & west(down, k) & east(down, k);
+            // blocked, with some 4- (or 8-) neighbour free
+            let free4 = cur[k] & !sides;
+            let mut free8 = cur[k] & !(sides & corners);
+            while free8 != 0 {
+                let bit = free8.trailing_zeros() as usize;
+                free8 &= free8 - 1;
+                let mx = 64 * k + bit;
+                // the padding columns are no cells of the window
+                if mx < 1 || mx > win.w {
+                    continue;
+                }
+                let (ix, iy) = ((win.x0 + mx) as i64 - 2, (win.y0 + my) as i64 - 2);
+                if free4 >> bit & 1 == 1 {
+                    four.push((ix as i32, iy as i32));
+                }
+                if ix >= 0 && iy >= 0 && ix < gw && iy < gh {
+                    eight.push((ix as i32, iy as i32));
+                }
             }
         }
         (four, eight)
@@ -873,6 +902,62 @@ mod tests {
                 let d = (((bx - ix).pow(2) + (by - iy).pow(2)) as f64).sqrt() * 0.05;
                 assert!((d - c.center_distance(ix, iy)).abs() < 1e-6, "cell ({ix}, {iy})");
             }
+        }
+    }
+
+    /// `boundary_cells` cell by cell, its neighbours read from the mask one
+    /// at a time: the reference of the packed version.
+    fn boundary_cells_by_cell(mask: &[bool], win: Window, grid: &OccupancyGrid) -> (Cells, Cells) {
+        let mw = win.w + 2;
+        let (gw, gh) = (grid.width() as i64, grid.height() as i64);
+        let row_cells = |y: usize| {
+            let (mut four, mut eight) = (Vec::new(), Vec::new());
+            let at = |x: usize, y: usize| mask[y * mw + x];
+            let my = y + 1;
+            for mx in 1..=win.w {
+                if !at(mx, my) {
+                    continue;
+                }
+                let free4 = !at(mx - 1, my) || !at(mx + 1, my) || !at(mx, my - 1) || !at(mx, my + 1);
+                let free8 = free4
+                    || !at(mx - 1, my - 1)
+                    || !at(mx + 1, my - 1)
+                    || !at(mx - 1, my + 1)
+                    || !at(mx + 1, my + 1);
+                let (ix, iy) = ((win.x0 + mx) as i64 - 2, (win.y0 + my) as i64 - 2);
+                if free4 {
+                    four.push((ix as i32, iy as i32));
+                }
+                if free8 && ix >= 0 && iy >= 0 && ix < gw && iy < gh {
+                    eight.push((ix as i32, iy as i32));
+                }
+            }
+            (four, eight)
+        };
+        let per_row: Vec<(Cells, Cells)> = (0..win.h).map(row_cells).collect();
+        let mut four = Vec::new();
+        let mut eight = Vec::new();
+        for (f, e) in per_row {
+            four.extend(f);
+            eight.extend(e);
+        }
+        (four, eight)
+    }
+
+    /// The packed boundary is the cell-by-cell one, on grids whose padded
+    /// width falls below, on and above a multiple of 64.
+    #[test]
+    fn the_packed_boundary_is_the_cell_by_cell_boundary() {
+        // (`scattered` has free cells in every column: padded width w + 4)
+        for (w, h) in [(59, 37), (60, 9), (61, 20), (124, 12), (125, 17), (188, 30), (200, 41)] {
+            let g = scattered(w, h);
+            let win = free_window(&g);
+            let mask = blocked_mask(&g, win);
+            assert_eq!(win.w + 2, w + 4, "the padded width");
+            let reference = boundary_cells_by_cell(&mask, win, &g);
+            assert!(!reference.0.is_empty() && !reference.1.is_empty());
+            assert_eq!(boundary_cells(&mask, win, &g, false), reference, "{w} x {h}");
+            assert_eq!(boundary_cells(&mask, win, &g, true), reference, "{w} x {h}");
         }
     }
 
