@@ -115,13 +115,9 @@ fn csr_from_arcs(arcs: &[(u32, u32, Arc)], n: usize) -> CsrGraph {
         *slot += 1;
     }
     for i in 0..n {
-        sorted[start[i]..start[i + 1]].sort_unstable_by(|a, b| {
-            a.1.cmp(&b.1).then(a.2.cost.total_cmp(&b.2.cost)).then(a.2.edge.cmp(&b.2.edge))
-        });
+        sorted[start[i]..start[i + 1]].sort_unstable_by(arc_order);
     }
-    // parallel arcs: only the cheapest can be on a shortest path; self-loops never are
-    sorted.dedup_by(|later, kept| later.0 == kept.0 && later.1 == kept.1);
-    sorted.retain(|a| a.0 != a.1);
+    drop_parallel_and_loops(&mut sorted);
     let mut csr: CsrGraph =
         Csr::from_sorted_edges(&sorted).expect("arcs are sorted by tail and head, without repeats");
     while csr.node_count() < n {
@@ -216,14 +212,23 @@ fn arcs_of(edges: &[actgraph_builder::Edge], first: usize) -> Vec<(u32, u32, Arc
     arcs
 }
 
-/// Sorts arcs as a CSR row is (by tail, head, cost, edge), keeps the
-/// cheapest of parallel arcs and drops self-loops: `csr_from_arcs`'s rule.
-fn normalise_arcs(arcs: &mut Vec<(u32, u32, Arc)>) {
-    arcs.sort_unstable_by(|a, b| {
-        a.0.cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cost.total_cmp(&b.2.cost)).then(a.2.edge.cmp(&b.2.edge))
-    });
+/// The order of arcs in a CSR row: by tail, head, cost, then edge.
+fn arc_order(a: &(u32, u32, Arc), b: &(u32, u32, Arc)) -> std::cmp::Ordering {
+    a.0.cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cost.total_cmp(&b.2.cost)).then(a.2.edge.cmp(&b.2.edge))
+}
+
+/// Of arcs in [`arc_order`], keeps the cheapest of parallel arcs (only it
+/// can be on a shortest path) and drops self-loops (never on one).
+fn drop_parallel_and_loops(arcs: &mut Vec<(u32, u32, Arc)>) {
     arcs.dedup_by(|later, kept| later.0 == kept.0 && later.1 == kept.1);
     arcs.retain(|a| a.0 != a.1);
+}
+
+/// Sorts arcs as a CSR row is and applies [`drop_parallel_and_loops`]:
+/// `csr_from_arcs`'s rule for a list that is not bucketed by tail.
+fn normalise_arcs(arcs: &mut Vec<(u32, u32, Arc)>) {
+    arcs.sort_unstable_by(arc_order);
+    drop_parallel_and_loops(arcs);
 }
 
 /// The exit bound's budget for a graph of `arcs` arcs: one query's
@@ -319,8 +324,9 @@ impl SearchGraph {
     pub fn extended(&self, g: &ActionGraph) -> SearchGraph {
         let core = &self.core;
         let (n0, e0) = (core.positions.len(), core.edge_count);
+        let rebuild = || Self::with_exit_budget(g, core.exit_budget);
         if g.nodes.len() < n0 || g.edges.len() < e0 {
-            return Self::with_exit_budget(g, core.exit_budget);
+            return rebuild();
         }
         debug_assert!(
             g.nodes[..n0]
@@ -329,7 +335,6 @@ impl SearchGraph {
                 .all(|(n, p)| n.position == *p || !p.x.is_finite() || !p.y.is_finite()),
             "the graph does not start with the core's nodes"
         );
-        let rebuild = || Self::with_exit_budget(g, core.exit_budget);
         let mut overlay = Overlay::default();
         for node in &g.nodes[n0..] {
             let p = node.position;
@@ -387,34 +392,32 @@ impl SearchGraph {
         self.dense_layer_in(&self.overlay, node)
     }
 
-    /// The core's row of `node` (heads and weights; empty for an overlay node).
+    /// The row of `node`: its arcs in the core's `csr` (none for an overlay
+    /// node), then those of `extra`, as `(other end, weight)`.
     #[inline]
-    fn core_row(&self, node: NodeId) -> (&[u32], &[Arc]) {
-        let csr = &self.core.csr;
-        if (node as usize) < self.core.positions.len() {
+    fn row<'a>(
+        &'a self,
+        csr: &'a CsrGraph,
+        extra: &'a [(u32, u32, Arc)],
+        node: NodeId,
+    ) -> impl Iterator<Item = (NodeId, Arc)> + 'a {
+        let (heads, weights): (&[u32], &[Arc]) = if (node as usize) < self.core.positions.len() {
             (csr.neighbors_slice(node), csr.edges_slice(node))
         } else {
             (&[], &[])
-        }
+        };
+        let extra = overlay_row(extra, node);
+        heads.iter().copied().zip(weights.iter().copied()).chain(extra.iter().map(|&(_, v, a)| (v, a)))
     }
 
     /// The arcs leaving `node` as `(head, weight)`.
     pub fn arcs(&self, node: NodeId) -> impl Iterator<Item = (NodeId, Arc)> + '_ {
-        let (heads, weights) = self.core_row(node);
-        let extra = overlay_row(&self.overlay.out, node);
-        heads.iter().copied().zip(weights.iter().copied()).chain(extra.iter().map(|&(_, v, a)| (v, a)))
+        self.row(&self.core.csr, &self.overlay.out, node)
     }
 
     /// The arcs entering `node` as `(tail, weight)`.
     pub fn in_arcs(&self, node: NodeId) -> impl Iterator<Item = (NodeId, Arc)> + '_ {
-        let rev = &self.core.reverse;
-        let (heads, weights): (&[u32], &[Arc]) = if (node as usize) < self.core.positions.len() {
-            (rev.neighbors_slice(node), rev.edges_slice(node))
-        } else {
-            (&[], &[])
-        };
-        let extra = overlay_row(&self.overlay.inn, node);
-        heads.iter().copied().zip(weights.iter().copied()).chain(extra.iter().map(|&(_, v, a)| (v, a)))
+        self.row(&self.core.reverse, &self.overlay.inn, node)
     }
 
     /// Number of nodes.
@@ -598,10 +601,7 @@ impl SearchGraph {
                     break;
                 }
             }
-            let (heads, weights) = self.core_row(node);
-            let extra = overlay_row(&self.overlay.out, node);
-            let row = heads.iter().copied().zip(weights.iter().copied());
-            for (next, a) in row.chain(extra.iter().map(|&(_, v, a)| (v, a))) {
+            for (next, a) in self.arcs(node) {
                 let c = g + a.cost;
                 let l = &mut labels[next as usize];
                 // a label of an earlier search counts as unreached

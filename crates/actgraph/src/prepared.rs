@@ -128,18 +128,30 @@ pub struct PreparedMap {
     pub(crate) world: WorldGeometry,
     pub(crate) movement: MovementGraph,
     base: ActionGraph,
-    /// The search graph and node buckets of `base`, which every query
-    /// without changes extends by its start and goal (None for the one-shot
-    /// plan, which builds them once for its one query).
-    planning_graph: Option<PreparedGraph>,
-    /// An index of the movement graph's nodes for linking each query's
-    /// start and goal (None for the one-shot plan, as `planning_graph`).
-    nearest: Option<NearestNodes>,
+    /// What queries without changes reuse (None for the one-shot plan,
+    /// which builds its planning structures once for its one query).
+    queries: Option<QueryIndex>,
     pub(crate) settings: MovementSettings,
     planning: PlanSettings,
     pub(crate) geometry: WorldGeometrySettings,
     max_graph_nodes: usize,
     prepare_time: Duration,
+}
+
+/// The structures of a prepared graph that every query without changes
+/// extends by its own start and goal.
+#[derive(Debug, Clone)]
+struct QueryIndex {
+    /// The search graph and node buckets of the prepared graph.
+    planning: PreparedGraph,
+    /// An index of the movement graph's nodes, for linking.
+    nearest: NearestNodes,
+}
+
+impl QueryIndex {
+    fn new(base: &ActionGraph, movement: &MovementGraph) -> Self {
+        Self { planning: PreparedGraph::new(base), nearest: NearestNodes::new(&movement.points) }
+    }
 }
 
 /// What a [`PreparedMap`] is made for.
@@ -196,15 +208,13 @@ impl PreparedMap {
         t0: Instant,
     ) -> Self {
         let base = geometric_base(&movement);
-        let planning_graph = (use_ == Use::Queries).then(|| PreparedGraph::new(&base));
-        let nearest = (use_ == Use::Queries).then(|| NearestNodes::new(&movement.points));
+        let queries = (use_ == Use::Queries).then(|| QueryIndex::new(&base, &movement));
         Self {
             scene,
             world,
             movement,
             base,
-            planning_graph,
-            nearest,
+            queries,
             settings: settings.movement.clone(),
             planning: settings.planning.clone(),
             geometry: *settings.geometry,
@@ -218,10 +228,8 @@ impl PreparedMap {
     pub(crate) fn with_movement(self, movement: MovementGraph) -> Self {
         let t0 = Instant::now();
         let base = geometric_base(&movement);
-        let queries = self.planning_graph.is_some();
-        let planning_graph = queries.then(|| PreparedGraph::new(&base));
-        let nearest = queries.then(|| NearestNodes::new(&movement.points));
-        Self { movement, base, planning_graph, nearest, prepare_time: t0.elapsed(), ..self }
+        let queries = self.queries.is_some().then(|| QueryIndex::new(&base, &movement));
+        Self { movement, base, queries, prepare_time: t0.elapsed(), ..self }
     }
 
     /// The scene it was prepared from (its own start and goal are one query).
@@ -257,8 +265,7 @@ impl PreparedMap {
         changes: &[Change],
     ) -> Result<Planned, Error> {
         let built = self.graph(start, goal, changes, true)?;
-        // a query without changes extends the prepared graph; a patched one has its own
-        let prepared = if changes.is_empty() { self.planning_graph.as_ref() } else { None };
+        let prepared = self.index_for(changes).map(|q| &q.planning);
         Ok(plan_built(built, &self.scene, &self.planning, prepared))
     }
 
@@ -308,8 +315,7 @@ impl PreparedMap {
                 (&patched, geometric_base(&patched))
             }
         };
-        // the index is of the prepared graph's nodes, not of a patched graph's
-        let nearest = if changed.is_none() { self.nearest.as_ref() } else { None };
+        let nearest = self.index_for(changes).map(|q| &q.nearest);
         link_geometric_near(&mut graph, mg, nearest, set, fp, start.position(), goal, &self.settings);
         let cap = self.max_graph_nodes;
         if graph.nodes.len() > cap {
@@ -326,6 +332,12 @@ impl PreparedMap {
             kind: None,
             build_time: t0.elapsed(),
         })
+    }
+
+    /// What a query with `changes` reuses: the prepared graph's structures
+    /// when it has no changes (a patched graph is not the prepared one).
+    fn index_for(&self, changes: &[Change]) -> Option<&QueryIndex> {
+        self.queries.as_ref().filter(|_| changes.is_empty())
     }
 
     /// A copy of the prepared graph with room for one query's start, goal

@@ -107,13 +107,17 @@ impl Planner {
         if scene.limits.max_graph_nodes != DEFAULT_MAX_GRAPH_NODES {
             cap = scene.limits.max_graph_nodes;
         }
-        let settings = PrepareSettings {
+        Ok(PreparedMap::build(scene.clone(), &self.prepare_settings(cap), Use::Queries))
+    }
+
+    /// The settings of this planner's prepared maps, with a node cap.
+    fn prepare_settings(&self, max_graph_nodes: usize) -> PrepareSettings<'_> {
+        PrepareSettings {
             movement: &self.movement,
             planning: &self.planning,
             geometry: &self.geometry,
-            max_graph_nodes: cap,
-        };
-        Ok(PreparedMap::build(scene.clone(), &settings, Use::Queries))
+            max_graph_nodes,
+        }
     }
 
     /// A session on an already validated scene: reads its knowledge and
@@ -271,13 +275,7 @@ impl Session<'_> {
 
     /// The settings of this session's prepared maps.
     fn prepare_settings(&self) -> PrepareSettings<'_> {
-        let p = self.planner;
-        PrepareSettings {
-            movement: &p.movement,
-            planning: &p.planning,
-            geometry: &p.geometry,
-            max_graph_nodes: self.states().max_graph_nodes,
-        }
+        self.planner.prepare_settings(self.states().max_graph_nodes)
     }
 
     /// Builds and plans: strategy 1 is the initial layer (feasible only

@@ -352,6 +352,11 @@ fn boundary_cells(mask: &[bool], win: Window, grid: &OccupancyGrid, parallel: bo
     } else {
         (0..win.h).map(row_cells).collect()
     };
+    join_rows(per_row)
+}
+
+/// The rows' boundary cells and sites, joined in row order.
+fn join_rows(per_row: Vec<(Cells, Cells)>) -> (Cells, Cells) {
     let mut four = Vec::new();
     let mut eight = Vec::new();
     for (f, e) in per_row {
@@ -934,14 +939,7 @@ mod tests {
             }
             (four, eight)
         };
-        let per_row: Vec<(Cells, Cells)> = (0..win.h).map(row_cells).collect();
-        let mut four = Vec::new();
-        let mut eight = Vec::new();
-        for (f, e) in per_row {
-            four.extend(f);
-            eight.extend(e);
-        }
-        (four, eight)
+        join_rows((0..win.h).map(row_cells).collect())
     }
 
     /// The packed boundary is the cell-by-cell one, on grids whose padded
