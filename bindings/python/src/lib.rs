@@ -289,8 +289,8 @@ impl PyPlanner {
         let out = py.detach(|| -> Result<_, actgraph::Error> {
             let session = self.planner.session(s)?;
             let goal = &session.scene().task.goal;
-            if goal.position.is_none() && goal.relations.is_empty() {
-                let m = "plan needs a goal position or goal relations";
+            if goal.is_empty() {
+                let m = "plan needs a goal position, goal relations or goal states";
                 return Err(SceneError::new(&session.scene().source, "task.goal", m).into());
             }
             let planned = session.plan(method)?;

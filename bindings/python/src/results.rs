@@ -49,6 +49,8 @@ pub(crate) struct PyStep {
     cost: f64,
     /// The layer it starts in.
     layer: u32,
+    /// Action: the objects bound to its roles, role name to object id.
+    objects: std::collections::BTreeMap<String, String>,
 }
 
 #[pymethods]
@@ -84,6 +86,7 @@ impl PyStep {
             target: s.target.clone(),
             cost: s.cost,
             layer: s.layer,
+            objects: s.objects.clone(),
         }
     }
 }

@@ -77,15 +77,31 @@ def world(request):
 
 def test_scene_mapping(world):
     d = ap.scene_dict_from_world(world)
-    labels = {o["id"]: o["label"] for o in d["objects"]}
+    objects = {o["id"]: o for o in d["objects"]}
+    labels = {k: o["label"] for k, o in objects.items()}
+    relations = {tuple(r) for r in d["relations"]}
     for loc in world.locations:
         assert labels[loc.name] == loc.category
+        for sp in loc.children:
+            assert labels[sp.name] == "spawn"
+            inside = loc.name in d["meta"]["containers"]
+            assert (sp.name, "in" if inside else "part_of", loc.name) in relations
+            assert objects[sp.name]["execution_poses"] == [[p.x, p.y, p.get_yaw()] for p in sp.nav_poses]
+        if not loc.is_open:
+            assert loc.name in d["meta"]["containers"]
+            assert objects[loc.name]["state"] == "closed"
     for o in world.objects:
         assert labels[o.name] == "item"
-        assert any(r[0] == o.name and r[1] == "on" for r in d["relations"])
+        inside = o.parent.parent.name in d["meta"]["containers"]
+        assert (o.name, "in" if inside else "on", o.parent.name) in relations
+        assert (o.name, "at", o.parent.parent.name) in relations
     assert d["robot"]["footprint"] == {"circle": world.robots[0].radius}
     assert set(d["meta"]["nav_poses"]) == set(ap.nav_poses(world))
-    assert set(d["meta"]["doors"]) == {h.name for h in world.hallways}
+    # every hallway is a door in its own state
+    assert d["meta"]["doors"] == {h.name: ("open" if h.is_open else "closed") for h in world.hallways}
+    for h in world.hallways:
+        assert labels[h.name] == "door"
+        assert objects[h.name]["state"] == d["meta"]["doors"][h.name]
     # walls and free space tile the bounds
     walls = unary_union([shapely.geometry.Polygon(o["polygon"]) for o in d["obstacles"]])
     free = ap.free_space(world)
@@ -162,7 +178,117 @@ def test_closed_door_is_opened():
 def test_object_is_moved():
     world = load("test_world.yaml")
     scene = ap.scene_from_world(world, start="kitchen", relations=[["banana0", "on", "my_desk"]])
+    # a location stands for any of its spawns
+    assert ["banana0", "at", "my_desk"] in scene.to_dict()["task"]["goal"]["relations"]
     plan = actgraph.Planner().plan(scene)
     assert plan.best is not None, plan.reason
     actions = [s.action for s in plan.best.steps if s.action != "movement"]
-    assert actions == ["pick_up_from_table", "place_on_desk"]
+    assert actions == ["pick_from_table", "place_on_desk"]
+    assert plan.best.steps[[s.action for s in plan.best.steps].index("pick_from_table")].objects["item"] == "banana0"
+
+
+# ---- household tasks that pyrobosim executes
+
+
+def close_all(world, names):
+    from pyrobosim.planning.actions import ExecutionStatus
+
+    for n in names:
+        result = world.close_location(n)
+        assert result.status == ExecutionStatus.SUCCESS, f"{n}: {result.message}"
+    return world
+
+
+def execute(world, scene):
+    """Plans the scene, executes the plan in pyrobosim and returns the plan."""
+    plan = PLANNER.plan(scene)
+    assert plan.best is not None, plan.reason
+    tp = ap.task_plan(world, plan)
+    result, n_done = world.robots[0].execute_plan(tp, delay=0.0, realtime_factor=-1.0)
+    assert result.is_success(), f"pyrobosim stopped after {n_done} of {len(tp.actions)} actions: {result.message}\n{tp}"
+    return plan
+
+
+def parent_of(world, obj):
+    return world.get_object_by_name(obj).parent.name
+
+
+HOUSEHOLD_TASKS = [
+    # test_world: fuji is in the closed trash can in the kitchen; every
+    # hallway and the desk are closed
+    ("test_world.yaml", ["hall_bathroom_kitchen", "hall_bathroom_bedroom", "hall_bedroom_kitchen", "my_desk"],
+     {"objects": {"fuji": "my_desk"}, "closed": ["my_desk", "trash"]}),
+    # the same world: an item onto the table in the closed trash can, the
+    # trash can closed afterwards
+    ("test_world.yaml", ["hall_bathroom_kitchen", "hall_bathroom_bedroom", "hall_bedroom_kitchen"],
+     {"objects": {"banana0": "trash_top"}, "closed": ["trash"]}),
+    # pddlstream's world (table and counter locked open): the desk in the
+    # bedroom closed, the robot opens a door and the desk, places, and
+    # closes both
+    ("pddlstream_simple_world.yaml", ["hall_bathroom_kitchen", "hall_bathroom_bedroom", "hall_bedroom_kitchen", "desk0"],
+     {"objects": {"banana0": "desk0_desktop"}, "closed": ["desk0", "hall_bedroom_kitchen"]}),
+]
+
+
+@pytest.mark.parametrize("name,closed,task", HOUSEHOLD_TASKS, ids=["fuji-to-desk", "banana-to-trash", "banana-to-desk"])
+def test_household_task_executes_to_the_goal(name, closed, task):
+    world = close_all(load(name), closed)
+    # pyrobosim's own clearance: its path executor checks our paths against
+    # its inflated polygons while it drives
+    scene = ap.scene_from_world(world, task=task, clearance="pyrobosim")
+    plan = execute(world, scene)
+    kinds = [s.action for s in plan.best.steps]
+    assert any(k.startswith("open_") for k in kinds), kinds
+    # pyrobosim's own state is the goal state
+    for obj, target in task["objects"].items():
+        spawn = parent_of(world, obj)
+        assert spawn == target or world.get_entity_by_name(spawn).parent.name == target, (obj, spawn)
+    for n in task.get("closed", []):
+        assert not world.get_entity_by_name(n).is_open, n
+    for n in task.get("open", []):
+        assert world.get_entity_by_name(n).is_open, n
+    world.shutdown()
+
+
+def test_a_closed_container_is_opened_before_taking_out():
+    world = load("test_world.yaml")
+    scene = ap.scene_from_world(world, task={"objects": {"fuji": "table0"}})
+    plan = PLANNER.plan(scene)
+    assert plan.best is not None, plan.reason
+    kinds = [s.action for s in plan.best.steps if s.kind != "movement"]
+    assert kinds.index("open_trash_can") < kinds.index("take_out_of_trash_can"), kinds
+
+
+def test_a_locked_door_is_gone_round():
+    world = load("test_world.yaml")
+    close_all(world, ["hall_bedroom_kitchen"])
+    world.lock_location("hall_bedroom_kitchen")
+    scene = ap.scene_from_world(world, task={"objects": {"banana0": "my_desk"}}, clearance="pyrobosim")
+    plan = execute(world, scene)
+    assert not any(s.objects.get("thing") == "hall_bedroom_kitchen" for s in plan.best.steps)
+    assert parent_of(world, "banana0") == "my_desk_desktop"
+
+
+def test_a_task_behind_locked_doors_says_why():
+    world = load("test_world.yaml")
+    for h in world.get_hallways_attached_to_room(world.get_room_by_name("bedroom")):
+        world.close_location(h)
+        world.lock_location(h)
+    scene = ap.scene_from_world(world, task={"objects": {"banana0": "my_desk"}})
+    with pytest.raises(actgraph.NoPlanError) as e:
+        PLANNER.plan(scene, check=True)
+    assert "locked" in e.value.reason, e.value.reason
+
+
+@pytest.mark.parametrize("task,field", [
+    ({"objects": {"nothing0": "table0"}}, "task.objects.nothing0"),
+    ({"objects": {"banana0": "nowhere"}}, "task.objects.banana0"),
+    ({"closed": ["table1"]}, "task.closed"),
+    ({"closed": ["trash"], "open": ["trash"]}, "task.open"),
+    ({"shut": ["trash"]}, "task.shut"),
+])
+def test_unknown_names_in_a_task_are_scene_errors(task, field):
+    world = load("test_world.yaml")
+    with pytest.raises(actgraph.SceneError) as e:
+        ap.scene_from_world(world, task=task)
+    assert e.value.field == field

@@ -113,7 +113,15 @@ pub struct Edge {
     /// execution position and the term it adds to `cost`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reliability: Option<EdgeReliability>,
+    /// An action edge: the objects bound to the action's roles, as
+    /// `(role, object id)` in the record's role order (shared by the
+    /// edges of one match; not in the graph's JSON).
+    #[serde(skip)]
+    pub objects: Option<RoleObjects>,
 }
+
+/// The objects bound to an action's roles: `(role, object id)` pairs.
+pub type RoleObjects = std::sync::Arc<[(Box<str>, Box<str>)]>;
 
 /// The expected reliability of an action edge (actions with an action
 /// model, `docs/hri.md`).
@@ -226,6 +234,7 @@ impl ActionGraph {
                 target: None,
                 undirected: true,
                 reliability: None,
+                objects: None,
             });
         }
         base
@@ -267,6 +276,7 @@ impl ActionGraph {
             target: Some(target.to_string()),
             undirected: false,
             reliability,
+            objects: None,
         });
     }
 
@@ -290,6 +300,7 @@ impl ActionGraph {
             target: None,
             undirected,
             reliability: None,
+            objects: None,
         });
     }
 
@@ -304,6 +315,7 @@ impl ActionGraph {
             target: None,
             undirected: false,
             reliability: None,
+            objects: None,
         });
     }
 

@@ -449,6 +449,7 @@ mod tests {
             layer,
             reliability: None,
             reliability_cost: None,
+            objects: Default::default(),
         };
         let mut s1 = step(StepKind::Movement, "movement", 0, 1.5);
         (s1.from, s1.to) = (Some([0.0, 0.0]), Some([1.5, 0.0]));
@@ -496,6 +497,7 @@ mod tests {
             layer: 1,
             reliability: None,
             reliability_cost: None,
+            objects: Default::default(),
         };
         let s = Strategy {
             id: 2,

@@ -24,11 +24,11 @@
 //! A binary links the plugin crate by naming it, or adds the plugin to its
 //! `Plugins` set by hand (`docs/writing-a-plugin.md`).
 
-use crate::model::{Action, Match, Placement};
+use crate::model::{Action, DeclaredEffect, Match, Placement, Trigger};
 use crate::wdag::Prohibition;
 use actgraph_geometry::{Disc, PlacedShape, Point, Pose2};
 use actgraph_scene::registry::{Registration, Registry, RegistryError};
-use actgraph_scene::scene_graph::{ObjectId, StateChange, WorldState};
+use actgraph_scene::scene_graph::{Location, ObjectId, Predicate, StateChange, WorldState};
 use std::borrow::Cow;
 use std::fmt;
 use std::ops::Deref;
@@ -70,7 +70,28 @@ impl MatchContext<'_> {
     /// Whether the target's circumscribed radius is at most `r` (objects
     /// without a placed shape pass).
     pub fn target_within(&self, r: f64) -> bool {
-        self.target_shape().is_none_or(|s| s.circumradius() <= r)
+        self.object_within(self.m.target, r)
+    }
+
+    /// Whether an object's circumscribed radius is at most `r` (objects
+    /// without a placed shape pass).
+    pub fn object_within(&self, id: ObjectId, r: f64) -> bool {
+        self.state.placed_shape(id).is_none_or(|s| s.circumradius() <= r)
+    }
+
+    /// The object the match picks up from the environment: the one bound
+    /// to a role the declared effect makes `held` (an item taken from a
+    /// shelf the action is executed at); None for other actions.
+    pub fn picked_up(&self) -> Option<ObjectId> {
+        let (Trigger::Pattern(w), DeclaredEffect::Pattern(e)) = (&self.action.trigger, &self.action.effect)
+        else {
+            return None;
+        };
+        e.pattern
+            .relations
+            .iter()
+            .find(|r| r.predicate == Predicate::Held && w.roles[r.subject].at != Some(Location::Robot))
+            .map(|r| self.m.binding.get(r.subject))
     }
 }
 
@@ -147,11 +168,18 @@ pub trait ActionPlugin: Send + Sync + fmt::Debug {
     }
 }
 
-/// The execution poses the record's placement gives: eq. 2.3 towards each
-/// reachable node ([`pose_toward`]), or `N^p` poses evenly spaced around
-/// the target ([`evenly_spaced_poses`]); at the appropriate distance from
-/// the target's outline, facing its centre.
+/// The execution poses of a match by default: the target's own
+/// `execution_poses` when the scene gives them (where the world says the
+/// robot stands at it: pyrobosim's nav poses), else the record's
+/// placement: eq. 2.3 towards each reachable node ([`pose_toward`]), or
+/// `N^p` poses evenly spaced around the target ([`evenly_spaced_poses`]);
+/// at the appropriate distance from the target's outline, facing its
+/// centre.
 pub fn default_execution_poses(req: &PoseRequest<'_>) -> Vec<ExecutionPose> {
+    let declared = &req.state.model().object(req.target).execution_poses;
+    if !declared.is_empty() {
+        return declared.iter().map(|&pose| ExecutionPose { pose, via: None }).collect();
+    }
     let d = req.action.appropriate_distance;
     match req.action.placement {
         Placement::TowardReachable => req

@@ -283,6 +283,7 @@ fn layered_action_graph() -> (ActionGraph, Vec<u32>) {
                     target: Some(format!("object{layer}")),
                     undirected: false,
                     reliability: None,
+                    objects: None,
                 });
             }
         }
@@ -298,6 +299,7 @@ fn layered_action_graph() -> (ActionGraph, Vec<u32>) {
                 target: Some("person1".into()),
                 undirected: false,
                 reliability: None,
+                objects: None,
             });
         }
     }

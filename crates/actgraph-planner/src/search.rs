@@ -916,6 +916,7 @@ mod tests {
             target: None,
             undirected: true,
             reliability: None,
+            objects: None,
         }
     }
 
@@ -929,6 +930,7 @@ mod tests {
             target: Some("chair1".into()),
             undirected: false,
             reliability: None,
+            objects: None,
         }
     }
 

@@ -8,6 +8,7 @@ use crate::taut::pull_taut;
 use actgraph_builder::{ActionGraph, EdgeKind, MOVEMENT, NodeId};
 use actgraph_geometry::{Footprint, ObstacleSet, Point};
 use serde::Serialize;
+use std::collections::BTreeMap;
 
 /// Planner settings.
 #[derive(Debug, Clone, PartialEq, serde::Deserialize, Serialize)]
@@ -74,6 +75,10 @@ pub struct Step {
     /// reliability, `lambda (1 - r)` (`docs/hri.md`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reliability_cost: Option<f64>,
+    /// Action: the objects bound to its roles, role name to object id
+    /// (empty for movement).
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub objects: BTreeMap<String, String>,
 }
 
 /// One strategy: the cheapest way into one goal layer.
@@ -222,6 +227,7 @@ fn plan_on(
                     layer,
                     reliability: None,
                     reliability_cost: None,
+                    objects: BTreeMap::new(),
                 });
             }
             run.clear();
@@ -245,6 +251,12 @@ fn plan_on(
                     layer: g.nodes[u as usize].layer,
                     reliability: edge.reliability.map(|r| round6(r.value)),
                     reliability_cost: edge.reliability.map(|r| round6(r.cost)),
+                    objects: edge
+                        .objects
+                        .iter()
+                        .flat_map(|o| o.iter())
+                        .map(|(r, id)| (r.to_string(), id.to_string()))
+                        .collect(),
                 });
             } else {
                 let l = g.nodes[u as usize].layer;

@@ -232,18 +232,8 @@ mod tests {
             occupancy: None,
             obstacles: vec![vec![Point::new(3.0, 0.0), Point::new(4.0, 0.0), Point::new(4.0, 0.5)]],
             objects: vec![
-                Object {
-                    id: "chair1".into(),
-                    label: "chair".into(),
-                    pose: Pose2::new(2.0, 1.5, 0.0),
-                    shape: Shape::Circle(0.25),
-                },
-                Object {
-                    id: "t&1".into(),
-                    label: "table".into(),
-                    pose: Pose2::new(1.0, 2.4, 0.3),
-                    shape: Shape::Box([0.8, 0.4]),
-                },
+                Object::new("chair1", "chair", Pose2::new(2.0, 1.5, 0.0), Shape::Circle(0.25)),
+                Object::new("t&1", "table", Pose2::new(1.0, 2.4, 0.3), Shape::Box([0.8, 0.4])),
             ],
             relations: vec![],
             robot: Robot {
@@ -254,7 +244,7 @@ mod tests {
                 holding: None,
             },
             knowledge: None,
-            task: Task { goal: Goal { position: Some(Point::new(3.5, 2.5)), relations: vec![] } },
+            task: Task { goal: Goal { position: Some(Point::new(3.5, 2.5)), ..Goal::default() } },
             hri: None,
             limits: Default::default(),
         }
@@ -274,6 +264,7 @@ mod tests {
             target: None,
             undirected: kind != EdgeKind::Action,
             reliability: None,
+            objects: None,
         }
     }
 
@@ -330,6 +321,7 @@ mod tests {
             layer,
             reliability: None,
             reliability_cost: None,
+            objects: Default::default(),
         };
         vec![
             Strategy {
@@ -359,6 +351,7 @@ mod tests {
                         layer: 0,
                         reliability: None,
                         reliability_cost: None,
+                        objects: Default::default(),
                     },
                     mv([1.5, 1.0], [2.0, 1.6], 1),
                     mv([2.0, 1.6], [3.5, 2.5], 1),
@@ -497,6 +490,7 @@ mod tests {
                 layer: 0,
                 reliability: None,
                 reliability_cost: None,
+                objects: Default::default(),
             }],
             layer: 0,
             collision_free: true,

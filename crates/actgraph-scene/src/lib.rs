@@ -25,7 +25,9 @@ pub use limits::{LimitOverrides, Limits};
 pub use load::{
     LoadOptions, load_scene, load_scene_with_limits, parse_scene_str, parse_scene_str_with_limits,
 };
-pub use model::{Goal, HriSettings, KnowledgeSource, Object, Relation, Robot, Scene, Task};
+pub use model::{
+    DeclaredState, Goal, GoalState, HriSettings, KnowledgeSource, Object, Relation, Robot, Scene, Task,
+};
 pub use registry::{Registration, Registry, RegistryError};
 pub use scene_graph::{SceneGraphSettings, StateSet, WorldModel, WorldState};
 pub use subsystem::{Subsystem, SubsystemRegistration, SubsystemRegistry};

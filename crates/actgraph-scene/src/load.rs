@@ -1,8 +1,10 @@
 //! Reading and validating scene files.
 
 use crate::limits::{LimitOverrides, Limits};
-use crate::model::{Goal, HriSettings, KnowledgeSource, Object, Relation, Robot, Scene, Task};
-use crate::raw::{RawHri, RawScene};
+use crate::model::{
+    DeclaredState, Goal, GoalState, HriSettings, KnowledgeSource, Object, Relation, Robot, Scene, Task,
+};
+use crate::raw::{RawHri, RawScene, RawStates};
 use crate::world::{WorldGeometry, WorldGeometrySettings};
 use crate::{SceneError, SubsystemRegistry};
 use actgraph_geometry::shape::validate_polygon;
@@ -429,12 +431,7 @@ fn validate(
         let shape_field = format!("objects[{i}].shape");
         o.shape.validate().map_err(|e| SceneError::new(path, &shape_field, e.to_string()))?;
         shape_size(path, &shape_field, &o.shape)?;
-        objects.push(Object {
-            id: o.id.clone(),
-            label: o.label.clone(),
-            pose: o.pose,
-            shape: o.shape.clone(),
-        });
+        objects.push(object_states(path, i, o)?);
     }
 
     // robot
@@ -528,7 +525,16 @@ fn validate(
                 .enumerate()
                 .map(|(i, r)| relation(format!("task.goal.relations[{i}]"), r))
                 .collect::<Result<Vec<_>, _>>()?;
-            Task { goal: Goal { position, relations } }
+            let mut states = Vec::with_capacity(t.goal.states.len());
+            for (id, state) in &t.goal.states {
+                let field = format!("task.goal.states.{id}");
+                let Some(o) = seen.get(id).map(|&i| &objects[i]) else {
+                    return Err(SceneError::new(path, field, format!("unknown object id '{id}'")));
+                };
+                check_state_name(path, &field, o, state)?;
+                states.push(GoalState { object: id.clone(), state: state.clone() });
+            }
+            Task { goal: Goal { position, relations, states } }
         }
     };
 
@@ -548,6 +554,103 @@ fn validate(
         hri,
         limits,
     })
+}
+
+/// One object with its named states checked: every state's name and
+/// shape, the initial state one of them; the object's shape becomes the
+/// initial state's.
+fn object_states(path: &Path, i: usize, o: &crate::raw::RawObject) -> Result<Object, SceneError> {
+    let mut object = Object::new(o.id.clone(), o.label.clone(), o.pose, o.shape.clone());
+    for (k, p) in o.execution_poses.iter().enumerate() {
+        pose(path, &format!("objects[{i}].execution_poses[{k}]"), p)?;
+    }
+    object.execution_poses = o.execution_poses.clone();
+    let decl = |name: &str, d: &crate::raw::RawStateDecl| DeclaredState {
+        name: name.to_string(),
+        shape: d.shape.clone().unwrap_or_else(|| o.shape.clone()),
+        obstacle: d.obstacle.unwrap_or(true),
+        hides_contents: d.hides_contents.unwrap_or_else(|| DeclaredState::hides_by_default(name)),
+    };
+    let field = format!("objects[{i}].states");
+    match &o.states {
+        None => {}
+        Some(RawStates::Names(names)) => {
+            for (k, n) in names.iter().enumerate() {
+                state_name_ok(path, &format!("{field}[{k}]"), n)?;
+                if object.declared_state(n).is_some() {
+                    return Err(SceneError::new(
+                        path,
+                        format!("{field}[{k}]"),
+                        format!("state '{n}' is listed twice"),
+                    ));
+                }
+                object.states.push(decl(n, &crate::raw::RawStateDecl::default()));
+            }
+        }
+        Some(RawStates::Map(map)) => {
+            for (n, d) in map {
+                state_name_ok(path, &format!("{field}.{n}"), n)?;
+                if let Some(s) = &d.shape {
+                    let f = format!("{field}.{n}.shape");
+                    s.validate().map_err(|e| SceneError::new(path, &f, e.to_string()))?;
+                    shape_size(path, &f, s)?;
+                }
+                object.states.push(decl(n, d));
+            }
+        }
+    }
+    if o.states.is_some() && object.states.is_empty() {
+        return Err(SceneError::new(path, field, "must name at least one state (or leave states out)"));
+    }
+    match &o.state {
+        None if !object.states.is_empty() => {
+            return Err(SceneError::new(
+                path,
+                format!("objects[{i}].state"),
+                format!("missing: the state it starts in, one of {}", state_names(&object)),
+            ));
+        }
+        None => {}
+        Some(s) if object.states.is_empty() => {
+            return Err(SceneError::new(
+                path,
+                format!("objects[{i}].state"),
+                format!("'{s}': the object declares no states; add \"states\": [\"{s}\", ...]"),
+            ));
+        }
+        Some(s) => {
+            check_state_name(path, &format!("objects[{i}].state"), &object, s)?;
+            object.shape = object.declared_state(s).expect("checked").shape.clone();
+            object.state = Some(s.clone());
+        }
+    }
+    Ok(object)
+}
+
+/// A state name is a non-empty word without spaces.
+fn state_name_ok(path: &Path, field: &str, name: &str) -> Result<(), SceneError> {
+    if name.is_empty() || name.chars().any(char::is_whitespace) {
+        return Err(SceneError::new(path, field, format!("'{name}': a state name is one word, not empty")));
+    }
+    Ok(())
+}
+
+/// The object's declared state names, for messages.
+fn state_names(o: &Object) -> String {
+    o.states.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join(", ")
+}
+
+/// `state` is one of the states `o` declares, else an error naming `field`.
+fn check_state_name(path: &Path, field: &str, o: &Object, state: &str) -> Result<(), SceneError> {
+    if o.declared_state(state).is_some() {
+        return Ok(());
+    }
+    let msg = if o.states.is_empty() {
+        format!("unknown state '{state}': '{}' declares no states", o.id)
+    } else {
+        format!("unknown state '{state}' of '{}'; its states: {}", o.id, state_names(o))
+    };
+    Err(SceneError::new(path, field, msg))
 }
 
 fn validate_hri(h: &RawHri, path: &Path, ids: &BTreeMap<String, usize>) -> Result<HriSettings, SceneError> {

@@ -45,8 +45,69 @@ pub struct Object {
     pub label: String,
     /// Pose in the map frame.
     pub pose: Pose2,
-    /// Shape in the object's frame.
+    /// Shape in the object's frame, in its initial state (the initial
+    /// named state's own shape when it declares one).
     pub shape: Shape,
+    /// The named state it starts in (`closed`), one of `states`; None for
+    /// an object without named states.
+    pub state: Option<String>,
+    /// The named states it can be in (a list: in file order; a map: by
+    /// name), empty for none.
+    pub states: Vec<DeclaredState>,
+    /// Where the robot stands to act on it (map frame), when the world
+    /// says so (pyrobosim's nav poses); empty: the knowledge's placement.
+    pub execution_poses: Vec<Pose2>,
+}
+
+impl Object {
+    /// An object without named states.
+    pub fn new(id: impl Into<String>, label: impl Into<String>, pose: Pose2, shape: Shape) -> Self {
+        Object {
+            id: id.into(),
+            label: label.into(),
+            pose,
+            shape,
+            state: None,
+            states: Vec::new(),
+            execution_poses: Vec::new(),
+        }
+    }
+
+    /// The declaration of one of its named states.
+    pub fn declared_state(&self, name: &str) -> Option<&DeclaredState> {
+        self.states.iter().find(|s| s.name == name)
+    }
+
+    /// Whether it blocks the base in its initial state (objects without
+    /// named states do, unless something supports or carries them).
+    pub fn blocks_initially(&self) -> bool {
+        self.state.as_deref().and_then(|s| self.declared_state(s)).is_none_or(|s| s.obstacle)
+    }
+}
+
+/// A named state an object can be in (`open`, `closed`, `locked`), with
+/// what it means for the base and for what is inside the object.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DeclaredState {
+    /// The state's name.
+    pub name: String,
+    /// The object's shape in this state (its own frame): the state's own
+    /// shape, else the object's `shape` as written.
+    pub shape: Shape,
+    /// Whether the object is an obstacle for the base in this state (an
+    /// open doorway is not).
+    pub obstacle: bool,
+    /// Whether what is `in` the object is out of the robot's reach in this
+    /// state (a closed fridge hides its contents).
+    pub hides_contents: bool,
+}
+
+impl DeclaredState {
+    /// The default of `hides_contents` for a state of this name: `closed`
+    /// and `locked` hide what is inside, every other name does not.
+    pub fn hides_by_default(name: &str) -> bool {
+        matches!(name, "closed" | "locked")
+    }
 }
 
 /// A relation `subject predicate object` (`bottle1 on table1`).
@@ -104,6 +165,37 @@ pub struct Goal {
     pub position: Option<Point>,
     /// Relations that must all hold at the end.
     pub relations: Vec<Relation>,
+    /// Named states objects must be in at the end (`fridge closed`), by
+    /// object id.
+    pub states: Vec<GoalState>,
+}
+
+impl Goal {
+    /// Whether the goal asks for nothing (no position, relation or state).
+    pub fn is_empty(&self) -> bool {
+        self.position.is_none() && self.relations.is_empty() && self.states.is_empty()
+    }
+
+    /// Whether the goal has a symbolic part (relations or states): then
+    /// only world states that satisfy it end a plan.
+    pub fn is_symbolic(&self) -> bool {
+        !self.relations.is_empty() || !self.states.is_empty()
+    }
+}
+
+/// One object state a goal asks for: `object` must be in `state`.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct GoalState {
+    /// The object's id.
+    pub object: String,
+    /// The named state (one the object declares).
+    pub state: String,
+}
+
+impl std::fmt::Display for GoalState {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} {}", self.object, self.state)
+    }
 }
 
 /// Approaching-people settings of the `hri` block, validated.
@@ -126,6 +218,17 @@ impl Scene {
     /// The object with this id.
     pub fn object(&self, id: &str) -> Option<&Object> {
         self.objects.iter().find(|o| o.id == id)
+    }
+
+    /// Ids of objects that are no obstacles for the base in the initial
+    /// state: those [`Scene::carried_or_supported`], and those whose
+    /// initial named state does not block (an open door).
+    pub fn not_blocking_initially(&self) -> Vec<&str> {
+        let mut v = self.carried_or_supported();
+        v.extend(self.objects.iter().filter(|o| !o.blocks_initially()).map(|o| o.id.as_str()));
+        v.sort_unstable();
+        v.dedup();
+        v
     }
 
     /// Ids of objects that are not obstacles for the base: subjects of an

@@ -75,8 +75,48 @@ pub struct RawObject {
     pub label: String,
     /// `[x, y, yaw]`.
     pub pose: Pose2,
-    /// The shape.
+    /// The shape (in every state that does not declare its own).
     pub shape: Shape,
+    /// The named state it starts in.
+    #[serde(default)]
+    pub state: Option<String>,
+    /// The named states it can be in: a list of names, or a map from name
+    /// to what the state means.
+    #[serde(default)]
+    pub states: Option<RawStates>,
+    /// Where the robot stands to act on it, `[[x, y, yaw], ...]`.
+    #[serde(default)]
+    pub execution_poses: Vec<Pose2>,
+}
+
+/// `["open", "closed"]` or `{"open": {"obstacle": false}, "closed": {}}`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(
+    untagged,
+    expecting = "a list of state names or a map from state name to {shape, obstacle, hides_contents}"
+)]
+pub enum RawStates {
+    /// Names only: every state keeps the object's shape, blocks, and hides
+    /// the contents when it is `closed` or `locked`.
+    Names(Vec<String>),
+    /// Names with their meaning.
+    Map(BTreeMap<String, RawStateDecl>),
+}
+
+/// What one named state means.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawStateDecl {
+    /// The object's shape in this state (default: its `shape`).
+    #[serde(default)]
+    pub shape: Option<Shape>,
+    /// Whether it blocks the base in this state (default true).
+    #[serde(default)]
+    pub obstacle: Option<bool>,
+    /// Whether what is in it is out of reach (default: true for `closed`
+    /// and `locked`).
+    #[serde(default)]
+    pub hides_contents: Option<bool>,
 }
 
 /// The robot.
@@ -116,6 +156,9 @@ pub struct RawGoal {
     /// Relations that must all hold at the end.
     #[serde(default)]
     pub relations: Vec<[String; 3]>,
+    /// Named states objects must be in at the end, by object id.
+    #[serde(default)]
+    pub states: BTreeMap<String, String>,
 }
 
 /// The `hri` block.

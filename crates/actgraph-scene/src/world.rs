@@ -31,11 +31,12 @@ pub struct WorldGeometry {
 }
 
 impl WorldGeometry {
-    /// Obstacles of the initial state: every object except those carried or
-    /// standing on / in another (see [`Scene::carried_or_supported`]), every
+    /// Obstacles of the initial state: every object except those carried,
+    /// standing on / in another or in a state that does not block (see
+    /// [`Scene::not_blocking_initially`]), every
     /// plain polygon, the bounds (or virtual bounds) and the map.
     pub fn new(scene: &Scene, options: &WorldGeometrySettings) -> Self {
-        let skip = scene.carried_or_supported();
+        let skip = scene.not_blocking_initially();
         let mut obstacles: Vec<Obstacle> = scene
             .objects
             .iter()

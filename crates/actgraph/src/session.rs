@@ -322,8 +322,8 @@ pub(crate) fn plan_built(
         None => plan_strategies(&built.graph, &sets, fp, planning),
     };
     if let Some(w0) = built.world_states.first() {
-        let goal = &scene.task.goal.relations;
-        strategies.retain(|s| s.layer == 0 || built.world_states[s.layer as usize].satisfies(goal));
+        let goal = &scene.task.goal;
+        strategies.retain(|s| s.layer == 0 || built.world_states[s.layer as usize].satisfies_goal(goal));
         for (i, s) in strategies.iter_mut().enumerate() {
             s.id = i + 1;
             s.state_changes = built.world_states[s.layer as usize].changes_from(w0);

@@ -234,12 +234,7 @@ fn a_person_in_the_small_house_corridor_is_avoided_about_as_well_as_by_a_fresh_b
     swept_free(&after, &changed, scene);
     // the fresh build of the changed scene: the patched plan is as good within 5 %
     let mut s = scene.clone();
-    s.objects.push(actgraph::scene::Object {
-        id: "visitor".into(),
-        label: "person".into(),
-        pose: mid,
-        shape: Shape::Circle(0.25),
-    });
+    s.objects.push(actgraph::scene::Object::new("visitor", "person", mid, Shape::Circle(0.25)));
     let fresh = planner().session(s).expect("session").plan(Method::Geometric).expect("plans");
     let (c_patch, c_fresh) =
         (after.strategies[0].cost.expect("feasible"), fresh.strategies[0].cost.expect("feasible"));

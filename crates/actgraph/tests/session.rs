@@ -16,9 +16,11 @@ fn the_builtin_plugins_are_all_there() {
     assert_eq!(
         p.actions.names(),
         [
+            "close",
             "dont_disturb",
             "handover",
             "manipulation",
+            "open",
             "pick_up",
             "place",
             "push",

@@ -45,7 +45,7 @@ impl ActionPlugin for OpenDoor {
     /// The door is `open`, with the open leaf as its shape.
     fn effect(&self, ctx: &MatchContext<'_>, mut declared: StateChange) -> StateChange {
         if let Some(Shape::Box([w, t])) = ctx.state.shape(ctx.target()) {
-            let state = ObjectState { name: OPEN.to_string(), shape: open_leaf(*w, *t) };
+            let state = ObjectState::with_shape(OPEN, open_leaf(*w, *t));
             declared.states.push((ctx.target(), state));
         }
         declared

@@ -1,6 +1,7 @@
 //! Action plugins of the world-state-dependent action graph (Chapter 3,
 //! Table 3.1 and the hand-over of Fig. 4.12): `pick_up`, `place`, `push`,
-//! `speech`, `handover` and the prohibition `dont_disturb`.
+//! `speech`, `handover`, the prohibition `dont_disturb`, and `open` /
+//! `close` for doors and containers with named states.
 //!
 //! What an action *means* (roles, precondition, effect, `d^a`, `N^p`,
 //! cost) is the knowledge's, and so are the default execution poses (`N^p`
@@ -10,12 +11,14 @@
 //! ([`MAX_GRASP_RADIUS`]) and pushes only what it can move
 //! ([`MAX_PUSH_RADIUS`]); `dont_disturb` is never executed and gives the
 //! keep-out disc of the protected object ([`ActionPlugin::keep_out_discs`]).
-//! Registered with inventory under the labels of `fixtures/knowledge/wdag.json`.
+//! Registered with inventory under the labels of `fixtures/knowledge/wdag.json`
+//! (and `open` / `close`, which the household knowledge uses).
 
 use actgraph_knowledge::{ActionPlugin, ExecutionPose, MatchContext, PoseRequest, register_action};
 
-/// The names this crate registers (the labels of `fixtures/knowledge/wdag.json`).
-pub const NAMES: &[&str] = &["dont_disturb", "handover", "pick_up", "place", "push", "speech"];
+/// The names this crate registers.
+pub const NAMES: &[&str] =
+    &["close", "dont_disturb", "handover", "open", "pick_up", "place", "push", "speech"];
 
 /// Largest circumscribed radius (m) of an item the gripper picks up.
 pub const MAX_GRASP_RADIUS: f64 = 0.15;
@@ -23,14 +26,19 @@ pub const MAX_GRASP_RADIUS: f64 = 0.15;
 /// Largest circumscribed radius (m) of an object the robot pushes away.
 pub const MAX_PUSH_RADIUS: f64 = 0.5;
 
-/// `pick_up`: take a small item from a support; executed around the item.
+/// `pick_up`: take a small item from a support; executed where its record
+/// says (around the item, or at the support it is taken from).
 #[derive(Debug, Default, Clone, Copy)]
 pub struct PickUp;
 
 impl ActionPlugin for PickUp {
-    /// Only items the gripper can hold.
+    /// Only items the gripper can hold: the object the effect makes held
+    /// (the target for records without one).
     fn allows(&self, ctx: &MatchContext<'_>) -> bool {
-        ctx.target_within(MAX_GRASP_RADIUS)
+        match ctx.picked_up() {
+            Some(item) => ctx.object_within(item, MAX_GRASP_RADIUS),
+            None => ctx.target_within(MAX_GRASP_RADIUS),
+        }
     }
 }
 
@@ -50,6 +58,19 @@ impl ActionPlugin for Push {
         ctx.target_within(MAX_PUSH_RADIUS)
     }
 }
+
+/// `open`: open a door or a container (its record says which states it
+/// needs and which it makes; the object must declare them).
+#[derive(Debug, Default, Clone, Copy)]
+pub struct Open;
+
+impl ActionPlugin for Open {}
+
+/// `close`: close a door or a container, as its record says.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct Close;
+
+impl ActionPlugin for Close {}
 
 /// `speech`: "Let me through"; the person steps aside.
 #[derive(Debug, Default, Clone, Copy)]
@@ -83,6 +104,8 @@ impl ActionPlugin for DontDisturb {
 register_action!("pick_up", "pick up an item (a bottle) from a table", PickUp);
 register_action!("place", "place the held item on a table", Place);
 register_action!("push", "push a chair out of the way", Push);
+register_action!("open", "open a door or a container (a named state the object declares)", Open);
+register_action!("close", "close a door or a container (a named state the object declares)", Close);
 register_action!("speech", "ask a person to step aside (\"Let me through\")", Speech);
 register_action!("handover", "hand the held item over to a person", Handover);
 register_action!(
@@ -109,12 +132,7 @@ mod tests {
     }
 
     fn scene(bottle_radius: f64) -> Scene {
-        let o = |id: &str, label: &str, p: [f64; 3], s: Shape| Object {
-            id: id.into(),
-            label: label.into(),
-            pose: Pose2::from(p),
-            shape: s,
-        };
+        let o = |id: &str, label: &str, p: [f64; 3], s: Shape| Object::new(id, label, Pose2::from(p), s);
         Scene {
             name: "t".into(),
             source: PathBuf::from("t.json"),

@@ -54,6 +54,8 @@ class Step:
     """The step's cost."""
     layer: int
     """The layer it starts in."""
+    objects: Dict[str, str]
+    """Action: the objects bound to its roles, role name to object id (empty for movement)."""
 
 class Strategy:
     """One strategy: the cheapest way into one goal-satisfying world state."""

@@ -45,11 +45,15 @@ class NoPlanError(ActgraphError):
     Attributes:
         message: the command line's message (file and reason).
         plan: the ``Plan`` (every strategy infeasible, ``best`` is None).
+        reason: why there is no plan, the same text as the command line's
+            and the JSON report's ``reason`` (the goal part that cannot be
+            reached and why, or the budget that stopped the search).
     """
 
     def __init__(self, message: str, plan: Optional[Any] = None) -> None:
         self.message = message
         self.plan = plan
+        self.reason: str = (getattr(plan, "reason", None) if plan is not None else None) or message
         super().__init__(message)
 
     def __reduce__(self) -> Any:

@@ -8,10 +8,12 @@ use super::placement::PlacementCache;
 use super::positions::{Feasibility, links_of};
 use super::{ActionBuild, BuildError, BuildInput, NodeSharing, Policy, StateInfo, StatesInfo, namo};
 use crate::build::link_start_and_goal;
-use crate::graph::{ActionGraph, EdgeReliability, Layer, LayerAction, NodeId, NodeKind, ReplacedObject};
+use crate::graph::{
+    ActionGraph, EdgeReliability, Layer, LayerAction, NodeId, NodeKind, ReplacedObject, RoleObjects,
+};
 use actgraph_geometry::{Disc, Pose2};
-use actgraph_knowledge::{Association, Match, ProhibitionSettings};
-use actgraph_scene::scene_graph::{StateSet, WorldModel, WorldState};
+use actgraph_knowledge::{Action, Association, Match, ProhibitionSettings, Trigger};
+use actgraph_scene::scene_graph::{ObjectId, StateSet, WorldModel, WorldState};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 
@@ -33,6 +35,7 @@ struct PendingEdge {
     to: u32,
     label: String,
     target: String,
+    objects: RoleObjects,
     cost: f64,
     reliability: Option<EdgeReliability>,
 }
@@ -43,6 +46,7 @@ struct SelfLoop {
     node: NodeId,
     label: String,
     target: String,
+    objects: RoleObjects,
     cost: f64,
     reliability: Option<EdgeReliability>,
 }
@@ -246,7 +250,7 @@ impl Build<'_, '_> {
         let ci = self.config_of[j];
         let base = self.g.add_movement_layer(layer, &self.configs[ci].movement);
         self.bases.push(base);
-        let satisfies = w.satisfies(&scene.task.goal.relations);
+        let satisfies = w.satisfies_goal(&scene.task.goal);
         let config = &self.configs[ci];
         let linked = link_start_and_goal(
             &mut self.g,
@@ -259,7 +263,7 @@ impl Build<'_, '_> {
         );
         let goal = match scene.task.goal.position {
             Some(_) => linked.filter(|_| satisfies),
-            None if scene.task.goal.relations.is_empty() => None,
+            None if !scene.task.goal.is_symbolic() => None,
             None if satisfies || j == 0 => {
                 Some(self.g.add_node(scene.robot.pose.position(), layer, NodeKind::Goal))
             }
@@ -356,6 +360,7 @@ impl Build<'_, '_> {
         }
         let to = self.lead(j, depth, w, m)?;
         summary.leads_to = to.unwrap_or(j) as u32;
+        let objects = role_objects(action, m, model);
         let base = self.bases[j];
         for p in &placed.kept {
             let node = match self.policy.nodes {
@@ -378,8 +383,9 @@ impl Build<'_, '_> {
             let Some(to) = to else { continue };
             let (label, target, cost) = (action.label.clone(), target.clone(), action.cost + p.penalty);
             let reliability = p.reliability.map(|value| EdgeReliability { value, cost: p.penalty });
+            let objects = objects.clone();
             if to == j {
-                self.loops.push(SelfLoop { node: n, label, target, cost, reliability });
+                self.loops.push(SelfLoop { node: n, label, target, objects, cost, reliability });
             } else {
                 let pose = p.pose;
                 self.pending.push(PendingEdge {
@@ -388,6 +394,7 @@ impl Build<'_, '_> {
                     to: to as u32,
                     label,
                     target,
+                    objects,
                     cost,
                     reliability,
                 });
@@ -526,10 +533,12 @@ impl Build<'_, '_> {
                 entries[k].push(head);
             }
             self.g.add_model_action(e.from, head, &e.label, &e.target, e.cost, e.reliability);
+            self.g.edges.last_mut().expect("just added").objects = Some(e.objects);
         }
         self.check_node_limit()?;
         for l in std::mem::take(&mut self.loops) {
             self.g.add_model_action(l.node, l.node, &l.label, &l.target, l.cost, l.reliability);
+            self.g.edges.last_mut().expect("just added").objects = Some(l.objects);
         }
         let goal_layers: Vec<u32> = self.info.iter().filter(|s| s.satisfies_goal).map(|s| s.layer).collect();
         if input.scene.task.goal.position.is_none() {
@@ -559,5 +568,19 @@ impl Build<'_, '_> {
         };
         let world_states = self.found.into_iter().map(|d| d.state).collect();
         Ok(ActionBuild { graph: self.g, obstacles, world_states, info })
+    }
+}
+
+/// The objects a match binds, by role name: a Chapter 3 record's roles, or
+/// a Chapter 2 action's `target` and `influenced` object.
+fn role_objects(action: &Action, m: &Match, model: &WorldModel) -> RoleObjects {
+    let pair = |role: &str, id: ObjectId| (Box::<str>::from(role), Box::<str>::from(model.name(id)));
+    match &action.trigger {
+        Trigger::Pattern(w) => {
+            w.roles.iter().zip(&m.binding.objects).map(|(r, &o)| pair(&r.name, o)).collect()
+        }
+        Trigger::Affordance { .. } => std::iter::once(pair("target", m.target))
+            .chain(m.influenced.filter(|&i| i != m.target).map(|i| pair("influenced", i)))
+            .collect(),
     }
 }

@@ -42,6 +42,7 @@
 
 pub(crate) mod configuration;
 mod expand;
+mod explain;
 mod lazy;
 mod namo;
 pub(crate) mod placement;
@@ -144,6 +145,11 @@ pub struct SearchReport {
     pub bound_sums_actions: bool,
     /// Whether the bound counts actions at all (every plugin follows its record).
     pub bound_uses_actions: bool,
+    /// When the search ended without a plan and without a budget stop:
+    /// the goal part no reached world state holds, and why (`docs/wdag.md`,
+    /// "Why there is no plan").
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub why_no_plan: Option<String>,
     /// Wall time of the search, milliseconds (not in the JSON report, which
     /// is byte-identical across runs apart from `timing_ms`).
     #[serde(skip)]

@@ -408,7 +408,7 @@ fn inline_knowledge_naming_an_unknown_action_plugin() {
         "knowledge.actions[0].label",
         &[
             "unknown action 'dance'",
-            "known: dont_disturb, handover, manipulation, pick_up, place, push, speech, speech1, speech2",
+            "known: close, dont_disturb, handover, manipulation, open, pick_up, place, push, speech, speech1, speech2",
         ],
     );
 }

@@ -6,7 +6,9 @@ use super::action::{
     check_effect_locations,
 };
 use actgraph_scene::SceneError;
-use actgraph_scene::scene_graph::{EffectPattern, Location, Pattern, PatternRelation, Predicate, RoleSpec};
+use actgraph_scene::scene_graph::{
+    EffectPattern, Location, Pattern, PatternRelation, Predicate, RoleSpec, StateRule,
+};
 use serde::Deserialize;
 use serde::de::DeserializeOwned;
 use std::collections::BTreeMap;
@@ -74,6 +76,25 @@ struct RawEffect {
     delete: Vec<String>,
     #[serde(default)]
     at: BTreeMap<String, RawAt>,
+    #[serde(default)]
+    states: BTreeMap<String, String>,
+}
+
+/// One state name or a list of them.
+#[derive(Debug, Deserialize)]
+#[serde(untagged, expecting = "a state name or a list of state names")]
+enum OneOrMany {
+    One(String),
+    Many(Vec<String>),
+}
+
+impl OneOrMany {
+    fn names(&self) -> Vec<String> {
+        match self {
+            OneOrMany::One(s) => vec![s.clone()],
+            OneOrMany::Many(v) => v.clone(),
+        }
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -93,6 +114,10 @@ struct RawAction {
     #[serde(default)]
     precondition: Vec<[String; 3]>,
     #[serde(default)]
+    requires_states: BTreeMap<String, OneOrMany>,
+    #[serde(default)]
+    forbids_states: BTreeMap<String, OneOrMany>,
+    #[serde(default)]
     effect: Option<RawEffect>,
     #[serde(default)]
     appropriate_distance: Option<f64>,
@@ -104,6 +129,14 @@ struct RawAction {
     keep_out: Option<f64>,
     #[serde(default)]
     action_model: Option<serde_json::Value>,
+}
+
+/// A state name is one word, or an error naming the field.
+fn state_name(ctx: &Ctx, field: &str, name: &str) -> Result<(), SceneError> {
+    if name.is_empty() || name.chars().any(char::is_whitespace) {
+        return Err(ctx.err(field, format!("'{name}': a state name is one word, not empty")));
+    }
+    Ok(())
 }
 
 /// A distance in [0, [`crate::ranges::MAX_ACTION_DISTANCE`]] metres, or an
@@ -200,7 +233,23 @@ pub(crate) fn parse_action(v: &serde_json::Value, ctx: &Ctx) -> Result<WdagActio
             for (name, l) in &e.at {
                 at.push((role_of(format!("effect.at.{name}"), name)?, Location::from(*l)));
             }
-            let effect = ActionEffect { pattern: EffectPattern { relations: rels, delete }, at };
+            let mut states = Vec::with_capacity(e.states.len());
+            for (name, state) in &e.states {
+                let field = format!("effect.states.{name}");
+                let r = role_of(field.clone(), name)?;
+                if roles[r].at == Some(Location::Robot) {
+                    return Err(ctx.err(
+                        &field,
+                        format!("role '{name}' is at the robot; only objects in the environment have states"),
+                    ));
+                }
+                if delete.contains(&r) {
+                    return Err(ctx.err(&field, format!("role '{name}' is deleted by the effect")));
+                }
+                state_name(ctx, &field, state)?;
+                states.push((r, state.clone()));
+            }
+            let effect = ActionEffect { pattern: EffectPattern { relations: rels, delete, states }, at };
             check_effect_locations(&roles, &pre, &effect)
                 .map_err(|(i, m)| ctx.err(&format!("effect.at.{}", roles[i].name), m))?;
             Some(effect)
@@ -288,7 +337,34 @@ pub(crate) fn parse_action(v: &serde_json::Value, ctx: &Ctx) -> Result<WdagActio
     if !(1..=MAX_ACTION_POSITIONS).contains(&action_positions) {
         return Err(ctx.err("action_positions", format!("must be 1 to {MAX_ACTION_POSITIONS}")));
     }
-    let specs = roles.iter().map(|r| RoleSpec { label: r.label.clone(), at: r.at }).collect();
+    let mut rules: Vec<StateRule> = vec![StateRule::default(); roles.len()];
+    for (key, map) in [("requires_states", &raw.requires_states), ("forbids_states", &raw.forbids_states)] {
+        for (name, names) in map {
+            let field = format!("{key}.{name}");
+            let r = role_of(field.clone(), name)?;
+            let names = names.names();
+            if names.is_empty() {
+                return Err(ctx.err(&field, "name at least one state"));
+            }
+            for (k, n) in names.iter().enumerate() {
+                state_name(ctx, &format!("{field}[{k}]"), n)?;
+            }
+            if key == "requires_states" { rules[r].any_of = names } else { rules[r].none_of = names }
+        }
+    }
+    if let Some(e) = &effect {
+        for (r, n) in &e.pattern.states {
+            rules[*r].declares.push(n.clone());
+        }
+    }
+    if matches!(kind, ActionKind::Movement) && rules.iter().any(|r| !r.is_empty()) {
+        return Err(ctx.err("requires_states", "movement is only a label and a cost per metre"));
+    }
+    let specs = roles
+        .iter()
+        .zip(rules)
+        .map(|(r, states)| RoleSpec { label: r.label.clone(), at: r.at, states })
+        .collect();
     let precondition = Pattern::new(specs, pre).map_err(|e| ctx.err("precondition", e.to_string()))?;
     if raw.plugin.as_deref().is_some_and(|p| p.trim().is_empty()) {
         return Err(ctx.err("plugin", "must not be empty (leave it out to use the label)"));

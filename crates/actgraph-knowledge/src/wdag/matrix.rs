@@ -189,7 +189,10 @@ pub(crate) fn import(v: &Value, ctx: &Ctx) -> Result<WdagAction, SceneError> {
             }
         }
     }
-    let effect = ActionEffect { pattern: EffectPattern { relations: eff_rel, delete }, at: eff_at };
+    let effect = ActionEffect {
+        pattern: EffectPattern { relations: eff_rel, delete, ..EffectPattern::default() },
+        at: eff_at,
+    };
     check_effect_locations(&roles, &pre_rel, &effect)
         .map_err(|(i, m)| ctx.err(&format!("effect[{i}][{i}]"), m))?;
     let target = match &r.target {
@@ -213,7 +216,7 @@ pub(crate) fn import(v: &Value, ctx: &Ctx) -> Result<WdagAction, SceneError> {
     if !(1..=MAX_ACTION_POSITIONS).contains(&action_positions) {
         return Err(ctx.err("number_of_action_position", format!("must be 1 to {MAX_ACTION_POSITIONS}")));
     }
-    let specs = roles.iter().map(|q| RoleSpec { label: q.label.clone(), at: q.at }).collect();
+    let specs = roles.iter().map(|q| RoleSpec::new(q.label.clone(), q.at)).collect();
     let precondition = Pattern::new(specs, pre_rel).map_err(|e| ctx.err("precondition", e.to_string()))?;
     Ok(WdagAction {
         plugin: r.label.clone(),

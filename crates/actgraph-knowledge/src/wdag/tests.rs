@@ -186,12 +186,7 @@ fn detection_by_shape() {
 }
 
 fn scene() -> Scene {
-    let o = |id: &str, label: &str, p: [f64; 3], s: Shape| Object {
-        id: id.into(),
-        label: label.into(),
-        pose: Pose2::from(p),
-        shape: s,
-    };
+    let o = |id: &str, label: &str, p: [f64; 3], s: Shape| Object::new(id, label, Pose2::from(p), s);
     Scene {
         name: "t".into(),
         source: PathBuf::from("t.json"),

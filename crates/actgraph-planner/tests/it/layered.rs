@@ -30,6 +30,7 @@ fn two_layers() -> (ActionGraph, ObstacleSet) {
         target: Some("person1".into()),
         undirected: false,
         reliability: None,
+        objects: None,
     });
     g.layers.push(Layer {
         index: 0,

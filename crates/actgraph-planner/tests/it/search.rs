@@ -26,6 +26,7 @@ fn random_graph(n: usize, edges: &[(usize, usize, f64)]) -> ActionGraph {
             target: None,
             undirected: true,
             reliability: None,
+            objects: None,
         });
     }
     g
@@ -69,6 +70,7 @@ fn directed_edges_are_one_way() {
         target: Some("person1".into()),
         undirected: false,
         reliability: None,
+        objects: None,
     });
     let sp = SearchGraph::new(&g).dijkstra(0);
     assert_eq!(sp.cost(1), 1.0);

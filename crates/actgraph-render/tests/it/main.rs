@@ -159,6 +159,7 @@ fn two_layer_graph(scene: &Scene, world: &WorldGeometry) -> ActionGraph {
         target: Some("person1".into()),
         undirected: false,
         reliability: None,
+        objects: None,
     });
     g.layers.push(Layer {
         index: 1,

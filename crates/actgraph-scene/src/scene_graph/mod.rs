@@ -39,7 +39,7 @@ mod tests;
 
 pub use model::{ObjectInfo, ObjectKind, WorldModel};
 pub use options::{DistanceBand, DistanceRule, SceneGraphSettings};
-pub use pattern::{Binding, EffectPattern, Pattern, PatternError, PatternRelation, RoleSpec};
+pub use pattern::{Binding, EffectPattern, Pattern, PatternError, PatternRelation, RoleSpec, StateRule};
 pub use relation::{ObjectId, Predicate, Triple};
 pub use set::StateSet;
 pub use state::{Location, ObjectState, StateChange, StateKey, WorldState};

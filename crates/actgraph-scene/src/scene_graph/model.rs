@@ -5,7 +5,7 @@ use super::geometry::shape_contains;
 use super::options::SceneGraphSettings;
 use super::relation::{ObjectId, Predicate, Triple};
 use super::state::{WorldState, geometric_relations};
-use crate::{Scene, SceneError};
+use crate::{DeclaredState, Scene, SceneError};
 use actgraph_geometry::{PlacedShape, Pose2, Shape};
 use std::borrow::Cow;
 use std::collections::BTreeMap;
@@ -44,6 +44,12 @@ pub struct ObjectInfo {
     pub(crate) placed: Option<PlacedShape>,
     /// Circumscribed radius of the shape (0 without one).
     pub(crate) radius: f64,
+    /// The named states it can be in (empty: none).
+    pub states: Vec<DeclaredState>,
+    /// The named state it is in in `W_0` (index into `states`).
+    pub initial_state: Option<usize>,
+    /// Where the robot stands to act on it, when the scene says so.
+    pub execution_poses: Vec<Pose2>,
 }
 
 impl ObjectInfo {
@@ -52,6 +58,16 @@ impl ObjectInfo {
     /// relations.
     pub fn is_robot_part(&self) -> bool {
         self.kind != ObjectKind::Environment
+    }
+
+    /// The declaration of one of its named states.
+    pub fn declared_state(&self, name: &str) -> Option<&DeclaredState> {
+        self.states.iter().find(|s| s.name == name)
+    }
+
+    /// The name of the state it starts in.
+    pub fn initial_state_name(&self) -> Option<&str> {
+        self.initial_state.map(|i| self.states[i].name.as_str())
     }
 }
 
@@ -109,6 +125,9 @@ impl WorldModel {
                 shape: Some(o.shape.clone()),
                 placed: Some(o.shape.placed(&o.pose)),
                 radius: o.shape.circumradius(),
+                states: o.states.clone(),
+                initial_state: o.state.as_ref().and_then(|s| o.states.iter().position(|d| &d.name == s)),
+                execution_poses: o.execution_poses.clone(),
             });
         }
         let part = |name: &str, label: &str, kind: ObjectKind| ObjectInfo {
@@ -119,6 +138,9 @@ impl WorldModel {
             shape: None,
             placed: None,
             radius: 0.0,
+            states: Vec::new(),
+            initial_state: None,
+            execution_poses: Vec::new(),
         };
         if scene.objects.iter().any(|o| o.id == scene.robot.name) {
             return Err(SceneError::new(

@@ -3,10 +3,10 @@
 //! replace the matched part (PredictWorldState).
 
 use super::relation::{ObjectId, Predicate, Triple};
-use super::state::{Location, StateChange, WorldState};
+use super::state::{Location, ObjectState, StateChange, WorldState};
 
 /// One role of a pattern: an object of the given label, optionally at the
-/// robot or in the environment.
+/// robot or in the environment, optionally in (or not in) named states.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct RoleSpec {
     /// The label the bound object must have (exact match; subsystems have
@@ -14,6 +14,46 @@ pub struct RoleSpec {
     pub label: String,
     /// Where the bound object must be (None: anywhere).
     pub at: Option<Location>,
+    /// The named states the bound object must (not) be in.
+    pub states: StateRule,
+}
+
+impl RoleSpec {
+    /// A role by label and location, with no state condition.
+    pub fn new(label: impl Into<String>, at: Option<Location>) -> Self {
+        RoleSpec { label: label.into(), at, states: StateRule::default() }
+    }
+}
+
+/// What a role asks of its object's named state.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct StateRule {
+    /// The object must be in one of these states (empty: no condition).
+    pub any_of: Vec<String>,
+    /// The object must be in none of these states (a locked door).
+    pub none_of: Vec<String>,
+    /// States the object must declare (those the action's effect puts it
+    /// in: a table cannot be opened).
+    pub declares: Vec<String>,
+}
+
+impl StateRule {
+    /// Whether the rule asks nothing.
+    pub fn is_empty(&self) -> bool {
+        self.any_of.is_empty() && self.none_of.is_empty() && self.declares.is_empty()
+    }
+
+    /// Whether object `id` meets the rule in `state`.
+    pub fn admits(&self, state: &WorldState, id: ObjectId) -> bool {
+        if self.is_empty() {
+            return true;
+        }
+        let now = state.state_name(id);
+        let o = state.model().object(id);
+        (self.any_of.is_empty() || now.is_some_and(|n| self.any_of.iter().any(|a| a == n)))
+            && now.is_none_or(|n| !self.none_of.iter().any(|a| a == n))
+            && self.declares.iter().all(|d| o.declared_state(d).is_some())
+    }
 }
 
 /// A relation between two roles of a pattern (`subject` = `object` for
@@ -100,8 +140,10 @@ impl Pattern {
 
     /// Every match of the pattern in the state (subgraph matching): each
     /// role bound to a distinct present object with the role's label (and
-    /// location, when given), such that every relation holds. Deleted
-    /// objects never match. The order is deterministic: lexicographic in
+    /// location and named state, when given), such that every relation
+    /// holds. Deleted objects never match, nor do objects out of reach
+    /// inside a closed container ([`WorldState::hidden_by`]). The order is
+    /// deterministic: lexicographic in
     /// the bound ids, role by role (ids are sorted by id string). A pattern
     /// without roles matches once, with the empty binding.
     pub fn matches(&self, state: &WorldState) -> Vec<Binding> {
@@ -114,7 +156,12 @@ impl Pattern {
                     .with_label(&r.label)
                     .iter()
                     .copied()
-                    .filter(|&id| state.is_present(id) && r.at.is_none_or(|at| state.location(id) == at))
+                    .filter(|&id| {
+                        state.is_present(id)
+                            && r.at.is_none_or(|at| state.location(id) == at)
+                            && r.states.admits(state, id)
+                            && state.hidden_by(id).is_none()
+                    })
                     .collect()
             })
             .collect();
@@ -177,6 +224,9 @@ pub struct EffectPattern {
     pub relations: Vec<PatternRelation>,
     /// Roles whose objects leave the world state.
     pub delete: Vec<usize>,
+    /// Roles whose objects are in another named state afterwards (`door`
+    /// → `open`), with the shape the object declares for it.
+    pub states: Vec<(usize, String)>,
 }
 
 impl EffectPattern {
@@ -193,6 +243,11 @@ impl EffectPattern {
             remove: before.iter().filter(|t| !after.contains(t)).cloned().collect(),
             add: after.iter().filter(|t| !before.contains(t)).cloned().collect(),
             delete: self.delete.iter().map(|&r| binding.get(r)).collect(),
+            states: self
+                .states
+                .iter()
+                .map(|(r, n)| (binding.get(*r), ObjectState::named(n.clone())))
+                .collect(),
             ..StateChange::default()
         }
     }

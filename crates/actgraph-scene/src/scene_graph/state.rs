@@ -6,7 +6,7 @@ use super::geometry::shape_gap;
 use super::model::{ObjectKind, WorldModel};
 use super::options::{DistanceRule, SceneGraphSettings};
 use super::relation::{ObjectId, Predicate, Triple};
-use crate::Relation;
+use crate::{Goal, GoalState, Relation};
 use actgraph_geometry::pose::normalize_angle;
 use actgraph_geometry::{PlacedShape, Pose2, Shape};
 use std::borrow::Cow;
@@ -49,7 +49,9 @@ pub struct StateChange {
     /// their new pose in the map frame.
     pub moves: Vec<(ObjectId, Pose2)>,
     /// Environment objects that are in another named state afterwards,
-    /// with the shape they have in it.
+    /// with the shape they have in it. Setting an object back to the state
+    /// it starts in gives its initial shape back (open, then closed, is
+    /// `W_0` again).
     pub states: Vec<(ObjectId, ObjectState)>,
 }
 
@@ -59,8 +61,22 @@ pub struct StateChange {
 pub struct ObjectState {
     /// The state's name (`open`).
     pub name: String,
-    /// The object's shape in that state.
-    pub shape: Shape,
+    /// The object's shape in that state. In a [`StateChange`], None means
+    /// the shape the object declares for the state (its scene shape when
+    /// it declares none); in a [`WorldState`] it is always set.
+    pub shape: Option<Shape>,
+}
+
+impl ObjectState {
+    /// A state by name, with the shape the object declares for it.
+    pub fn named(name: impl Into<String>) -> Self {
+        ObjectState { name: name.into(), shape: None }
+    }
+
+    /// A state with a shape of its own (a plugin's computed door leaf).
+    pub fn with_shape(name: impl Into<String>, shape: Shape) -> Self {
+        ObjectState { name: name.into(), shape: Some(shape) }
+    }
 }
 
 impl StateChange {
@@ -298,6 +314,18 @@ impl WorldState {
         goal.iter().all(|r| self.holds_relation(r))
     }
 
+    /// Whether an object state of a goal holds (`fridge closed`); unknown
+    /// ids do not.
+    pub fn holds_goal_state(&self, g: &GoalState) -> bool {
+        self.model.find(&g.object).is_some_and(|id| self.is_present(id) && self.is_in_state(id, &g.state))
+    }
+
+    /// Whether the symbolic part of a goal holds: every relation and every
+    /// object state (the position is the layer's, not the state's).
+    pub fn satisfies_goal(&self, goal: &Goal) -> bool {
+        self.satisfies(&goal.relations) && goal.states.iter().all(|g| self.holds_goal_state(g))
+    }
+
     /// The deleted objects, sorted.
     pub fn deleted(&self) -> &[ObjectId] {
         &self.deleted
@@ -361,16 +389,61 @@ impl WorldState {
         Some(placed_in(&self.model, &self.poses, &self.states, id))
     }
 
-    /// The named state of an object whose shape differs from its initial
-    /// one (`open` for an opened door); None in its initial state.
+    /// The named state of an object that is not in the state it starts in
+    /// (`open` for an opened door, with its shape); None in its initial
+    /// state. [`WorldState::state_name`] gives the name in either case.
     pub fn object_state(&self, id: ObjectId) -> Option<&ObjectState> {
         self.states.binary_search_by_key(&id, |s| s.0).ok().map(|i| &self.states[i].1)
+    }
+
+    /// The named state an object is in (`closed`): the state it was put
+    /// into, else the one it starts in; None for objects without states.
+    pub fn state_name(&self, id: ObjectId) -> Option<&str> {
+        self.object_state(id).map(|s| s.name.as_str()).or_else(|| self.model.object(id).initial_state_name())
+    }
+
+    /// Whether `id` is in the named state `name`.
+    pub fn is_in_state(&self, id: ObjectId, name: &str) -> bool {
+        self.state_name(id) == Some(name)
+    }
+
+    /// Whether an environment object blocks the base in its present named
+    /// state (objects without states, and states the scene does not
+    /// declare, do).
+    pub fn blocks_in_state(&self, id: ObjectId) -> bool {
+        let o = self.model.object(id);
+        self.state_name(id).and_then(|n| o.declared_state(n)).is_none_or(|d| d.obstacle)
+    }
+
+    /// Whether what is `in` this object is out of reach in its present
+    /// named state (a closed fridge).
+    pub fn hides_contents(&self, id: ObjectId) -> bool {
+        let o = self.model.object(id);
+        self.state_name(id).and_then(|n| o.declared_state(n)).is_some_and(|d| d.hides_contents)
+    }
+
+    /// The container that hides `id` from the robot's reach: the nearest
+    /// object it is (directly or through other containers) `in` whose
+    /// state hides its contents; None when the robot can reach it.
+    pub fn hidden_by(&self, id: ObjectId) -> Option<ObjectId> {
+        let mut cur = id;
+        for _ in 0..self.model.len() {
+            let (p, up) = self.support(cur)?;
+            if *p == Predicate::In && self.hides_contents(up) {
+                return Some(up);
+            }
+            if !p.is_support() || up == cur {
+                return None;
+            }
+            cur = up;
+        }
+        None
     }
 
     /// The shape of an environment object in this state (in its own
     /// frame): its state's shape, else its initial shape.
     pub fn shape(&self, id: ObjectId) -> Option<&Shape> {
-        self.object_state(id).map(|s| &s.shape).or(self.model.object(id).shape.as_ref())
+        self.object_state(id).and_then(|s| s.shape.as_ref()).or(self.model.object(id).shape.as_ref())
     }
 
     /// Present environment objects that are in the environment, by id.
@@ -386,15 +459,18 @@ impl WorldState {
     }
 
     /// Ids of scene objects that are not obstacles for the base in this
-    /// state: deleted, at the robot, or standing on / in / held by
-    /// something. Pass them to
+    /// state: deleted, at the robot, standing on / in / held by something,
+    /// or in a named state that does not block (an open door). Pass them to
     /// [`WorldGeometry::without`](crate::WorldGeometry::without).
     pub fn non_obstacles(&self) -> Vec<&str> {
         self.model
             .ids()
             .filter(|&id| self.model.object(id).kind == ObjectKind::Environment)
             .filter(|&id| {
-                self.is_deleted(id) || self.location(id) == Location::Robot || self.support(id).is_some()
+                self.is_deleted(id)
+                    || self.location(id) == Location::Robot
+                    || self.support(id).is_some()
+                    || !self.blocks_in_state(id)
             })
             .map(|id| self.model.name(id))
             .collect()
@@ -414,8 +490,10 @@ impl WorldState {
     }
 
     /// Free-standing environment objects whose obstacle differs from the
-    /// initial one: moved, or in another state with another shape; by id,
-    /// each with its placed shape in this state. A builder switches these
+    /// initial one: moved, or in another state with another shape (a door
+    /// closed that started open); by id, each with its placed shape in this
+    /// state. Objects whose present state does not block are not here
+    /// (they are [`WorldState::non_obstacles`]). A builder switches these
     /// objects off in the initial geometry and adds the placed shapes.
     pub fn replaced_obstacles(&self) -> Vec<(ObjectId, PlacedShape)> {
         let mut ids: Vec<ObjectId> =
@@ -423,7 +501,7 @@ impl WorldState {
         ids.sort_unstable();
         ids.dedup();
         ids.into_iter()
-            .filter(|&id| self.is_free_standing(id))
+            .filter(|&id| self.is_free_standing(id) && self.blocks_in_state(id))
             .map(|id| (id, placed_in(&self.model, &self.poses, &self.states, id).into_owned()))
             .collect()
     }
@@ -495,8 +573,8 @@ impl WorldState {
 
     /// The canonical form as text, one fact per line, sorted: `a pred b`
     /// for symbolic relations, `x removed`, `x at (cx, cy, cyaw)` for the
-    /// rounded cells, `x is open` for object states. Equal states have
-    /// equal text.
+    /// rounded cells, `x is open` for objects not in the state they start
+    /// in. Equal states have equal text.
     pub fn canonical_text(&self) -> String {
         let k = self.key();
         let m = &self.model;
@@ -537,9 +615,15 @@ impl WorldState {
             }
             out.push(format!("{} moved to [{}, {}, {}]", m.name(id), mm(p.x), mm(p.y), mm(p.yaw)));
         }
-        for (id, s) in &self.states {
-            if self.is_present(*id) && before.object_state(*id).map(|b| &b.name) != Some(&s.name) {
-                out.push(format!("{} {}", m.name(*id), s.name));
+        let mut stated: Vec<ObjectId> = self.states.iter().chain(&before.states).map(|s| s.0).collect();
+        stated.sort_unstable();
+        stated.dedup();
+        for id in stated {
+            if self.is_present(id)
+                && let Some(now) = self.state_name(id)
+                && before.state_name(id) != Some(now)
+            {
+                out.push(format!("{} {now}", m.name(id)));
             }
         }
         let text = |t: &Triple| format!("{} {} {}", m.name(t.subject), t.predicate, m.name(t.object));
@@ -632,9 +716,22 @@ impl WorldState {
             changed.push(id);
         }
         for (id, st) in change.states.iter().filter(|(id, _)| is_env(*id)) {
-            match states.binary_search_by_key(id, |s| s.0) {
-                Ok(i) => states[i].1 = st.clone(),
-                Err(i) => states.insert(i, (*id, st.clone())),
+            let o = m.object(*id);
+            let at = states.binary_search_by_key(id, |s| s.0);
+            if o.initial_state_name() == Some(st.name.as_str()) {
+                // back in the state it starts in: its initial shape, no override
+                if let Ok(i) = at {
+                    states.remove(i);
+                }
+            } else {
+                let shape = st.shape.clone().or_else(|| {
+                    o.declared_state(&st.name).map(|d| d.shape.clone()).or_else(|| o.shape.clone())
+                });
+                let resolved = ObjectState { name: st.name.clone(), shape };
+                match at {
+                    Ok(i) => states[i].1 = resolved,
+                    Err(i) => states.insert(i, (*id, resolved)),
+                }
             }
             changed.push(*id);
         }
@@ -705,7 +802,7 @@ fn placed_in<'a>(
     id: ObjectId,
 ) -> Cow<'a, PlacedShape> {
     let o = model.object(id);
-    let state = states.binary_search_by_key(&id, |s| s.0).ok().map(|i| &states[i].1.shape);
+    let state = states.binary_search_by_key(&id, |s| s.0).ok().and_then(|i| states[i].1.shape.as_ref());
     let pose = poses.binary_search_by_key(&id, |p| p.0).ok().map(|i| poses[i].1);
     match (state, pose) {
         (None, None) => Cow::Borrowed(o.placed.as_ref().expect("environment objects have shapes")),

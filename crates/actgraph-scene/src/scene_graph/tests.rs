@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 fn object(id: &str, label: &str, pose: [f64; 3], shape: Shape) -> Object {
-    Object { id: id.into(), label: label.into(), pose: Pose2::from(pose), shape }
+    Object::new(id, label, Pose2::from(pose), shape)
 }
 
 fn relation(s: &str, p: &str, o: &str) -> Relation {
@@ -234,7 +234,7 @@ fn key_rounds_free_standing_poses_to_the_grid() {
 fn patterns_match_by_label_location_and_relations() {
     let m = WorldModel::from_scene(&kitchen(false), &SceneGraphSettings::default()).unwrap();
     let w0 = m.initial_state();
-    let role = |label: &str, at: Option<Location>| RoleSpec { label: label.into(), at };
+    let role = |label: &str, at: Option<Location>| RoleSpec::new(label, at);
     let rel = |s, p: &str, o| PatternRelation { subject: s, predicate: Predicate::parse(p), object: o };
     let pick = Pattern::new(
         vec![role("manipulator", Some(Location::Robot)), role("bottle", None), role("table", None)],
@@ -253,7 +253,7 @@ fn patterns_match_by_label_location_and_relations() {
     assert!(Pattern::new(vec![role("x", None)], vec![rel(0, "on", 1)]).is_err());
     let none = Pattern::new(vec![], vec![]).unwrap();
     assert_eq!(none.matches(&w0).len(), 1);
-    let effect = EffectPattern { relations: vec![rel(1, "held", 0)], delete: vec![] };
+    let effect = EffectPattern { relations: vec![rel(1, "held", 0)], ..EffectPattern::default() };
     let w1 = effect.apply(&pick, &found[0], &w0);
     assert!(has(&w1, "bottle1", "held", "manipulator") && !has(&w1, "bottle1", "on", "tableA"));
     assert!(!has(&w1, "manipulator", "free", "manipulator"));
@@ -289,7 +289,7 @@ fn an_object_state_changes_its_shape_and_is_part_of_the_key() {
     let m = WorldModel::from_scene(&kitchen(false), &SceneGraphSettings::default()).unwrap();
     let w0 = m.initial_state();
     let table = m.find("tableB").unwrap();
-    let folded = ObjectState { name: "folded".into(), shape: Shape::Box([0.6, 0.6]) };
+    let folded = ObjectState::with_shape("folded", Shape::Box([0.6, 0.6]));
     let w1 = w0.apply(&StateChange { states: vec![(table, folded.clone())], ..StateChange::default() });
     assert_ne!(w1, w0);
     assert_ne!(w1.fingerprint(), w0.fingerprint());
@@ -305,4 +305,114 @@ fn an_object_state_changes_its_shape_and_is_part_of_the_key() {
     // removing it drops its state
     let gone = w1.apply(&StateChange::removing([table]));
     assert!(gone.object_state(table).is_none() && gone.is_deleted(table));
+}
+
+/// A kitchen with a fridge (closed, hides its contents) holding a bottle,
+/// and a door whose open state blocks nothing.
+fn kitchen_with_states() -> Scene {
+    let decl = |name: &str, shape: Shape, obstacle: bool, hides: bool| crate::DeclaredState {
+        name: name.into(),
+        shape,
+        obstacle,
+        hides_contents: hides,
+    };
+    let mut fridge = object("fridge", "fridge", [2.0, 0.0, 0.0], Shape::Box([0.8, 0.8]));
+    fridge.state = Some("closed".into());
+    fridge.states = vec![
+        decl("open", Shape::Box([0.8, 0.8]), true, false),
+        decl("closed", Shape::Box([0.8, 0.8]), true, true),
+    ];
+    let mut door = object("door1", "door", [0.0, 2.0, 0.0], Shape::Box([0.9, 0.05]));
+    door.state = Some("closed".into());
+    door.states = vec![
+        decl("closed", Shape::Box([0.9, 0.05]), true, false),
+        decl("open", Shape::Box([0.05, 0.9]), false, false),
+        decl("locked", Shape::Box([0.9, 0.05]), true, false),
+    ];
+    let milk = object("milk", "bottle", [2.0, 0.0, 0.0], Shape::Circle(0.04));
+    scene(vec![fridge, door, milk], vec![relation("milk", "in", "fridge")], None)
+}
+
+#[test]
+fn opening_and_closing_returns_to_the_same_state() {
+    let m = WorldModel::from_scene(&kitchen_with_states(), &SceneGraphSettings::default()).unwrap();
+    let w0 = m.initial_state();
+    let door = m.find("door1").unwrap();
+    assert_eq!(w0.state_name(door), Some("closed"));
+    assert!(w0.object_state(door).is_none(), "the initial state is no override");
+    assert!(!w0.non_obstacles().contains(&"door1"));
+    let open =
+        w0.apply(&StateChange { states: vec![(door, ObjectState::named("open"))], ..Default::default() });
+    assert_ne!(open, w0);
+    assert!(open.is_in_state(door, "open"));
+    assert_eq!(open.shape(door), Some(&Shape::Box([0.05, 0.9])), "the declared shape");
+    assert!(open.non_obstacles().contains(&"door1"), "an open door blocks nothing");
+    assert!(open.replaced_obstacles().is_empty());
+    assert_eq!(open.changes_from(&w0), ["door1 open"]);
+    assert!(open.canonical_text().contains("door1 is open\n"));
+    let closed =
+        open.apply(&StateChange { states: vec![(door, ObjectState::named("closed"))], ..Default::default() });
+    assert_eq!(closed, w0, "open then closed is W_0 again");
+    assert_eq!(closed.fingerprint(), w0.fingerprint());
+    assert_eq!(closed.canonical_text(), w0.canonical_text());
+    assert_eq!(closed.changes_from(&open), ["door1 closed"]);
+    let locked =
+        w0.apply(&StateChange { states: vec![(door, ObjectState::named("locked"))], ..Default::default() });
+    assert_eq!(locked.replaced_obstacles().len(), 1, "a locked door blocks, in its declared shape");
+}
+
+#[test]
+fn a_closed_container_hides_what_is_in_it() {
+    let m = WorldModel::from_scene(&kitchen_with_states(), &SceneGraphSettings::default()).unwrap();
+    let w0 = m.initial_state();
+    let (fridge, milk) = (m.find("fridge").unwrap(), m.find("milk").unwrap());
+    assert!(has(&w0, "milk", "in", "fridge"));
+    assert_eq!(w0.hidden_by(milk), Some(fridge));
+    assert_eq!(w0.hidden_by(fridge), None);
+    let pick = Pattern::new(
+        vec![RoleSpec::new("manipulator", Some(Location::Robot)), RoleSpec::new("bottle", None)],
+        vec![PatternRelation { subject: 0, predicate: Predicate::Free, object: 0 }],
+    )
+    .unwrap();
+    assert!(pick.matches(&w0).is_empty(), "out of reach in the closed fridge");
+    let open =
+        w0.apply(&StateChange { states: vec![(fridge, ObjectState::named("open"))], ..Default::default() });
+    assert_eq!(open.hidden_by(milk), None);
+    assert_eq!(pick.matches(&open).len(), 1);
+}
+
+#[test]
+fn state_rules_require_forbid_and_need_declared_states() {
+    let m = WorldModel::from_scene(&kitchen_with_states(), &SceneGraphSettings::default()).unwrap();
+    let w0 = m.initial_state();
+    let door = m.find("door1").unwrap();
+    let rule = |any: &[&str], none: &[&str], declares: &[&str]| StateRule {
+        any_of: any.iter().map(|s| s.to_string()).collect(),
+        none_of: none.iter().map(|s| s.to_string()).collect(),
+        declares: declares.iter().map(|s| s.to_string()).collect(),
+    };
+    assert!(rule(&["closed"], &[], &[]).admits(&w0, door));
+    assert!(!rule(&["open"], &[], &[]).admits(&w0, door));
+    assert!(!rule(&[], &["closed", "locked"], &[]).admits(&w0, door));
+    assert!(rule(&[], &["locked"], &["open"]).admits(&w0, door));
+    assert!(!rule(&[], &[], &["ajar"]).admits(&w0, door), "the door cannot be put into an undeclared state");
+    let milk = m.find("milk").unwrap();
+    assert!(!rule(&["open"], &[], &[]).admits(&w0, milk), "an object without states is in none");
+    assert!(rule(&[], &["locked"], &[]).admits(&w0, milk));
+}
+
+#[test]
+fn goals_on_states_are_satisfied_by_the_state_name() {
+    let m = WorldModel::from_scene(&kitchen_with_states(), &SceneGraphSettings::default()).unwrap();
+    let w0 = m.initial_state();
+    let fridge = m.find("fridge").unwrap();
+    let goal = |state: &str| crate::Goal {
+        states: vec![crate::GoalState { object: "fridge".into(), state: state.into() }],
+        ..Default::default()
+    };
+    assert!(w0.satisfies_goal(&goal("closed")));
+    assert!(!w0.satisfies_goal(&goal("open")));
+    let open =
+        w0.apply(&StateChange { states: vec![(fridge, ObjectState::named("open"))], ..Default::default() });
+    assert!(open.satisfies_goal(&goal("open")) && !open.satisfies_goal(&goal("closed")));
 }

@@ -113,11 +113,8 @@ fn objects() -> impl Strategy<Value = Vec<Object>> {
     prop::collection::vec((labels(), shape(), -4.0f64..4.0, -4.0f64..4.0, -3.0f64..3.0), 1..9).prop_map(|v| {
         v.into_iter()
             .enumerate()
-            .map(|(i, (label, shape, x, y, yaw))| Object {
-                id: format!("{label}{i}"),
-                label: label.to_string(),
-                pose: Pose2::new(x, y, yaw),
-                shape,
+            .map(|(i, (label, shape, x, y, yaw))| {
+                Object::new(format!("{label}{i}"), label.to_string(), Pose2::new(x, y, yaw), shape)
             })
             .collect()
     })

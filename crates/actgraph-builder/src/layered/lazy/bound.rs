@@ -68,6 +68,8 @@ struct Adder {
     adds: Vec<(usize, Predicate, usize)>,
     /// Non-geometric precondition relations `(subject role, predicate, object role)`.
     pre: Vec<(usize, Predicate, usize)>,
+    /// Named states the effect puts roles into `(role, state)`.
+    sets: Vec<(usize, String)>,
 }
 
 /// One goal relation, resolved.
@@ -176,6 +178,8 @@ impl StateBound {
 /// What the bound is computed from.
 pub(crate) struct LowerBound {
     goals: Arc<[Goal]>,
+    /// The goal's object states `(object, state)`.
+    goal_states: Vec<(ObjectId, String)>,
     adders: Vec<Adder>,
     /// Whether the action costs may be summed (see the module docs).
     sum: bool,
@@ -242,6 +246,7 @@ impl LowerBound {
                     .filter(|r| !r.predicate.is_geometric() && r.predicate != Predicate::Free)
                     .map(rel)
                     .collect(),
+                sets: effect.pattern.states.clone(),
             });
         }
         let mut goals = Vec::new();
@@ -270,18 +275,31 @@ impl LowerBound {
                 }
             }
         }
-        // summing is safe when no action adds two relations of needed predicates
+        let goal_states: Vec<(ObjectId, String)> = scene
+            .task
+            .goal
+            .states
+            .iter()
+            .filter_map(|g| model.find(&g.object).map(|id| (id, g.state.clone())))
+            .collect();
+        // summing is safe when no action makes two needed atoms true: two
+        // relations of needed predicates, or a needed relation and a goal
+        // state, or two goal states
         let mut needed: BTreeSet<Predicate> = goals.iter().map(|g| g.predicate.clone()).collect();
         for a in &adders {
             if a.adds.iter().any(|(_, p, _)| needed.contains(p)) {
                 needed.extend(a.pre.iter().map(|(_, p, _)| p.clone()));
             }
         }
-        let sum = adders.iter().all(|a| a.adds.iter().filter(|(_, p, _)| needed.contains(p)).count() <= 1);
+        let states_needed = usize::from(!goal_states.is_empty());
+        let sum = adders.iter().all(|a| {
+            a.adds.iter().filter(|(_, p, _)| needed.contains(p)).count() + states_needed * a.sets.len() <= 1
+        });
         let capacity = carrying_capacity(knowledge, model);
         let relaxed = capacity.as_ref().map(|_| Relaxed::new(input, knowledge, model));
         Ok(Self {
             goals: goals.into(),
+            goal_states,
             adders,
             sum,
             actions_known,
@@ -367,11 +385,13 @@ impl LowerBound {
         // an action with an action model may stand anywhere its field
         // reaches (`crate::action_model`): the disc below, grown to that reach
         let model_reach = action.action_model.as_ref().map(|m| m.group_radius + m.range.d[1]);
-        if action.placement != Placement::TowardReachable
+        let declared = !self.model.object(target).execution_poses.is_empty();
+        if (action.placement != Placement::TowardReachable || declared)
             && model_reach.is_none()
             && let Ok(plugin) = self.knowledge.plugin_of(action, &self.plugins)
         {
-            // the candidates themselves: the builder keeps a subset of them, unmoved;
+            // the candidates themselves (the poses evenly spaced, or the
+            // target's declared execution poses): the builder keeps a subset of them, unmoved;
             // a pose the footprint does not fit in the most open world fits in none
             let req = PoseRequest { action, state: w, target, pose, shape: &shape, toward: &[] };
             let fits = |c: &actgraph_knowledge::ExecutionPose| {
@@ -516,6 +536,33 @@ impl LowerBound {
                 needed.push((p, c, union_region(&rs)));
             }
         }
+        // every goal state not yet held needs an execution of an action that
+        // puts an object of that label into that state
+        let mut state_parts: Vec<(f64, Option<Region>)> = Vec::new();
+        for (id, name) in &self.goal_states {
+            if !w.is_present(*id) {
+                out.reachable = false;
+                return out;
+            }
+            if w.is_in_state(*id, name) {
+                continue;
+            }
+            let mut cost = f64::INFINITY;
+            let mut regions = Vec::new();
+            for a in &self.adders {
+                for (r, n) in &a.sets {
+                    if n == name && label_ok(&self.model, *id, &a.labels[*r]) {
+                        cost = cost.min(a.cost);
+                        regions.push(if a.target == *r { self.region(w, a, *id) } else { None });
+                    }
+                }
+            }
+            if !cost.is_finite() {
+                out.reachable = false;
+                return out;
+            }
+            state_parts.push((cost, union_region(&regions)));
+        }
         if out.capacity == 1 && !out.chains.is_empty() {
             // for each item, the least way to its pick-up from another item's put-down
             let chains = out.chains.clone();
@@ -541,12 +588,10 @@ impl LowerBound {
             }
             kept.push((atom, c, r));
         }
-        out.actions = if self.sum {
-            kept.iter().map(|k| k.1).sum()
-        } else {
-            kept.iter().map(|k| k.1).fold(0.0, f64::max)
-        };
-        out.regions = kept.into_iter().filter_map(|k| k.2).collect();
+        let costs = kept.iter().map(|k| k.1).chain(state_parts.iter().map(|s| s.0));
+        out.actions = if self.sum { costs.sum() } else { costs.fold(0.0, f64::max) };
+        out.regions =
+            kept.into_iter().filter_map(|k| k.2).chain(state_parts.into_iter().filter_map(|s| s.1)).collect();
         out
     }
 
@@ -642,8 +687,9 @@ fn carrying_capacity(knowledge: &Knowledge, model: &WorldModel) -> Option<(Strin
 }
 
 /// The movement graph of the most open world the actions can make: the
-/// initial obstacles without every object that some action deletes or
-/// picks up, or that a plugin changes its own way; no keep-out zones.
+/// initial obstacles without every object that some action deletes, picks
+/// up or puts into another named state (a door opened), or that a plugin
+/// changes its own way; no keep-out zones.
 struct Relaxed {
     set: actgraph_geometry::ObstacleSet,
     footprint: actgraph_geometry::Footprint,
@@ -661,6 +707,7 @@ impl Relaxed {
             match &a.effect {
                 DeclaredEffect::Pattern(e) => {
                     labels.extend(e.pattern.delete.iter().map(|&r| w.roles[r].label.clone()));
+                    labels.extend(e.pattern.states.iter().map(|(r, _)| w.roles[*r].label.clone()));
                     for r in &e.pattern.relations {
                         if r.predicate == Predicate::Held {
                             labels.insert(w.roles[r.subject].label.clone());

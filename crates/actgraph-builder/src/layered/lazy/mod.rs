@@ -33,10 +33,10 @@ use super::{BuildError, BuildInput, Policy, SearchReport, StopReason};
 use crate::movement::link_candidates;
 use actgraph_geometry::{Disc, Point, Pose2};
 use actgraph_knowledge::ProhibitionSettings;
-use actgraph_scene::scene_graph::{StateSet, WorldModel, WorldState};
+use actgraph_scene::scene_graph::{ObjectId, StateSet, WorldModel, WorldState};
 use bound::{LowerBound, StateBound};
 use std::cmp::Reverse;
-use std::collections::{BTreeMap, BinaryHeap, HashMap};
+use std::collections::{BTreeMap, BTreeSet, BinaryHeap, HashMap};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -57,6 +57,9 @@ pub(crate) struct Found {
 /// One state-changing match of an expanded state.
 struct Successor {
     to: u32,
+    /// The match's action (index into the knowledge's actions) and target.
+    action: usize,
+    target: ObjectId,
     cost: f64,
     /// Execution positions (nodes of the state's layer graph), each with
     /// the reliability term of its action's cost (0 without an action model).
@@ -240,6 +243,11 @@ struct Search<'a, 'i> {
     heap: BinaryHeap<Reverse<(u64, u64, bool, u32)>>,
     states_expanded: usize,
     pairs_expanded: usize,
+    /// Matches that had no free execution position, `(action, target)`.
+    no_position: BTreeSet<(usize, ObjectId)>,
+    /// Matches the robot reached an execution position of, and the states they lead to.
+    reached_matches: BTreeSet<(usize, ObjectId)>,
+    reached_states: BTreeSet<u32>,
 }
 
 /// Runs the search (see the module documentation).
@@ -267,6 +275,9 @@ pub(crate) fn search(input: &BuildInput<'_>, policy: Policy) -> Result<Found, Bu
         heap: BinaryHeap::new(),
         states_expanded: 0,
         pairs_expanded: 0,
+        no_position: BTreeSet::new(),
+        reached_matches: BTreeSet::new(),
+        reached_states: BTreeSet::from([0]),
     };
     s.states.insert(w0);
     s.bounds.push(None);
@@ -390,12 +401,36 @@ pub(crate) fn search(input: &BuildInput<'_>, policy: Policy) -> Result<Found, Bu
         stopped_by: stopped,
         bound_sums_actions: s.bound.sums(),
         bound_uses_actions: s.bound.uses_actions(),
+        why_no_plan: (done.is_none() && stopped.is_none()).then(|| s.why_no_plan(&model)),
         time_ms: t0.elapsed().as_secs_f64() * 1e3,
     };
     Ok(Found { path, alternatives, report, configs: s.configs, model })
 }
 
 impl Search<'_, '_> {
+    /// Why the search ended without a plan (see [`super::explain`]).
+    fn why_no_plan(&self, model: &WorldModel) -> String {
+        let reached: Vec<WorldState> = self
+            .reached_states
+            .iter()
+            .map(|&j| self.states.get(j as usize).expect("a generated state").clone())
+            .collect();
+        let mut out_of_reach = BTreeSet::new();
+        for e in self.expanded.iter().flatten() {
+            for succ in &e.successors {
+                if !self.reached_matches.contains(&(succ.action, succ.target)) {
+                    out_of_reach.insert((succ.action, succ.target));
+                }
+            }
+        }
+        let explored = super::explain::Explored {
+            reached: &reached,
+            no_position: &self.no_position,
+            out_of_reach: &out_of_reach,
+        };
+        super::explain::why_no_plan(self.input, model, &explored)
+    }
+
     /// The lower bound at `(state, p)`; None when the goal cannot be reached.
     fn h(&mut self, state: usize, p: &Point) -> Option<f64> {
         if self.bounds[state].is_none() {
@@ -483,6 +518,7 @@ impl Search<'_, '_> {
                 }
             }
             if placed.kept.is_empty() {
+                self.no_position.insert((m.action, m.target));
                 continue;
             }
             let change = k.change(&w, m, input.plugins)?;
@@ -503,7 +539,13 @@ impl Search<'_, '_> {
                 }
             };
             let positions = placed.kept.iter().map(|p| (p.pose, p.penalty)).collect();
-            successors.push(Successor { to: to as u32, cost: action.cost, positions });
+            successors.push(Successor {
+                to: to as u32,
+                action: m.action,
+                target: m.target,
+                cost: action.cost,
+                positions,
+            });
         }
         // the start (W_0) and the goal position, linked as the action graph links them
         let config = &self.configs[ci].0;
@@ -558,7 +600,7 @@ impl Search<'_, '_> {
             start,
             goal_node,
             graph,
-            goal: w.satisfies(&input.scene.task.goal.relations),
+            goal: w.satisfies_goal(&input.scene.task.goal),
         })
     }
 
@@ -641,14 +683,20 @@ impl Search<'_, '_> {
             return Ok(());
         }
         let mut relax: Vec<(u32, Pose2, f64)> = Vec::new();
+        let mut reached: Vec<(usize, ObjectId, u32)> = Vec::new();
         for succ in &e.successors {
             for (pose, penalty) in &succ.positions {
                 let node = e.node_at[&bits2(&pose.position())];
                 let d = dist[(node - e.first_own) as usize];
                 if d.is_finite() {
                     relax.push((succ.to, *pose, g + d + succ.cost + penalty));
+                    reached.push((succ.action, succ.target, succ.to));
                 }
             }
+        }
+        for (action, target, to) in reached {
+            self.reached_matches.insert((action, target));
+            self.reached_states.insert(to);
         }
         for (to, pose, g2) in relax {
             let k = (to, bits2(&pose.position()));

@@ -42,8 +42,7 @@ pub(crate) fn now_ns() -> u64 {
 }
 
 fn has_goal(session: &Session<'_>) -> bool {
-    let g = &session.scene().task.goal;
-    g.position.is_some() || !g.relations.is_empty()
+    !session.scene().task.goal.is_empty()
 }
 
 fn best_of(planned: &Planned) -> Option<&actgraph_planner::Strategy> {
@@ -59,7 +58,7 @@ pub(crate) fn run(planner: &crate::Planner, input: &Input<'_>, req: &Request<'_>
             let text = if req.plan {
                 if !has_goal(&session) {
                     return Err(CliError::BadInput(format!(
-                        "{}: task.goal: --plan needs a goal position or goal relations",
+                        "{}: task.goal: --plan needs a goal position, goal relations or goal states",
                         path.display()
                     )));
                 }

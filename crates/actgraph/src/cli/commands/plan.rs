@@ -31,9 +31,9 @@ pub(crate) fn run(
     planner.planning = PlanSettings { shorten, ..planner.planning.clone() };
     let session = load(&planner, input)?;
     let scene = session.scene();
-    if scene.task.goal.position.is_none() && scene.task.goal.relations.is_empty() {
+    if scene.task.goal.is_empty() {
         return Err(CliError::BadInput(format!(
-            "{}: task.goal: plan needs a goal position or goal relations",
+            "{}: task.goal: plan needs a goal position, goal relations or goal states",
             input.path.display()
         )));
     }
@@ -272,7 +272,8 @@ fn describe_changes(s: &Strategy) -> String {
 }
 
 /// Why there is no plan: the budget that stopped the search (and how to
-/// raise it), the bound of the breadth-first search, or no way to the goal.
+/// raise it), the goal part the goal-directed search never reached and
+/// its cause, the bound of the breadth-first search, or no way to the goal.
 pub(crate) fn why_no_plan(
     info: Option<&actgraph_builder::StatesInfo>,
     states: &actgraph_builder::StateSettings,
@@ -286,6 +287,10 @@ pub(crate) fn why_no_plan(
                 .map(|b| format!("; every plan costs at least {b:.3} along the graph's edges"))
                 .unwrap_or_default();
             format!("{}{bound}", stop.explain(states))
+        }
+        Some(i) if i.search.as_ref().is_some_and(|s| s.why_no_plan.is_some()) => {
+            let why = i.search.as_ref().and_then(|s| s.why_no_plan.as_deref()).expect("checked");
+            format!("no strategy reaches the goal: {why}")
         }
         Some(i) if i.bound_hit => format!(
             "no strategy reaches the goal within the {} world states built breadth-first (max_world_states); \
