@@ -51,9 +51,17 @@ struct Run {
     /// The best strategy's number of non-movement steps.
     #[serde(default)]
     best_actions: Option<usize>,
-    strategies: usize,
+    /// The number of strategies (not checked when absent).
+    #[serde(default)]
+    strategies: Option<usize>,
+    #[serde(default)]
     feasible: Vec<bool>,
+    /// The best strategy's id (not checked when `has_plan` is given instead).
+    #[serde(default)]
     best: Option<usize>,
+    /// Whether some strategy is feasible, whichever it is.
+    #[serde(default)]
+    has_plan: Option<bool>,
     /// Per strategy: `[min, max]` cost bounds, or null for no bound.
     #[serde(default)]
     cost_bounds: Vec<Option<[f64; 2]>>,
@@ -77,6 +85,10 @@ struct Run {
     /// WDAG: the best strategy's non-movement steps, as `action target`.
     #[serde(default)]
     best_steps: Option<Vec<String>>,
+    /// WDAG, no plan: words the reason must contain (the goal part and
+    /// its cause, as the report prints it).
+    #[serde(default)]
+    no_plan_reason: Option<Vec<String>>,
     /// WDAG: `[min, max]` number of world states.
     #[serde(default)]
     world_states: Option<[usize; 2]>,
@@ -140,11 +152,20 @@ fn check_run(
     let fixture = file.file_stem().unwrap_or_default().to_string_lossy().to_string();
     let mut rows = Vec::new();
     let mut general = Vec::new();
-    if planned.strategies.len() != run.strategies {
-        general.push(format!("{} strategies, expected {}", planned.strategies.len(), run.strategies));
+    if let Some(want) = run.strategies
+        && planned.strategies.len() != want
+    {
+        general.push(format!("{} strategies, expected {want}", planned.strategies.len()));
     }
-    if planned.best != run.best {
-        general.push(format!("best {:?}, expected {:?}", planned.best, run.best));
+    match run.has_plan {
+        Some(want) if planned.best.is_some() != want => {
+            general.push(format!("a plan: {}, expected {want}", planned.best.is_some()))
+        }
+        Some(_) => {}
+        None if planned.best != run.best => {
+            general.push(format!("best {:?}, expected {:?}", planned.best, run.best))
+        }
+        None => {}
     }
     let graph = &planned.built.graph;
     if let Some(want) = &run.associated {
@@ -202,6 +223,14 @@ fn check_run(
             general.push(format!("{got} actions in the best strategy, expected {want}"));
         }
     }
+    if let Some(words) = &run.no_plan_reason {
+        let why = wdag.and_then(|w| w.search.as_ref()).and_then(|s| s.why_no_plan.clone());
+        match why {
+            Some(why) if words.iter().all(|w| why.contains(w.as_str())) => {}
+            Some(why) => general.push(format!("no-plan reason {why:?}, expected it to name {words:?}")),
+            None => general.push(format!("no no-plan reason, expected one naming {words:?}")),
+        }
+    }
     if let Some([lo, hi]) = run.world_states {
         let n = wdag.map_or(graph.layers.len(), |w| w.world_states);
         if n < lo || n > hi {
@@ -256,7 +285,7 @@ fn check_run(
             }
         }
     }
-    let n = planned.strategies.len().max(run.strategies);
+    let n = planned.strategies.len().max(run.strategies.unwrap_or(0));
     for k in 0..n {
         let s = planned.strategies.get(k);
         let mut problems = if k == 0 { general.clone() } else { Vec::new() };

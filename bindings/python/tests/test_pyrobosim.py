@@ -201,6 +201,9 @@ def close_all(world, names):
 
 def execute(world, scene):
     """Plans the scene, executes the plan in pyrobosim and returns the plan."""
+    # pyrobosim samples where on a spawn an item is placed: a fixed seed
+    # makes the run the same every time
+    np.random.seed(23)
     plan = PLANNER.plan(scene)
     assert plan.best is not None, plan.reason
     tp = ap.task_plan(world, plan)
@@ -292,3 +295,42 @@ def test_unknown_names_in_a_task_are_scene_errors(task, field):
     with pytest.raises(actgraph.SceneError) as e:
         ap.scene_from_world(world, task=task)
     assert e.value.field == field
+
+
+# ---- the generated house (fixtures/generate/house.py): every fixture task
+# with a plan, replayed in pyrobosim, reaches its goal
+
+
+def house_tasks():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("house", PYROBOSIM.parent / "generate" / "house.py")
+    house = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(house)
+    return house
+
+
+HOUSE = house_tasks()
+
+
+@pytest.mark.parametrize("name", sorted(n for n in HOUSE.TASKS if n not in HOUSE.PENDING and "impossible" not in n))
+def test_house_fixture_tasks_execute_to_the_goal(name):
+    import json
+
+    _, task, locked = HOUSE.TASKS[name]
+    world = HOUSE.load_world()
+    for h in locked or []:
+        world.lock_location(h)
+    # the fixture's scene is the adapter's scene of the world
+    fixture = json.loads((PYROBOSIM.parent / "scenes" / f"{name}.json").read_text())
+    scene = ap.scene_from_world(world, task=task, name=name, clearance="pyrobosim")
+    ours = {(o["id"], o["label"], o.get("state")) for o in scene.to_dict()["objects"]}
+    assert ours == {(o["id"], o["label"], o.get("state")) for o in fixture["objects"]}
+    assert scene.to_dict()["task"] == actgraph.Scene.from_dict(fixture, path=name).to_dict()["task"]
+    plan = execute(world, scene)
+    assert plan.best is not None
+    for obj, target in task["objects"].items():
+        spawn = parent_of(world, obj)
+        assert spawn == target or world.get_entity_by_name(spawn).parent.name == target, (obj, spawn)
+    for n in task.get("closed", []):
+        assert not world.get_entity_by_name(n).is_open, n
