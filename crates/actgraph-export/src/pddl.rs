@@ -30,13 +30,24 @@
 //! target's label from the target's outline), and a goal position is
 //! `(robot-in <its region>)`.
 //!
+//! Named states (`docs/wdag.md`, "Object states") are one predicate per
+//! state name, `(state-open ?x)`; a record's `requires_states` and
+//! `forbids_states` become one action per allowed state (`open_door`,
+//! `open_door-2`, ...: STRIPS has no disjunction), its `effect.states` sets
+//! the new state and clears the object's others. An object some state lets
+//! the base pass (an open door) is a passage like a deleted one, crossed
+//! while it is `(passable ...)`; a goal state is `(state-closed fridge)`.
+//!
 //! What the translation leaves out, on purpose and documented in
 //! `docs/ecosystem.md`: action costs (the lightest planners are unit-cost;
 //! actgraph's metres are what the classical planner cannot see), relations
 //! `around` / `beside` are static facts of `W_0`, reach is computed in
 //! `W_0` (an object placed elsewhere keeps its reach), distinct roles of
 //! the same label may bind one object, plugin vetoes and the cascade of a
-//! deletion to what the deleted object holds are not encoded.
+//! deletion to what the deleted object holds are not encoded, nor is an
+//! item's being out of reach inside a closed container (the records'
+//! `requires_states` on the container carry that) or a state's own shape
+//! other than whether it blocks the base.
 
 use crate::ExportError;
 use actgraph_geometry::{Footprint, ObstacleSet, PlacedShape, Point};
@@ -339,10 +350,10 @@ pub fn pddl(input: &PddlInput<'_>) -> Result<Pddl, ExportError> {
         ));
     }
     let goal = &scene.task.goal;
-    if goal.position.is_none() && goal.relations.is_empty() {
+    if goal.is_empty() {
         return Err(ExportError::bad(
             "task.goal",
-            "the PDDL problem needs a goal position or goal relations",
+            "the PDDL problem needs a goal position, goal relations or goal states",
         ));
     }
     let model = w0.model();
@@ -380,6 +391,32 @@ pub fn pddl(input: &PddlInput<'_>) -> Result<Pddl, ExportError> {
     }
     predicates.extend(goal.relations.iter().map(|r| predicate_name(&Predicate::parse(&r.predicate))));
 
+    // named states: one predicate per state name any object declares
+    let mut declared_of_label: BTreeMap<&str, BTreeSet<&str>> = BTreeMap::new();
+    for &id in &model.ids().collect::<Vec<_>>() {
+        let o = model.object(id);
+        declared_of_label
+            .entry(o.label.as_str())
+            .or_default()
+            .extend(o.states.iter().map(|d| d.name.as_str()));
+    }
+    let state_names: BTreeSet<&str> = declared_of_label.values().flatten().copied().collect();
+    let state_pred = |name: &str| format!("state-{}", pddl_name(name));
+    // a state lets the base pass an object of the label
+    let passable_state = |label: &str, state: &str| {
+        model
+            .with_label(label)
+            .iter()
+            .any(|&id| model.object(id).declared_state(state).is_some_and(|d| !d.obstacle))
+    };
+    // labels some state lets the base pass: their objects are passages when passable
+    let passable_labels: BTreeSet<&str> = model
+        .ids()
+        .map(|id| model.object(id))
+        .filter(|o| o.states.iter().any(|d| !d.obstacle))
+        .map(|o| o.label.as_str())
+        .collect();
+
     // the regions, passages and reach
     let footprint = &scene.robot.footprint;
     let regions = Regions::compute(obstacles, footprint, settings);
@@ -405,7 +442,8 @@ pub fn pddl(input: &PddlInput<'_>) -> Result<Pddl, ExportError> {
     let mut passages: BTreeSet<(u32, u32, ObjectId)> = BTreeSet::new();
     for &id in &ids {
         let name = model.name(id);
-        if !w0.is_present(id) || !deleted_labels.contains(model.label(id)) || !obstacle_names.contains(name) {
+        let opens = deleted_labels.contains(model.label(id)) || passable_labels.contains(model.label(id));
+        if !w0.is_present(id) || !opens || !obstacle_names.contains(name) {
             continue;
         }
         if let Some(shape) = w0.placed_shape(id) {
@@ -475,66 +513,33 @@ pub fn pddl(input: &PddlInput<'_>) -> Result<Pddl, ExportError> {
         writeln!(d, "    (present ?x - thing) (gone ?x - thing) (at-robot ?x - thing) (in-env ?x - thing)");
     let _ =
         writeln!(d, "    (unprotected ?x - thing) (robot-in ?r - region) (reaches ?x - thing ?r - region)");
-    let _ = writeln!(d, "    (passage ?from - region ?to - region ?via - thing))");
+    for st in &state_names {
+        let _ = writeln!(d, "    ({} ?x - thing)", state_pred(st));
+    }
+    let _ = writeln!(d, "    (passable ?x - thing) (passage ?from - region ?to - region ?via - thing))");
     let _ = writeln!(d, "  (:action {MOVEMENT}");
     let _ = writeln!(d, "    :parameters (?from - region ?to - region ?via - thing)");
-    let _ = writeln!(d, "    :precondition (and (robot-in ?from) (passage ?from ?to ?via) (gone ?via))");
+    let _ = writeln!(d, "    :precondition (and (robot-in ?from) (passage ?from ?to ?via) (passable ?via))");
     let _ = writeln!(d, "    :effect (and (robot-in ?to) (not (robot-in ?from))))");
     for ((a, w), name) in records.iter().zip(&action_names) {
         if a.kind != ActionKind::Action {
             continue;
         }
         let Some(target) = w.target else { continue };
-        let order: Vec<usize> =
-            std::iter::once(target).chain((0..w.roles.len()).filter(|&i| i != target)).collect();
-        let var = |i: usize| format!("?{}", pddl_name(&w.roles[i].name));
-        let params: Vec<String> =
-            order.iter().map(|&i| format!("{} - {}", var(i), type_of[w.roles[i].label.as_str()])).collect();
-        let mut pre = Vec::new();
-        for &i in &order {
-            pre.push(format!("(present {})", var(i)));
-            pre.push(format!("(unprotected {})", var(i)));
-            match w.roles[i].at {
-                Some(Location::Robot) => pre.push(format!("(at-robot {})", var(i))),
-                Some(Location::Environment) => pre.push(format!("(in-env {})", var(i))),
-                None => {}
-            }
-        }
-        let rel = |r: &actgraph_scene::scene_graph::PatternRelation| {
-            format!("({} {} {})", predicate_name(&r.predicate), var(r.subject), var(r.object))
-        };
-        let before: Vec<String> = w.precondition.relations().iter().map(rel).collect();
-        pre.extend(before.iter().cloned());
-        pre.push("(robot-in ?r)".into());
-        pre.push(format!("(reaches {} ?r)", var(target)));
-        let mut eff = Vec::new();
-        if let Some(e) = &w.effect {
-            let after: Vec<String> = e.pattern.relations.iter().map(rel).collect();
-            let symbolic: Vec<String> =
-                w.precondition.relations().iter().filter(|r| !r.predicate.is_geometric()).map(rel).collect();
-            eff.extend(after.iter().filter(|t| !symbolic.contains(t)).cloned());
-            eff.extend(symbolic.iter().filter(|t| !after.contains(t)).map(|t| format!("(not {t})")));
-            for &i in &e.pattern.delete {
-                eff.push(format!("(gone {})", var(i)));
-                eff.push(format!("(not (present {}))", var(i)));
-            }
-            for &(i, at) in &e.at {
-                let (yes, no) = match at {
-                    Location::Robot => ("at-robot", "in-env"),
-                    Location::Environment => ("in-env", "at-robot"),
-                };
-                eff.push(format!("({yes} {})", var(i)));
-                eff.push(format!("(not ({no} {}))", var(i)));
-            }
-        }
-        let _ = writeln!(d, "  ; {}: {}", a.label, a.description);
-        let _ = writeln!(d, "  (:action {name}");
-        let _ = writeln!(d, "    :parameters ({} ?r - region)", params.join(" "));
-        let _ = writeln!(d, "    :precondition (and {})", pre.join(" "));
-        if eff.is_empty() {
-            let _ = writeln!(d, "    :effect (and))");
-        } else {
-            let _ = writeln!(d, "    :effect (and {}))", eff.join(" "));
+        for (variant, states) in state_variants(w, &declared_of_label).into_iter().enumerate() {
+            let name = if variant == 0 { name.clone() } else { format!("{name}-{}", variant + 1) };
+            write_action(
+                &mut d,
+                a,
+                w,
+                &name,
+                target,
+                &states,
+                &type_of,
+                &declared_of_label,
+                &state_pred,
+                &passable_state,
+            );
         }
     }
     let _ = writeln!(d, ")");
@@ -579,6 +584,12 @@ pub fn pddl(input: &PddlInput<'_>) -> Result<Pddl, ExportError> {
         if !protected.contains(&id) {
             let _ = write!(p, " (unprotected {n})");
         }
+        if let Some(st) = w0.state_name(id) {
+            let _ = write!(p, " ({} {n})", state_pred(st));
+        }
+        if !w0.is_present(id) || (w0.state_name(id).is_some() && !w0.blocks_in_state(id)) {
+            let _ = write!(p, " (passable {n})");
+        }
         let _ = writeln!(p);
     }
     for t in w0.relations() {
@@ -611,12 +622,160 @@ pub fn pddl(input: &PddlInput<'_>) -> Result<Pddl, ExportError> {
             obj(&r.object, "2")?
         ));
     }
+    for g in &goal.states {
+        let id = model.find(&g.object).ok_or_else(|| {
+            ExportError::bad(
+                format!("task.goal.states.{}", g.object),
+                format!("unknown object '{}'", g.object),
+            )
+        })?;
+        goals.push(format!("({} {})", state_pred(&g.state), name_of(id)));
+    }
     if let Some(g) = goal_region {
         goals.push(format!("(robot-in {})", region(g)));
     }
     let _ = writeln!(p, "  (:goal (and {}))", goals.join(" "));
     let _ = writeln!(p, ")");
     Ok(Pddl { domain: d, problem: p, names, regions: region_ids.len() })
+}
+
+/// The state each role must be in, one choice per variant: a role whose
+/// record allows several states (or forbids some) gets one action per
+/// allowed state, as STRIPS has no disjunction. An empty map: no state
+/// condition.
+fn state_variants(
+    w: &actgraph_knowledge::wdag::WdagAction,
+    declared: &BTreeMap<&str, BTreeSet<&str>>,
+) -> Vec<BTreeMap<usize, String>> {
+    let mut out: Vec<BTreeMap<usize, String>> = vec![BTreeMap::new()];
+    for (i, spec) in w.precondition.roles().iter().enumerate() {
+        let rule = &spec.states;
+        if rule.any_of.is_empty() && rule.none_of.is_empty() {
+            continue;
+        }
+        let allowed: Vec<String> = if rule.any_of.is_empty() {
+            declared
+                .get(spec.label.as_str())
+                .into_iter()
+                .flatten()
+                .filter(|s| !rule.none_of.iter().any(|n| n == *s))
+                .map(|s| s.to_string())
+                .collect()
+        } else {
+            rule.any_of.iter().filter(|s| !rule.none_of.contains(s)).cloned().collect()
+        };
+        out = out
+            .into_iter()
+            .flat_map(|m| {
+                allowed.iter().map(move |st| {
+                    let mut m = m.clone();
+                    m.insert(i, st.clone());
+                    m
+                })
+            })
+            .collect();
+    }
+    out
+}
+
+/// One action of the domain: a record with one choice of the states its roles must be in.
+#[allow(clippy::too_many_arguments)]
+fn write_action(
+    d: &mut String,
+    a: &actgraph_knowledge::Action,
+    w: &actgraph_knowledge::wdag::WdagAction,
+    name: &str,
+    target: usize,
+    states: &BTreeMap<usize, String>,
+    type_of: &BTreeMap<&str, &str>,
+    declared: &BTreeMap<&str, BTreeSet<&str>>,
+    state_pred: &dyn Fn(&str) -> String,
+    passable: &dyn Fn(&str, &str) -> bool,
+) {
+    let order: Vec<usize> =
+        std::iter::once(target).chain((0..w.roles.len()).filter(|&i| i != target)).collect();
+    let var = |i: usize| format!("?{}", pddl_name(&w.roles[i].name));
+    let params: Vec<String> =
+        order.iter().map(|&i| format!("{} - {}", var(i), type_of[w.roles[i].label.as_str()])).collect();
+    let mut pre = Vec::new();
+    for &i in &order {
+        pre.push(format!("(present {})", var(i)));
+        pre.push(format!("(unprotected {})", var(i)));
+        match w.roles[i].at {
+            Some(Location::Robot) => pre.push(format!("(at-robot {})", var(i))),
+            Some(Location::Environment) => pre.push(format!("(in-env {})", var(i))),
+            None => {}
+        }
+    }
+    let rel = |r: &actgraph_scene::scene_graph::PatternRelation| {
+        format!("({} {} {})", predicate_name(&r.predicate), var(r.subject), var(r.object))
+    };
+    let before: Vec<String> = w.precondition.relations().iter().map(rel).collect();
+    pre.extend(before.iter().cloned());
+    for (&i, st) in states {
+        pre.push(format!("({} {})", state_pred(st), var(i)));
+    }
+    pre.push("(robot-in ?r)".into());
+    pre.push(format!("(reaches {} ?r)", var(target)));
+    let mut eff = Vec::new();
+    if let Some(e) = &w.effect {
+        // a gripper's `free` follows `held`, as in the world state: it goes
+        // when the effect makes the gripper hold something, it comes back
+        // when the effect takes a held object from it
+        let free = |r: &&actgraph_scene::scene_graph::PatternRelation| {
+            r.predicate == Predicate::Free && r.subject == r.object
+        };
+        let after_rel: Vec<_> = e.pattern.relations.iter().filter(|r| !free(r)).collect();
+        let before_rel: Vec<_> =
+            w.precondition.relations().iter().filter(|r| !r.predicate.is_geometric() && !free(r)).collect();
+        let after: Vec<String> = after_rel.iter().map(|r| rel(r)).collect();
+        let symbolic: Vec<String> = before_rel.iter().map(|r| rel(r)).collect();
+        eff.extend(after.iter().filter(|t| !symbolic.contains(t)).cloned());
+        eff.extend(symbolic.iter().filter(|t| !after.contains(t)).map(|t| format!("(not {t})")));
+        for r in &after_rel {
+            if r.predicate == Predicate::Held && !before_rel.contains(r) {
+                eff.push(format!("(not (free {0} {0}))", var(r.object)));
+            }
+        }
+        for r in &before_rel {
+            if r.predicate == Predicate::Held && !after_rel.contains(r) {
+                eff.push(format!("(free {0} {0})", var(r.object)));
+            }
+        }
+        for (i, st) in &e.pattern.states {
+            eff.push(format!("({} {})", state_pred(st), var(*i)));
+            for other in declared.get(w.roles[*i].label.as_str()).into_iter().flatten().filter(|o| *o != st) {
+                eff.push(format!("(not ({} {}))", state_pred(other), var(*i)));
+            }
+            if passable(w.roles[*i].label.as_str(), st) {
+                eff.push(format!("(passable {})", var(*i)));
+            } else {
+                eff.push(format!("(not (passable {}))", var(*i)));
+            }
+        }
+        for &i in &e.pattern.delete {
+            eff.push(format!("(passable {})", var(i)));
+            eff.push(format!("(gone {})", var(i)));
+            eff.push(format!("(not (present {}))", var(i)));
+        }
+        for &(i, at) in &e.at {
+            let (yes, no) = match at {
+                Location::Robot => ("at-robot", "in-env"),
+                Location::Environment => ("in-env", "at-robot"),
+            };
+            eff.push(format!("({yes} {})", var(i)));
+            eff.push(format!("(not ({no} {}))", var(i)));
+        }
+    }
+    let _ = writeln!(d, "  ; {}: {}", a.label, a.description);
+    let _ = writeln!(d, "  (:action {name}");
+    let _ = writeln!(d, "    :parameters ({} ?r - region)", params.join(" "));
+    let _ = writeln!(d, "    :precondition (and {})", pre.join(" "));
+    if eff.is_empty() {
+        let _ = writeln!(d, "    :effect (and))");
+    } else {
+        let _ = writeln!(d, "    :effect (and {}))", eff.join(" "));
+    }
 }
 
 #[cfg(test)]

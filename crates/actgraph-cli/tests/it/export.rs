@@ -470,3 +470,21 @@ fn household_fixtures_take_as_many_actions_as_a_classical_planner_needs() {
         assert_eq!(symbolic.len(), ours, "{scene}: pyperplan {symbolic:?}, actgraph {ours} actions");
     }
 }
+
+#[test]
+fn named_states_reach_the_classical_planner() {
+    // the house's doors and containers as state predicates: pyperplan
+    // opens the closed pantry before it takes the bread out and closes it
+    // at the end, as the goal asks; the initial and goal states are there
+    let Some(planner) = pyperplan() else { return };
+    let tmp = TempDir::new("pddl-states");
+    let scene = "fixtures/scenes/house-bread-from-pantry.json";
+    let (problem_text, symbolic) = solve_pddl(&planner, &tmp, scene);
+    assert!(problem_text.contains("(state-closed pantry)"), "the pantry starts closed");
+    assert!(problem_text.contains("(:goal (and (at bread0 table) (state-closed pantry)))"), "{problem_text}");
+    let labels: Vec<&str> = symbolic.iter().map(|(a, _)| a.as_str()).collect();
+    let at = |l: &str| labels.iter().position(|x| *x == l).unwrap_or_else(|| panic!("{l} in {labels:?}"));
+    assert!(at("open_pantry") < at("take_out_of_pantry"), "{labels:?}");
+    assert_eq!(labels.last(), Some(&"close_pantry"), "{labels:?}");
+    assert_eq!(labels.len(), 4, "open, take out, place, close: {labels:?}");
+}
