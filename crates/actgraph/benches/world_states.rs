@@ -9,7 +9,10 @@
 //! * `household/clear-table-10`: ten items into two bins, weight 1.5;
 //! * `household/blocked-door`, `household/hands-full`: weight 1;
 //! * `wdag/c-push-chair/goal-directed` and `/breadth-first`: the Chapter 3
-//!   fixture both ways.
+//!   fixture both ways;
+//! * `house/snacks-on-table` (target < 100 ms), `house/bread-from-pantry`,
+//!   `house/breakfast`, `house/locked-door-way-round`: the generated
+//!   pyrobosim house (`fixtures/generate/house.py`), weight 1.
 //!
 //! `cargo bench -p actgraph --bench world_states`.
 
@@ -72,5 +75,20 @@ fn benches(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(world_states, benches);
+fn house(c: &mut Criterion) {
+    let mut g = c.benchmark_group("house");
+    g.measurement_time(Duration::from_secs(3)).warm_up_time(Duration::from_millis(500)).sample_size(10);
+    let optimal = planner(StateSearch::GoalDirected, 1.0);
+    for stem in
+        ["house-snacks-on-table", "house-bread-from-pantry", "house-breakfast", "house-locked-door-way-round"]
+    {
+        let s = optimal.load(&fixture(stem)).expect("fixture");
+        g.bench_function(stem.trim_start_matches("house-"), |b| {
+            b.iter(|| black_box(s.plan(Method::Full).expect("plans")))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(world_states, benches, house);
 criterion_main!(world_states);

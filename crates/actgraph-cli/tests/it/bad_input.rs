@@ -642,3 +642,49 @@ fn action_models_with_an_unknown_variable_a_division_by_zero_or_values_outside_0
         bad(s(&scene), field, &[words]);
     }
 }
+
+/// A scene with a door that declares `open` and `closed`, the given extra
+/// door members and task, for the named-state cases.
+fn door_scene(door: &str, task: &str) -> String {
+    format!(
+        r#"{{"name": "t", "bounds": {{"min": [-2.0, 0.0], "max": [2.0, 6.0]}},
+ "robot": {{"pose": [0.0, 0.5, 0.0], "footprint": {{"circle": 0.2}}, "subsystems": ["mobile_base"]}},
+ "objects": [{{"id": "door1", "label": "door", "pose": [0.0, 3.0, 0.0], "shape": {{"box": [1.0, 0.1]}},
+   "states": {{"open": {{"obstacle": false}}, "closed": {{}}}}{door}}}],
+ "task": {task}}}"#
+    )
+}
+
+#[test]
+fn a_state_the_object_does_not_declare_names_the_field() {
+    let dir = TempDir::new("bad-state");
+    let scene =
+        dir.write("s.json", door_scene(r#", "state": "ajar""#, r#"{"goal": {"position": [0.0, 5.0]}}"#));
+    bad(s(&scene), "objects[0].state", &["unknown state 'ajar' of 'door1'", "closed, open"]);
+}
+
+#[test]
+fn a_goal_state_the_object_does_not_declare_names_the_field() {
+    let dir = TempDir::new("bad-goal-state");
+    let scene = dir
+        .write("s.json", door_scene(r#", "state": "closed""#, r#"{"goal": {"states": {"door1": "ajar"}}}"#));
+    bad(s(&scene), "task.goal.states.door1", &["unknown state 'ajar' of 'door1'"]);
+}
+
+#[test]
+fn a_goal_state_of_an_unknown_object_names_the_field() {
+    let dir = TempDir::new("bad-goal-object");
+    let scene = dir
+        .write("s.json", door_scene(r#", "state": "closed""#, r#"{"goal": {"states": {"door9": "open"}}}"#));
+    bad(s(&scene), "task.goal.states.door9", &["unknown object id 'door9'"]);
+}
+
+#[test]
+fn a_state_of_an_object_without_states_names_the_field() {
+    let dir = TempDir::new("bad-stateless");
+    let text = scene_with(
+        r#", "objects": [{"id": "door1", "label": "door", "pose": [0.0, 3.0, 0.0], "shape": {"box": [1.0, 0.1]}, "state": "open"}]"#,
+    );
+    let scene = dir.write("s.json", text);
+    bad(s(&scene), "objects[0].state", &["declares no states"]);
+}
