@@ -23,9 +23,13 @@ fn files(dir: &Path) -> Vec<PathBuf> {
     v
 }
 
-/// The regression cases of `target`, plus `extra` seed files.
+/// The regression cases of `target`, plus `extra` seed files. The
+/// target's folder must exist and hold cases: a moved or emptied folder
+/// would otherwise test nothing and pass.
 fn cases(target: &str, extra: &[&str]) -> Vec<PathBuf> {
-    let mut v = files(&root().join("fuzz/regressions").join(target));
+    let dir = root().join("fuzz/regressions").join(target);
+    let mut v = files(&dir);
+    assert!(!v.is_empty(), "{target}: no regression cases in {} (missing or empty)", dir.display());
     for dir in extra {
         v.extend(files(&root().join(dir)));
     }

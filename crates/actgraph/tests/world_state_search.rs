@@ -195,17 +195,45 @@ fn a_budget_that_stops_the_search_says_which_and_anytime_keeps_the_best_so_far()
     assert!(search.lower_bound.is_some_and(|lb| lb > 0.0));
     assert!(StopReason::MaxWorldStates.explain(&p.states).contains("--max-world-states"));
 
-    // with anytime, a budget large enough to have met a goal returns it
-    let full = plan(&planner(StateSearch::GoalDirected, 1.0), scene.clone());
-    let optimum = best_cost(&full).expect("the task has a plan");
-    let all = full.built.states.as_ref().and_then(|s| s.search.clone()).expect("a report").states_expanded;
-    p.states.anytime = true;
-    p.states.max_world_states = all - 1;
-    let anytime = plan(&p, scene);
-    let search = anytime.built.states.as_ref().and_then(|s| s.search.clone()).expect("a report");
-    if let Some(cost) = best_cost(&anytime) {
-        assert!(cost >= optimum - 1e-6);
-        let (c, lb) = (search.cost.expect("a cost"), search.lower_bound.expect("a bound"));
-        assert!(lb <= c + 1e-9, "lower bound {lb} above the cost {c}");
+    // with anytime, a budget large enough to have met a goal, but smaller
+    // than the whole search, returns the best plan so far with a proven
+    // bound. Without a goal position a goal state's terminal costs nothing
+    // more than its pair, so A* takes it at once and the search ends there:
+    // the window is the way on to a goal position (far from the tables)
+    let with_goal_position = |mut scene: Scene| {
+        scene.task.goal.position = Some(actgraph::geometry::Point::new(8.5, 0.5));
+        scene
+    };
+    let tasks = [
+        with_goal_position(task(&[(0, 1), (0, 2), (1, 2)], [4.5, 1.0], [2.5, 2.0], false)),
+        with_goal_position(task(&[(0, 2), (2, 0)], [4.5, 1.0], [2.5, 2.0], true)),
+    ];
+    let mut checked = 0;
+    for scene in tasks {
+        // the search's own metric (paths along the graph's edges), in which
+        // its costs and bounds are stated
+        let full = plan(&planner(StateSearch::GoalDirected, 1.0), scene.clone());
+        let report = full.built.states.as_ref().and_then(|s| s.search.clone()).expect("a report");
+        let optimum = report.cost.expect("the task has a plan");
+        p.states.anytime = true;
+        for budget in 1..report.states_expanded {
+            p.states.max_world_states = budget;
+            let anytime = plan(&p, scene.clone());
+            let search = anytime.built.states.as_ref().and_then(|s| s.search.clone()).expect("a report");
+            if search.stopped_by.is_none() {
+                // the search finished within the budget: the optimum itself
+                assert!(search.cost.is_some_and(|c| (c - optimum).abs() <= 1e-6), "budget {budget}");
+                break;
+            }
+            if anytime.best.is_none() {
+                continue;
+            }
+            let (c, lb) = (search.cost.expect("a cost"), search.lower_bound.expect("a bound"));
+            assert!(c >= optimum - 1e-6, "budget {budget}: {c} below the optimum {optimum}");
+            assert!(lb <= c + 1e-9, "budget {budget}: lower bound {lb} above the cost {c}");
+            assert!(lb <= optimum + 1e-6, "budget {budget}: lower bound {lb} above the optimum {optimum}");
+            checked += 1;
+        }
     }
+    assert!(checked > 0, "no budget stop returned an anytime plan on any of the tasks");
 }

@@ -4,11 +4,13 @@
 //! with the `mcap` crate, and a classical planner solves the PDDL with the
 //! same action sequence as actgraph's best strategy.
 //!
-//! External tools: the Nav2 checker `../shared/tools/nav2_route_check.py`
-//! (with `python3`), and pyperplan, found by `ACTGRAPH_PYPERPLAN` (set by
-//! `.ci/run`, which installs it into `target/ci-venv`) or at
-//! `target/ci-venv/bin/pyperplan`. With `CI=true` a missing tool fails the
-//! test; elsewhere the check is skipped with the reason printed.
+//! The Nav2 loader's rules are checked in the repository
+//! ([`crate::nav2_loader`]). The one external tool, pyperplan, is found by
+//! `ACTGRAPH_PYPERPLAN` (set by `.ci/run`, which installs it into
+//! `target/ci-venv`) or at `target/ci-venv/bin/pyperplan`; a missing
+//! pyperplan fails the tests that need it, unless
+//! `ACTGRAPH_SKIP_TOOLS=pyperplan` names it (then they say they skipped;
+//! `.ci/run` never sets it).
 
 use crate::common::{TempDir, actgraph, json, root, s, stdout_of};
 use foxglove::Decode;
@@ -17,31 +19,23 @@ use std::collections::{BTreeMap, BinaryHeap};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn in_ci() -> bool {
-    std::env::var("CI").is_ok_and(|v| v == "true" || v == "1")
+/// Whether `ACTGRAPH_SKIP_TOOLS` (a comma-separated list) names the tool:
+/// the one, explicit way to run without it.
+fn skipped_by_name(name: &str) -> bool {
+    std::env::var("ACTGRAPH_SKIP_TOOLS").is_ok_and(|v| v.split(',').any(|t| t.trim() == name))
 }
 
-/// A tool the test needs, or None (skip) with the reason printed; in CI a
-/// missing tool is a failure.
-fn tool(what: &str, found: Option<PathBuf>, how: &str) -> Option<PathBuf> {
+/// A tool the test needs. Missing, it fails the test, unless
+/// `ACTGRAPH_SKIP_TOOLS` names it: then None, with the skip printed.
+fn tool(name: &str, found: Option<PathBuf>, how: &str) -> Option<PathBuf> {
     match found {
         Some(p) => Some(p),
-        None if in_ci() => panic!("{what} is missing in CI: {how}"),
-        None => {
-            eprintln!("skipped: {what} not found ({how})");
+        None if skipped_by_name(name) => {
+            eprintln!("skipped by ACTGRAPH_SKIP_TOOLS: {name} not found ({how})");
             None
         }
+        None => panic!("{name} is missing: {how} (or name it in ACTGRAPH_SKIP_TOOLS to skip its checks)"),
     }
-}
-
-fn nav2_checker() -> Option<PathBuf> {
-    let p = root().join("../shared/tools/nav2_route_check.py");
-    let python = Command::new("python3").arg("--version").output().is_ok_and(|o| o.status.success());
-    tool(
-        "the Nav2 route checker",
-        (p.is_file() && python).then_some(p),
-        "needs python3 and ../shared/tools/nav2_route_check.py beside the clone",
-    )
 }
 
 fn pyperplan() -> Option<PathBuf> {
@@ -52,15 +46,11 @@ fn pyperplan() -> Option<PathBuf> {
     tool("pyperplan", found, "set ACTGRAPH_PYPERPLAN or run .ci/run, which installs it into target/ci-venv")
 }
 
-fn check_route(checker: &Path, file: &Path) {
-    let out = Command::new("python3").arg(checker).arg(file).output().expect("python3 runs");
-    assert!(
-        out.status.success(),
-        "the Nav2 checker refuses {}:\n{}{}",
-        file.display(),
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
+fn check_route(file: &Path) {
+    let doc: Value =
+        serde_json::from_str(&std::fs::read_to_string(file).expect("a route file")).expect("JSON");
+    let problems = crate::nav2_loader::problems(&doc);
+    assert!(problems.is_empty(), "Nav2's loader refuses {}:\n{}", file.display(), problems.join("\n"));
 }
 
 fn export(scene: &str, format: &str, out: &Path, extra: &[&str]) {
@@ -153,7 +143,6 @@ fn scene_fixtures() -> Vec<String> {
 #[test]
 fn nav2_route_graphs_load_and_agree_with_plan() {
     let tmp = TempDir::new("nav2");
-    let checker = nav2_checker();
     let scenes = scene_fixtures();
     assert!(scenes.len() >= 20 && scenes.iter().any(|s| s.contains("small-house")), "{scenes:?}");
     let mut planned = 0;
@@ -161,9 +150,7 @@ fn nav2_route_graphs_load_and_agree_with_plan() {
         let scene = scene.as_str();
         let (full, route) = (tmp.join("full.geojson"), tmp.join("plan.geojson"));
         export(scene, "nav2-route", &full, &[]);
-        if let Some(c) = &checker {
-            check_route(c, &full);
-        }
+        check_route(&full);
         let g = Route::read(&full);
         assert!(g.nodes.values().all(|n| n["frame"] == "map" && n["metadata"]["layer"].is_u64()), "{scene}");
         let mut plan_args = vec!["plan", scene, "--json"];
@@ -184,9 +171,7 @@ fn nav2_route_graphs_load_and_agree_with_plan() {
             None => panic!("{scene}: plan was killed"),
         }
         planned += 1;
-        if let Some(c) = &checker {
-            check_route(c, &route);
-        }
+        check_route(&route);
         let plan = json(&run.stdout);
         let b = plan["best"].as_u64().expect("a best strategy") as usize - 1;
         let best = plan["strategies"][b]["cost"].as_f64().expect("a cost");

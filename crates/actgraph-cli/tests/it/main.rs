@@ -13,6 +13,7 @@ mod determinism;
 mod export;
 mod figures;
 mod golden;
+mod nav2_loader;
 mod outcome;
 mod prepared;
 mod refine;

@@ -733,3 +733,79 @@ impl Relaxed {
         Self { set, footprint, points: mg.points, adjacency, from: std::collections::HashMap::new() }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn region(id: u32, x: f64, y: f64) -> Region {
+        Region { id, points: vec![Point::new(x, y)].into(), radius: 0.0 }
+    }
+
+    /// Two items: A from (0, 0) to (4, 0), B from (0, 3) to (4, 3).
+    fn two_items(capacity: usize) -> StateBound {
+        let (pick_a, put_a, pick_b, put_b) =
+            (region(0, 0.0, 0.0), region(1, 4.0, 0.0), region(2, 0.0, 3.0), region(3, 4.0, 3.0));
+        StateBound {
+            actions: 1.2,
+            regions: vec![put_a.clone(), put_b.clone()],
+            reachable: true,
+            // with one hand: to each pick-up from the other item's put-down
+            back: vec![gap(&put_b, &pick_a), gap(&put_a, &pick_b)],
+            chains: vec![(pick_a, put_a, 4.0), (pick_b, put_b, 4.0)],
+            open: Vec::new(),
+            capacity,
+        }
+    }
+
+    #[test]
+    fn one_hand_carries_each_item_and_walks_back_between_them() {
+        let b = two_items(1);
+        // from A's pick-up: carry A 4, walk to B 5, carry B 4 = 13 m, the
+        // shortest drive there is; plus the four actions' 1.2
+        assert!((b.at(&Point::new(0.0, 0.0), None) - (1.2 + 13.0)).abs() < 1e-9);
+        // from further away the first walk to a pick-up is added (2 m to A)
+        assert!((b.at(&Point::new(-2.0, 0.0), None) - (1.2 + 15.0)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn two_hands_carry_two_items_at_once() {
+        let b = two_items(2);
+        // the carried stretches shared by two hands are (4 + 4) / 2 = 4 m;
+        // the farthest put-down region (B's, 5 m) is the larger part; the
+        // real drive (A, up to B 3, across 4, down 3 = 10 m) is not less
+        let at = b.at(&Point::new(0.0, 0.0), None);
+        assert!((at - (1.2 + 5.0)).abs() < 1e-9, "{at}");
+        assert!((b.carrying(&Point::new(0.0, 0.0)) - 4.0).abs() < 1e-9);
+        assert!(at <= 1.2 + 10.0);
+        assert!(at < two_items(1).at(&Point::new(0.0, 0.0), None), "two hands bound below one");
+    }
+
+    #[test]
+    fn an_item_in_hand_is_carried_into_its_put_down_region() {
+        let mut b = two_items(1);
+        b.chains.clear();
+        b.back.clear();
+        b.open = vec![region(1, 4.0, 0.0)];
+        b.regions = vec![region(1, 4.0, 0.0)];
+        assert!((b.at(&Point::new(1.0, 0.0), None) - (1.2 + 3.0)).abs() < 1e-9);
+        // a goal position farther than the put-down is the larger part
+        assert!((b.at(&Point::new(1.0, 0.0), Some(&Point::new(1.0, -6.0))) - (1.2 + 6.0)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn without_a_carrying_structure_only_the_farthest_region_counts() {
+        let mut b = two_items(0);
+        b.actions = 0.5;
+        // the farthest put-down region from (0, 0) is B's at 5 m
+        assert!((b.at(&Point::new(0.0, 0.0), None) - (0.5 + 5.0)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_region_with_a_radius_is_reached_at_its_edge() {
+        let r = Region { id: 9, points: vec![Point::new(3.0, 4.0)].into(), radius: 1.0 };
+        assert!((into(&Point::new(0.0, 0.0), &r) - 4.0).abs() < 1e-12);
+        assert_eq!(into(&Point::new(3.0, 4.5), &r), 0.0, "inside the region");
+        assert!((gap(&region(0, 0.0, 0.0), &r) - 4.0).abs() < 1e-12);
+    }
+}

@@ -736,3 +736,41 @@ impl Search<'_, '_> {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_heap_takes_the_least_f_then_the_deeper_pair_then_a_terminal() {
+        let mut heap = BinaryHeap::new();
+        heap.push(key(5.0, 1.0, false, 0));
+        heap.push(key(4.0, 1.0, false, 1));
+        heap.push(key(4.0, 3.0, false, 2));
+        heap.push(key(4.0, 3.0, true, 3));
+        let order: Vec<u32> = std::iter::from_fn(|| heap.pop().map(|Reverse(k)| k.3)).collect();
+        // f 4 first; among them g 3 before g 1; a terminal before a pair of equal f and g
+        assert_eq!(order, [3, 2, 1, 0]);
+    }
+
+    #[test]
+    fn dijkstra_on_the_adjacency_gives_path_lengths() {
+        // a unit square 0-1-2-3 with a diagonal 0-2, and an island 4
+        let points = [
+            Point::new(0.0, 0.0),
+            Point::new(1.0, 0.0),
+            Point::new(1.0, 1.0),
+            Point::new(0.0, 1.0),
+            Point::new(5.0, 5.0),
+        ];
+        let adj = Adjacency::undirected(&points, [(0, 1), (1, 2), (2, 3), (3, 0), (0, 2)].into_iter());
+        let d = adj.dijkstra([(0, 0.0)]);
+        assert_eq!(d[0], 0.0);
+        assert!((d[1] - 1.0).abs() < 1e-12 && (d[3] - 1.0).abs() < 1e-12);
+        assert!((d[2] - 2f64.sqrt()).abs() < 1e-12, "the diagonal");
+        assert!(d[4].is_infinite(), "the island is not reached");
+        // a seed with a cost starts there at that cost
+        let d = adj.dijkstra([(2, 0.5)]);
+        assert!((d[0] - (0.5 + 2f64.sqrt())).abs() < 1e-12);
+    }
+}
