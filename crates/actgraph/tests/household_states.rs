@@ -156,3 +156,18 @@ fn a_goal_state_no_action_reaches_says_why() {
     // the first goal part the robot never reaches is the milk (behind the door)
     assert!(why.contains("locked and nothing unlocks it"), "{why}");
 }
+
+#[test]
+fn the_breadth_first_search_gives_the_same_reason() {
+    let mut planner = Planner::builtin().expect("plugins");
+    planner.states.search = actgraph::builder::StateSearch::BreadthFirst;
+    let f = Flat { fridge: "locked", ..Flat::default() };
+    let p = planner.session(scene(&f)).expect("a valid scene").plan(Method::Full).expect("plans");
+    assert!(p.best.is_none());
+    let info = p.built.states.as_ref().expect("states");
+    assert!(!info.bound_hit);
+    assert_eq!(
+        info.why_no_goal.as_deref(),
+        Some("milk1 on table: milk1 is in fridge, which is locked and nothing unlocks it")
+    );
+}

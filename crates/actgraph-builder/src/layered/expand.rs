@@ -565,6 +565,7 @@ impl Build<'_, '_> {
             dropped_arrivals: dropped,
             states: self.info,
             search: None,
+            why_no_goal: None,
         };
         let world_states = self.found.into_iter().map(|d| d.state).collect();
         Ok(ActionBuild { graph: self.g, obstacles, world_states, info })

@@ -315,6 +315,11 @@ pub struct StatesInfo {
     pub states: Vec<StateInfo>,
     /// What the goal-directed search did (None for the breadth-first one).
     pub search: Option<SearchReport>,
+    /// Breadth first, when every reachable world state was built and none
+    /// satisfies the goal: the goal part none holds, and why (the
+    /// goal-directed search says it in [`SearchReport::why_no_plan`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub why_no_goal: Option<String>,
 }
 
 /// A built action graph.
@@ -401,7 +406,18 @@ pub fn build_action_graph(input: &BuildInput<'_>, method: Method) -> Result<Acti
         && method == Method::Full
         && input.states.search == StateSearch::GoalDirected;
     if !goal_directed {
-        return expand::build(input, policy, None);
+        let mut built = expand::build(input, policy, None)?;
+        // breadth first over every reachable state (Chapter 3 knowledge):
+        // with no goal layer and no bound hit, say which goal part no state holds
+        let finished = !built.info.bound_hit && built.info.goal_layers.is_empty();
+        if input.knowledge.kind == KnowledgeKind::Relational && finished && !built.world_states.is_empty() {
+            let none = std::collections::BTreeSet::new();
+            let explored =
+                explain::Explored { reached: &built.world_states, no_position: &none, out_of_reach: &none };
+            let why = explain::why_no_plan(input, built.world_states[0].model(), &explored);
+            built.info.why_no_goal = Some(why);
+        }
+        return Ok(built);
     }
     let found = lazy::search(input, policy)?;
     let path = found.path.clone().unwrap_or_else(|| vec![found.model.initial_state()]);

@@ -292,6 +292,9 @@ pub(crate) fn why_no_plan(
             let why = i.search.as_ref().and_then(|s| s.why_no_plan.as_deref()).expect("checked");
             format!("no strategy reaches the goal: {why}")
         }
+        Some(i) if i.why_no_goal.is_some() => {
+            format!("no strategy reaches the goal: {}", i.why_no_goal.as_deref().expect("checked"))
+        }
         Some(i) if i.bound_hit => format!(
             "no strategy reaches the goal within the {} world states built breadth-first (max_world_states); \
              raise it with --max-world-states N, or use --search goal-directed",
