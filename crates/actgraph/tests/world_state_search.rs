@@ -175,10 +175,14 @@ proptest! {
         moves in proptest::collection::vec((0usize..3, 0usize..3), 1..=2),
     ) {
         let scene = task(&moves, [4.5, 1.0], [2.5, 2.0], false);
-        let (bfs, lazy, _) = both(&scene, 1.5, true);
+        let (bfs, lazy, report) = both(&scene, 1.5, true);
         if let (Some(a), Some(b)) = (bfs, lazy) {
             prop_assert!(b <= 1.5 * a + 1e-6, "breadth-first {}, weighted {}", a, b);
             prop_assert!(b >= a - 1e-6, "weighted {} below the optimum {}", b, a);
+            // the reported lower bound is one: never above the optimum
+            let search = report.built.states.as_ref().and_then(|s| s.search.clone()).expect("a report");
+            let lb = search.lower_bound.expect("a bound");
+            prop_assert!(lb <= a + 1e-6, "lower bound {} above the optimum {}", lb, a);
         }
     }
 }

@@ -136,8 +136,10 @@ pub struct SearchReport {
     /// Other plans within [`StateSettings::alternatives_margin`] of the
     /// best whose states the graph holds too.
     pub alternatives: usize,
-    /// A proven lower bound on every plan's cost in the same metric (the
-    /// cost itself when the search finished with weight 1).
+    /// A proven lower bound on every plan's cost in the same metric: the
+    /// cost itself when the search finished with weight 1; with a larger
+    /// weight, or stopped by a budget, the least unweighted `g + h` still
+    /// open (or the plan's cost, if lower).
     pub lower_bound: Option<f64>,
     /// Which budget stopped the search, if one did.
     pub stopped_by: Option<StopReason>,

@@ -360,6 +360,9 @@ pub(crate) fn search(input: &BuildInput<'_>, policy: Policy) -> Result<Found, Bu
         s.expand_pair(id, weight, &mut best, limit)?;
     }
     let lower_bound = match (done, stopped) {
+        // with weight 1 the plan found is the optimum; with a larger weight
+        // it is not, and the least unweighted g + h still open bounds it
+        (Some(_), _) if weight > 1.0 => Some(s.open_lower_bound(best.map(|b| b.0))),
         (Some(_), _) => best.map(|b| b.0),
         (None, Some(_)) => Some(s.open_lower_bound(best.map(|b| b.0))),
         (None, None) => None,
