@@ -224,7 +224,7 @@ fn check_run(
         }
     }
     if let Some(words) = &run.no_plan_reason {
-        let why = wdag.and_then(|w| w.search.as_ref()).and_then(|s| s.why_no_plan.clone());
+        let why = wdag.and_then(|w| w.why_no_goal.clone());
         match why {
             Some(why) if words.iter().all(|w| why.contains(w.as_str())) => {}
             Some(why) => general.push(format!("no-plan reason {why:?}, expected it to name {words:?}")),

@@ -257,7 +257,8 @@ impl ActionGraph {
     }
 
     /// [`ActionGraph::add_action`] for an action with an action model:
-    /// `cost` includes the reliability's term.
+    /// `cost` includes the reliability's term. Returns the edge, for what
+    /// the caller knows beside (the objects bound to the roles).
     pub fn add_model_action(
         &mut self,
         from: NodeId,
@@ -266,7 +267,7 @@ impl ActionGraph {
         target: &str,
         cost: f64,
         reliability: Option<EdgeReliability>,
-    ) {
+    ) -> &mut Edge {
         self.edges.push(Edge {
             from,
             to,
@@ -278,6 +279,7 @@ impl ActionGraph {
             reliability,
             objects: None,
         });
+        self.edges.last_mut().expect("just pushed")
     }
 
     /// Adds a one-way link out of the node `a` an action edge arrives at

@@ -401,14 +401,6 @@ pub fn pddl(input: &PddlInput<'_>) -> Result<Pddl, ExportError> {
             .extend(o.states.iter().map(|d| d.name.as_str()));
     }
     let state_names: BTreeSet<&str> = declared_of_label.values().flatten().copied().collect();
-    let state_pred = |name: &str| format!("state-{}", pddl_name(name));
-    // a state lets the base pass an object of the label
-    let passable_state = |label: &str, state: &str| {
-        model
-            .with_label(label)
-            .iter()
-            .any(|&id| model.object(id).declared_state(state).is_some_and(|d| !d.obstacle))
-    };
     // labels some state lets the base pass: their objects are passages when passable
     let passable_labels: BTreeSet<&str> = model
         .ids()
@@ -514,7 +506,7 @@ pub fn pddl(input: &PddlInput<'_>) -> Result<Pddl, ExportError> {
     let _ =
         writeln!(d, "    (unprotected ?x - thing) (robot-in ?r - region) (reaches ?x - thing ?r - region)");
     for st in &state_names {
-        let _ = writeln!(d, "    ({} ?x - thing)", state_pred(st));
+        let _ = writeln!(d, "    ({} ?x - thing)", state_predicate(st));
     }
     let _ = writeln!(d, "    (passable ?x - thing) (passage ?from - region ?to - region ?via - thing))");
     let _ = writeln!(d, "  (:action {MOVEMENT}");
@@ -528,18 +520,8 @@ pub fn pddl(input: &PddlInput<'_>) -> Result<Pddl, ExportError> {
         let Some(target) = w.target else { continue };
         for (variant, states) in state_variants(w, &declared_of_label).into_iter().enumerate() {
             let name = if variant == 0 { name.clone() } else { format!("{name}-{}", variant + 1) };
-            write_action(
-                &mut d,
-                a,
-                w,
-                &name,
-                target,
-                &states,
-                &type_of,
-                &declared_of_label,
-                &state_pred,
-                &passable_state,
-            );
+            let vocabulary = Vocabulary { type_of: &type_of, declared: &declared_of_label, model };
+            write_action(&mut d, (a, w), &name, target, &states, &vocabulary);
         }
     }
     let _ = writeln!(d, ")");
@@ -585,7 +567,7 @@ pub fn pddl(input: &PddlInput<'_>) -> Result<Pddl, ExportError> {
             let _ = write!(p, " (unprotected {n})");
         }
         if let Some(st) = w0.state_name(id) {
-            let _ = write!(p, " ({} {n})", state_pred(st));
+            let _ = write!(p, " ({} {n})", state_predicate(st));
         }
         if !w0.is_present(id) || (w0.state_name(id).is_some() && !w0.blocks_in_state(id)) {
             let _ = write!(p, " (passable {n})");
@@ -629,7 +611,7 @@ pub fn pddl(input: &PddlInput<'_>) -> Result<Pddl, ExportError> {
                 format!("unknown object '{}'", g.object),
             )
         })?;
-        goals.push(format!("({} {})", state_pred(&g.state), name_of(id)));
+        goals.push(format!("({} {})", state_predicate(&g.state), name_of(id)));
     }
     if let Some(g) = goal_region {
         goals.push(format!("(robot-in {})", region(g)));
@@ -653,17 +635,14 @@ fn state_variants(
         if rule.any_of.is_empty() && rule.none_of.is_empty() {
             continue;
         }
-        let allowed: Vec<String> = if rule.any_of.is_empty() {
-            declared
-                .get(spec.label.as_str())
-                .into_iter()
-                .flatten()
-                .filter(|s| !rule.none_of.iter().any(|n| n == *s))
-                .map(|s| s.to_string())
-                .collect()
+        // the states named (or, when the rule names none, those declared) that the rule admits
+        let candidates: Vec<&str> = if rule.any_of.is_empty() {
+            declared.get(spec.label.as_str()).into_iter().flatten().copied().collect()
         } else {
-            rule.any_of.iter().filter(|s| !rule.none_of.contains(s)).cloned().collect()
+            rule.any_of.iter().map(String::as_str).collect()
         };
+        let allowed: Vec<String> =
+            candidates.into_iter().filter(|s| rule.admits_state_name(Some(s))).map(str::to_string).collect();
         out = out
             .into_iter()
             .flat_map(|m| {
@@ -678,20 +657,40 @@ fn state_variants(
     out
 }
 
+/// The predicate of a named state, `(state-open ?x)`.
+fn state_predicate(name: &str) -> String {
+    format!("state-{}", pddl_name(name))
+}
+
+/// What the domain's actions are written in beside their records: the
+/// type of each label, the states each label's objects declare, and the
+/// objects themselves.
+struct Vocabulary<'v> {
+    type_of: &'v BTreeMap<&'v str, &'v str>,
+    declared: &'v BTreeMap<&'v str, BTreeSet<&'v str>>,
+    model: &'v actgraph_scene::scene_graph::WorldModel,
+}
+
+impl Vocabulary<'_> {
+    /// Whether the state lets the base pass an object of the label.
+    fn passable(&self, label: &str, state: &str) -> bool {
+        self.model
+            .with_label(label)
+            .iter()
+            .any(|&id| self.model.object(id).declared_state(state).is_some_and(|d| !d.obstacle))
+    }
+}
+
 /// One action of the domain: a record with one choice of the states its roles must be in.
-#[allow(clippy::too_many_arguments)]
 fn write_action(
     d: &mut String,
-    a: &actgraph_knowledge::Action,
-    w: &actgraph_knowledge::wdag::WdagAction,
+    (a, w): (&actgraph_knowledge::Action, &actgraph_knowledge::wdag::WdagAction),
     name: &str,
     target: usize,
     states: &BTreeMap<usize, String>,
-    type_of: &BTreeMap<&str, &str>,
-    declared: &BTreeMap<&str, BTreeSet<&str>>,
-    state_pred: &dyn Fn(&str) -> String,
-    passable: &dyn Fn(&str, &str) -> bool,
+    vocabulary: &Vocabulary<'_>,
 ) {
+    let Vocabulary { type_of, declared, .. } = vocabulary;
     let order: Vec<usize> =
         std::iter::once(target).chain((0..w.roles.len()).filter(|&i| i != target)).collect();
     let var = |i: usize| format!("?{}", pddl_name(&w.roles[i].name));
@@ -713,7 +712,7 @@ fn write_action(
     let before: Vec<String> = w.precondition.relations().iter().map(rel).collect();
     pre.extend(before.iter().cloned());
     for (&i, st) in states {
-        pre.push(format!("({} {})", state_pred(st), var(i)));
+        pre.push(format!("({} {})", state_predicate(st), var(i)));
     }
     pre.push("(robot-in ?r)".into());
     pre.push(format!("(reaches {} ?r)", var(target)));
@@ -743,11 +742,11 @@ fn write_action(
             }
         }
         for (i, st) in &e.pattern.states {
-            eff.push(format!("({} {})", state_pred(st), var(*i)));
+            eff.push(format!("({} {})", state_predicate(st), var(*i)));
             for other in declared.get(w.roles[*i].label.as_str()).into_iter().flatten().filter(|o| *o != st) {
-                eff.push(format!("(not ({} {}))", state_pred(other), var(*i)));
+                eff.push(format!("(not ({} {}))", state_predicate(other), var(*i)));
             }
-            if passable(w.roles[*i].label.as_str(), st) {
+            if vocabulary.passable(w.roles[*i].label.as_str(), st) {
                 eff.push(format!("(passable {})", var(*i)));
             } else {
                 eff.push(format!("(not (passable {}))", var(*i)));

@@ -629,7 +629,7 @@ fn object_states(path: &Path, i: usize, o: &crate::raw::RawObject) -> Result<Obj
 
 /// A state name is a non-empty word without spaces.
 fn state_name_ok(path: &Path, field: &str, name: &str) -> Result<(), SceneError> {
-    if name.is_empty() || name.chars().any(char::is_whitespace) {
+    if !DeclaredState::is_valid_name(name) {
         return Err(SceneError::new(path, field, format!("'{name}': a state name is one word, not empty")));
     }
     Ok(())

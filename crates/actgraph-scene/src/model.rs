@@ -108,6 +108,12 @@ impl DeclaredState {
     pub fn hides_by_default(name: &str) -> bool {
         matches!(name, "closed" | "locked")
     }
+
+    /// Whether `name` can name a state: one word, not empty (scene files
+    /// and knowledge records check their names by it).
+    pub fn is_valid_name(name: &str) -> bool {
+        !name.is_empty() && !name.chars().any(char::is_whitespace)
+    }
 }
 
 /// A relation `subject predicate object` (`bottle1 on table1`).

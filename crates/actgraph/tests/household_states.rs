@@ -102,7 +102,9 @@ fn reason(p: &Planned) -> String {
     assert!(p.best.is_none(), "expected no plan, got {:?}", actions(p));
     let search = p.built.states.as_ref().and_then(|s| s.search.clone()).expect("a search report");
     assert!(search.stopped_by.is_none(), "no budget stop: {search:?}");
-    search.why_no_plan.expect("a reason")
+    let why = search.why_no_plan.expect("a reason");
+    assert_eq!(p.built.states.as_ref().and_then(|s| s.why_no_goal.as_deref()), Some(why.as_str()));
+    why
 }
 
 #[test]

@@ -209,54 +209,13 @@ def knowledge(location_categories: Sequence[str], container_categories: Sequence
     actions: List[Dict[str, Any]] = [
         {"label": "movement", "kind": "movement", "description": "move the base; cost per metre", "cost": 1.0}
     ]
-    item = lambda at: {"name": "item", "label": "item", "at": at}  # noqa: E731
-    spawn = {"name": "spawn", "label": "spawn", "at": "environment"}
     for c in sorted(set(location_categories) - set(containers)):
-        loc = {"name": "location", "label": c, "at": "environment"}
-        actions.append({
-            "label": f"pick_from_{c}", "plugin": "pick_up",
-            "description": f"pick up an item from a {c}",
-            "roles": [_hand(), item("environment"), spawn, loc], "target": "spawn",
-            "precondition": [["hand", "free", "hand"], ["item", "on", "spawn"], ["item", "at", "location"],
-                             ["spawn", "part_of", "location"]],
-            "effect": {"relations": [["item", "held", "hand"], ["spawn", "part_of", "location"]],
-                       "at": {"item": "robot"}},
-            "cost": PICK_PLACE_COST, "appropriate_distance": reach,
-        })
-        actions.append({
-            "label": f"place_on_{c}", "plugin": "place",
-            "description": f"place the held item on a {c}",
-            "roles": [_hand(), item("robot"), spawn, loc], "target": "spawn",
-            "precondition": [["item", "held", "hand"], ["spawn", "part_of", "location"]],
-            "effect": {"relations": [["item", "on", "spawn"], ["item", "at", "location"], ["hand", "free", "hand"],
-                                     ["spawn", "part_of", "location"]],
-                       "at": {"item": "environment"}},
-            "cost": PICK_PLACE_COST, "appropriate_distance": reach,
-        })
+        actions += _pick_and_place(c, "location", "on", "part_of", f"pick_from_{c}", f"place_on_{c}",
+                                   f"pick up an item from a {c}", f"place the held item on a {c}", None, reach)
     for c in containers:
-        box = {"name": "container", "label": c, "at": "environment"}
-        actions.append({
-            "label": f"take_out_of_{c}", "plugin": "pick_up",
-            "description": f"take an item out of an open {c}",
-            "roles": [_hand(), item("environment"), spawn, box], "target": "spawn",
-            "precondition": [["hand", "free", "hand"], ["item", "in", "spawn"], ["item", "at", "container"],
-                             ["spawn", "in", "container"]],
-            "requires_states": {"container": ["open", "locked_open"]},
-            "effect": {"relations": [["item", "held", "hand"], ["spawn", "in", "container"]],
-                       "at": {"item": "robot"}},
-            "cost": PICK_PLACE_COST, "appropriate_distance": reach,
-        })
-        actions.append({
-            "label": f"put_in_{c}", "plugin": "place",
-            "description": f"put the held item into an open {c}",
-            "roles": [_hand(), item("robot"), spawn, box], "target": "spawn",
-            "precondition": [["item", "held", "hand"], ["spawn", "in", "container"]],
-            "requires_states": {"container": ["open", "locked_open"]},
-            "effect": {"relations": [["item", "in", "spawn"], ["item", "at", "container"], ["hand", "free", "hand"],
-                                     ["spawn", "in", "container"]],
-                       "at": {"item": "environment"}},
-            "cost": PICK_PLACE_COST, "appropriate_distance": reach,
-        })
+        actions += _pick_and_place(c, "container", "in", "in", f"take_out_of_{c}", f"put_in_{c}",
+                                   f"take an item out of an open {c}", f"put the held item into an open {c}",
+                                   {"container": ["open", "locked_open"]}, reach)
     for c, label in [(c, c) for c in containers] + [("door", "door")]:
         what = "hallway door" if c == "door" else c
         for verb, plugin, before, after in [("open", "open", "closed", "open"), ("close", "close", "open", "closed")]:
@@ -270,6 +229,35 @@ def knowledge(location_categories: Sequence[str], container_categories: Sequence
                 "cost": OPEN_CLOSE_COST, "appropriate_distance": reach,
             })
     return {"format": "wdag", "description": "pyrobosim world (actgraph.pyrobosim.knowledge)", "actions": actions}
+
+
+def _pick_and_place(category: str, role: str, rests: str, spawn_of: str, pick: str, place: str,
+                    pick_text: str, place_text: str, requires: Optional[Dict[str, Any]],
+                    reach: float) -> List[Dict[str, Any]]:
+    """The pick and the place record at the spawns of one location
+    category: an item ``rests`` (``on`` / ``in``) on a spawn that is
+    ``spawn_of`` (``part_of`` / ``in``) the location, which plays ``role``
+    (``location`` / ``container``) and must be in ``requires``' states."""
+    item = lambda at: {"name": "item", "label": "item", "at": at}  # noqa: E731
+    spawn = {"name": "spawn", "label": "spawn", "at": "environment"}
+    where = {"name": role, "label": category, "at": "environment"}
+    kept = ["spawn", spawn_of, role]
+    records = [
+        {"label": pick, "plugin": "pick_up", "description": pick_text,
+         "roles": [_hand(), item("environment"), spawn, where], "target": "spawn",
+         "precondition": [["hand", "free", "hand"], ["item", rests, "spawn"], ["item", "at", role], kept],
+         "effect": {"relations": [["item", "held", "hand"], kept], "at": {"item": "robot"}}},
+        {"label": place, "plugin": "place", "description": place_text,
+         "roles": [_hand(), item("robot"), spawn, where], "target": "spawn",
+         "precondition": [["item", "held", "hand"], kept],
+         "effect": {"relations": [["item", rests, "spawn"], ["item", "at", role], ["hand", "free", "hand"], kept],
+                    "at": {"item": "environment"}}},
+    ]
+    for r in records:
+        if requires:
+            r["requires_states"] = requires
+        r.update({"cost": PICK_PLACE_COST, "appropriate_distance": reach})
+    return records
 
 
 def _point(world: Any, g: Optional[_Goal], poses: Dict[str, Tuple[float, float, float]], what: str) -> Optional[Tuple[float, float, float]]:

@@ -532,13 +532,13 @@ impl Build<'_, '_> {
             if !entries[k].contains(&head) {
                 entries[k].push(head);
             }
-            self.g.add_model_action(e.from, head, &e.label, &e.target, e.cost, e.reliability);
-            self.g.edges.last_mut().expect("just added").objects = Some(e.objects);
+            self.g.add_model_action(e.from, head, &e.label, &e.target, e.cost, e.reliability).objects =
+                Some(e.objects);
         }
         self.check_node_limit()?;
         for l in std::mem::take(&mut self.loops) {
-            self.g.add_model_action(l.node, l.node, &l.label, &l.target, l.cost, l.reliability);
-            self.g.edges.last_mut().expect("just added").objects = Some(l.objects);
+            self.g.add_model_action(l.node, l.node, &l.label, &l.target, l.cost, l.reliability).objects =
+                Some(l.objects);
         }
         let goal_layers: Vec<u32> = self.info.iter().filter(|s| s.satisfies_goal).map(|s| s.layer).collect();
         if input.scene.task.goal.position.is_none() {

@@ -23,7 +23,7 @@
 use super::BuildInput;
 use actgraph_knowledge::wdag::WdagAction;
 use actgraph_knowledge::{Action, Trigger};
-use actgraph_scene::scene_graph::{ObjectId, Predicate, WorldModel, WorldState};
+use actgraph_scene::scene_graph::{ObjectId, Predicate, StateRule, WorldModel, WorldState};
 use std::collections::{BTreeSet, VecDeque};
 
 /// What the search saw, for the explanation.
@@ -165,7 +165,7 @@ impl Why<'_> {
         let now = self.w0.state_name(x).unwrap_or("in no named state").to_string();
         let reachable = self.states_reachable(x);
         if !reachable.contains(s) {
-            let leaves = self.changers(x).iter().any(|(_, from, _)| admits(from, &now));
+            let leaves = self.changers(x).iter().any(|(_, from, _)| from.admits_state_name(Some(&now)));
             return if !leaves && now.contains("locked") {
                 format!("{} is {now} and nothing unlocks it", self.name(x))
             } else if !leaves {
@@ -192,7 +192,7 @@ impl Why<'_> {
 
     /// Actions that put an object of `x`'s label into a named state it
     /// declares: `(action, the states it starts from, the state it makes)`.
-    fn changers(&self, x: ObjectId) -> Vec<(usize, Rule, String)> {
+    fn changers(&self, x: ObjectId) -> Vec<(usize, &StateRule, String)> {
         let label = self.model.label(x);
         let info = self.model.object(x);
         let mut out = Vec::new();
@@ -201,9 +201,7 @@ impl Why<'_> {
             for (role, to) in &e.pattern.states {
                 let spec = &w.precondition.roles()[*role];
                 if spec.label == label && info.declared_state(to).is_some() {
-                    let rule =
-                        Rule { any_of: spec.states.any_of.clone(), none_of: spec.states.none_of.clone() };
-                    out.push((i, rule, to.to_string()));
+                    out.push((i, &spec.states, to.to_string()));
                 }
             }
         }
@@ -221,7 +219,7 @@ impl Why<'_> {
         todo.push_back(start);
         while let Some(s) = todo.pop_front() {
             for (_, from, to) in &changers {
-                if admits(from, &s) && seen.insert(to.clone()) {
+                if from.admits_state_name(Some(&s)) && seen.insert(to.clone()) {
                     todo.push_back(to.clone());
                 }
             }
@@ -401,31 +399,5 @@ impl Why<'_> {
         let labels: Vec<&str> =
             actions.iter().map(|&i| self.input.knowledge.actions[i].label.as_str()).collect();
         labels.join(", ")
-    }
-}
-
-/// A role's state condition, read apart from a world state.
-struct Rule {
-    any_of: Vec<String>,
-    none_of: Vec<String>,
-}
-
-fn admits(rule: &Rule, state: &str) -> bool {
-    (rule.any_of.is_empty() || rule.any_of.iter().any(|s| s == state))
-        && !rule.none_of.iter().any(|s| s == state)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_rule_admits_what_it_names_and_not_what_it_forbids() {
-        let open_only = Rule { any_of: vec!["closed".into()], none_of: vec![] };
-        assert!(admits(&open_only, "closed"));
-        assert!(!admits(&open_only, "locked"));
-        let not_locked = Rule { any_of: vec![], none_of: vec!["locked".into()] };
-        assert!(admits(&not_locked, "closed"));
-        assert!(!admits(&not_locked, "locked"));
     }
 }

@@ -317,9 +317,10 @@ pub struct StatesInfo {
     pub states: Vec<StateInfo>,
     /// What the goal-directed search did (None for the breadth-first one).
     pub search: Option<SearchReport>,
-    /// Breadth first, when every reachable world state was built and none
-    /// satisfies the goal: the goal part none holds, and why (the
-    /// goal-directed search says it in [`SearchReport::why_no_plan`]).
+    /// When the search saw every world state the robot can reach and none
+    /// satisfies the goal: the goal part none holds, and why (`docs/wdag.md`,
+    /// "Why there is no plan"; the goal-directed search's report carries
+    /// the same text as [`SearchReport::why_no_plan`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub why_no_goal: Option<String>,
 }
@@ -429,6 +430,7 @@ pub fn build_action_graph(input: &BuildInput<'_>, method: Method) -> Result<Acti
     }
     let seed = expand::Seed { allowed, configs: found.configs, model: found.model };
     let mut built = expand::build(input, policy, Some(seed))?;
+    built.info.why_no_goal = found.report.why_no_plan.clone();
     built.info.search = Some(found.report);
     Ok(built)
 }

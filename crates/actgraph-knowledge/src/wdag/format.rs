@@ -133,7 +133,7 @@ struct RawAction {
 
 /// A state name is one word, or an error naming the field.
 fn state_name(ctx: &Ctx, field: &str, name: &str) -> Result<(), SceneError> {
-    if name.is_empty() || name.chars().any(char::is_whitespace) {
+    if !actgraph_scene::DeclaredState::is_valid_name(name) {
         return Err(ctx.err(field, format!("'{name}': a state name is one word, not empty")));
     }
     Ok(())

@@ -48,11 +48,16 @@ impl StateRule {
         if self.is_empty() {
             return true;
         }
-        let now = state.state_name(id);
         let o = state.model().object(id);
+        self.admits_state_name(state.state_name(id))
+            && self.declares.iter().all(|d| o.declared_state(d).is_some())
+    }
+
+    /// Whether an object in the named state `now` (None: an object without
+    /// states) meets the `any_of` and `none_of` parts of the rule.
+    pub fn admits_state_name(&self, now: Option<&str>) -> bool {
         (self.any_of.is_empty() || now.is_some_and(|n| self.any_of.iter().any(|a| a == n)))
             && now.is_none_or(|n| !self.none_of.iter().any(|a| a == n))
-            && self.declares.iter().all(|d| o.declared_state(d).is_some())
     }
 }
 

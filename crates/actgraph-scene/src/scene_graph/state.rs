@@ -411,15 +411,19 @@ impl WorldState {
     /// state (objects without states, and states the scene does not
     /// declare, do).
     pub fn blocks_in_state(&self, id: ObjectId) -> bool {
-        let o = self.model.object(id);
-        self.state_name(id).and_then(|n| o.declared_state(n)).is_none_or(|d| d.obstacle)
+        self.declared_state(id).is_none_or(|d| d.obstacle)
     }
 
     /// Whether what is `in` this object is out of reach in its present
     /// named state (a closed fridge).
     pub fn hides_contents(&self, id: ObjectId) -> bool {
-        let o = self.model.object(id);
-        self.state_name(id).and_then(|n| o.declared_state(n)).is_some_and(|d| d.hides_contents)
+        self.declared_state(id).is_some_and(|d| d.hides_contents)
+    }
+
+    /// The declaration of the named state `id` is in now (None: no named
+    /// state, or one the scene does not declare).
+    pub fn declared_state(&self, id: ObjectId) -> Option<&crate::DeclaredState> {
+        self.state_name(id).and_then(|n| self.model.object(id).declared_state(n))
     }
 
     /// The container that hides `id` from the robot's reach: the nearest

@@ -416,3 +416,13 @@ fn goals_on_states_are_satisfied_by_the_state_name() {
         w0.apply(&StateChange { states: vec![(fridge, ObjectState::named("open"))], ..Default::default() });
     assert!(open.satisfies_goal(&goal("open")) && !open.satisfies_goal(&goal("closed")));
 }
+
+#[test]
+fn a_rule_admits_what_it_names_and_not_what_it_forbids() {
+    let open_only = StateRule { any_of: vec!["closed".into()], ..StateRule::default() };
+    assert!(open_only.admits_state_name(Some("closed")));
+    assert!(!open_only.admits_state_name(Some("locked")));
+    let not_locked = StateRule { none_of: vec!["locked".into()], ..StateRule::default() };
+    assert!(not_locked.admits_state_name(Some("closed")));
+    assert!(!not_locked.admits_state_name(Some("locked")));
+}

@@ -245,9 +245,6 @@ struct Search<'a, 'i> {
     pairs_expanded: usize,
     /// Matches that had no free execution position, `(action, target)`.
     no_position: BTreeSet<(usize, ObjectId)>,
-    /// Matches the robot reached an execution position of, and the states they lead to.
-    reached_matches: BTreeSet<(usize, ObjectId)>,
-    reached_states: BTreeSet<u32>,
 }
 
 /// Runs the search (see the module documentation).
@@ -276,8 +273,6 @@ pub(crate) fn search(input: &BuildInput<'_>, policy: Policy) -> Result<Found, Bu
         states_expanded: 0,
         pairs_expanded: 0,
         no_position: BTreeSet::new(),
-        reached_matches: BTreeSet::new(),
-        reached_states: BTreeSet::from([0]),
     };
     s.states.insert(w0);
     s.bounds.push(None);
@@ -412,20 +407,35 @@ pub(crate) fn search(input: &BuildInput<'_>, policy: Policy) -> Result<Found, Bu
 
 impl Search<'_, '_> {
     /// Why the search ended without a plan (see [`super::explain`]).
+    /// Read off the search's own records once it is over: a match was
+    /// reached when the robot got to one of its positions, i.e. a pair
+    /// stands there in the state it leads to, or the bound found that
+    /// state a dead end when the robot got there (no pair is made then).
     fn why_no_plan(&self, model: &WorldModel) -> String {
-        let reached: Vec<WorldState> = self
-            .reached_states
+        let dead_end = |to: u32| self.bounds[to as usize].as_ref().is_some_and(|b| !b.reachable);
+        let mut reached_states: BTreeSet<u32> = self.pairs.iter().map(|p| p.state).collect();
+        reached_states.insert(0);
+        let mut reached_matches = BTreeSet::new();
+        for succ in self.expanded.iter().flatten().flat_map(|e| &e.successors) {
+            let there =
+                |(pose, _): &(Pose2, f64)| self.pair_of.contains_key(&(succ.to, bits2(&pose.position())));
+            if succ.positions.iter().any(there) || dead_end(succ.to) {
+                reached_matches.insert((succ.action, succ.target));
+                reached_states.insert(succ.to);
+            }
+        }
+        let out_of_reach: BTreeSet<(usize, ObjectId)> = self
+            .expanded
+            .iter()
+            .flatten()
+            .flat_map(|e| &e.successors)
+            .map(|succ| (succ.action, succ.target))
+            .filter(|m| !reached_matches.contains(m))
+            .collect();
+        let reached: Vec<WorldState> = reached_states
             .iter()
             .map(|&j| self.states.get(j as usize).expect("a generated state").clone())
             .collect();
-        let mut out_of_reach = BTreeSet::new();
-        for e in self.expanded.iter().flatten() {
-            for succ in &e.successors {
-                if !self.reached_matches.contains(&(succ.action, succ.target)) {
-                    out_of_reach.insert((succ.action, succ.target));
-                }
-            }
-        }
         let explored = super::explain::Explored {
             reached: &reached,
             no_position: &self.no_position,
@@ -686,20 +696,14 @@ impl Search<'_, '_> {
             return Ok(());
         }
         let mut relax: Vec<(u32, Pose2, f64)> = Vec::new();
-        let mut reached: Vec<(usize, ObjectId, u32)> = Vec::new();
         for succ in &e.successors {
             for (pose, penalty) in &succ.positions {
                 let node = e.node_at[&bits2(&pose.position())];
                 let d = dist[(node - e.first_own) as usize];
                 if d.is_finite() {
                     relax.push((succ.to, *pose, g + d + succ.cost + penalty));
-                    reached.push((succ.action, succ.target, succ.to));
                 }
             }
-        }
-        for (action, target, to) in reached {
-            self.reached_matches.insert((action, target));
-            self.reached_states.insert(to);
         }
         for (to, pose, g2) in relax {
             let k = (to, bits2(&pose.position()));

@@ -288,10 +288,6 @@ pub(crate) fn why_no_plan(
                 .unwrap_or_default();
             format!("{}{bound}", stop.explain(states))
         }
-        Some(i) if i.search.as_ref().is_some_and(|s| s.why_no_plan.is_some()) => {
-            let why = i.search.as_ref().and_then(|s| s.why_no_plan.as_deref()).expect("checked");
-            format!("no strategy reaches the goal: {why}")
-        }
         Some(i) if i.why_no_goal.is_some() => {
             format!("no strategy reaches the goal: {}", i.why_no_goal.as_deref().expect("checked"))
         }
